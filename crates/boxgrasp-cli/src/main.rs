@@ -1,0 +1,48 @@
+//! The `boxgrasp` command: parses flags once, then calls the library.
+
+mod commands;
+
+use clap::{Parser, Subcommand};
+
+/// Grasp planning for soft hands by bounding-box object decomposition.
+#[derive(Parser)]
+#[command(name = "boxgrasp", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Print what was read from an object file: counts, bounds, units, up direction.
+    Info(commands::info::Args),
+    /// Decompose an object into minimum-volume boxes.
+    Decompose(commands::decompose::Args),
+    /// Plan collision-free hand poses on an object's boxes.
+    Plan(commands::plan::Args),
+    /// Simulate the hand closing at each planned pose.
+    Simulate(commands::simulate::Args),
+    /// Plan and simulate objects and print the paper's Table I.
+    Evaluate(commands::evaluate::Args),
+    /// Draw an object, its boxes and hand poses.
+    Render(commands::render::Args),
+}
+
+fn main() -> std::process::ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Info(args) => commands::info::run(args),
+        Command::Decompose(args) => commands::decompose::run(args),
+        Command::Plan(args) => commands::plan::run(args),
+        Command::Simulate(args) => commands::simulate::run(args),
+        Command::Evaluate(args) => commands::evaluate::run(args),
+        Command::Render(args) => commands::render::run(args),
+    };
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("error: {error:#}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
