@@ -11,6 +11,7 @@ pub struct ObjectArgs {
 
 impl ObjectArgs {
     /// Read the object, printing the loader's warnings to stderr.
+    #[allow(dead_code)] // used once the subcommands are built
     pub fn load(&self) -> anyhow::Result<Loaded> {
         let loaded = input::load(&self.object, &LoadOptions::default())?;
         for warning in &loaded.warnings {

@@ -29,3 +29,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         io(e)
     })
 }
+
+mod plan_file;
+
+pub use plan_file::{BoxRecord, GraspRecord, HandRecord, ObjectRecord, PlanFile};
