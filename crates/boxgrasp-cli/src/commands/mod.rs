@@ -1,6 +1,7 @@
 //! One file per subcommand; `object` holds the options every command that reads an object shares.
 
 pub mod decompose;
+pub mod decomposition_args;
 pub mod evaluate;
 pub mod info;
 pub mod object;

@@ -27,3 +27,19 @@ pub struct HandModel {
     /// The `[simulation]` table of the hand file, read by the physics crate (`None` when absent).
     pub simulation: Option<toml::Table>,
 }
+
+/// The built-in hand presets: `softhand-paper`, `softhand-urdf`, `parallel-gripper`.
+pub const PRESET_NAMES: [&str; 3] = ["softhand-paper", "softhand-urdf", "parallel-gripper"];
+
+/// A hand by preset name, or from a TOML file path.
+///
+/// PLACEHOLDER (issue 4 replaces the body).
+///
+/// # Errors
+/// An unknown name, an unreadable file, a missing field or a negative size.
+pub fn load_hand(name_or_path: &str) -> crate::Result<HandModel> {
+    Err(crate::Error::Hand {
+        hand: name_or_path.into(),
+        message: "hand models are not built yet".into(),
+    })
+}
