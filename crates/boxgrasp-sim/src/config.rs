@@ -1,0 +1,251 @@
+//! The `[simulation]` table of a hand file: the hand's bodies, joints, actuation and the trial
+//! protocol's numbers (method.md section 8), parsed with serde.
+
+use serde::Deserialize;
+
+use boxgrasp::error::{Error, Result};
+use boxgrasp::hand::HandModel;
+
+/// The softhand's table, used when a softhand preset comes without one.
+pub const SOFTHAND_TOML: &str = include_str!("../hands/softhand-simulation.toml");
+
+/// The whole `[simulation]` table.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationConfig {
+    pub time_step_s: f64,
+    pub solver_iterations: usize,
+    pub closing_s: f64,
+    pub hold_s: f64,
+    pub early_contact_s: f64,
+    pub hand_object_friction: f64,
+    pub object_table_friction: f64,
+    pub object_density_kg_m3: f64,
+    pub max_speed_m_s: f64,
+    pub max_penetration_m: f64,
+    pub contact_distance_m: f64,
+    pub paper_max_speed_m_s: f64,
+    pub lift_gravity_m_s2: f64,
+    pub lift_max_displacement_m: f64,
+    pub lift_max_rotation_deg: f64,
+    pub lift_min_links: usize,
+    pub joint_damping_n_m_s_rad: f64,
+    pub rolling_link_mass_kg: f64,
+    pub couple_twin_axes: bool,
+    pub vhacd_resolution: u32,
+    pub vhacd_concavity: f64,
+    pub vhacd_max_parts: usize,
+    pub flexion: Flexion,
+    pub palm: Palm,
+    pub fingers: Vec<Finger>,
+}
+
+/// The synergy actuation and return spring of every flexion axis.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Flexion {
+    pub torque_max_n_m: f64,
+    pub time_constant_s: f64,
+    pub spring_n_m_rad: f64,
+    pub limit_deg: f64,
+}
+
+/// The palm's collision box in the hand frame.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Palm {
+    pub center_mm: [f64; 3],
+    pub size_mm: [f64; 3],
+}
+
+/// An abduction joint between a finger's proximal phalanx and the palm.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Abduction {
+    pub axis: [f64; 3],
+    pub torque_max_n_m: f64,
+    pub time_constant_s: f64,
+    pub spring_n_m_rad: f64,
+    /// `[opening, closing]` limits, degrees (closing positive).
+    pub limit_deg: [f64; 2],
+    /// Where the finger's tip moves when the joint closes.
+    pub closing_direction: [f64; 3],
+}
+
+/// One phalanx: a box `width x length x thickness` and its mass.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Phalanx {
+    pub name: String,
+    pub length_mm: f64,
+    pub width_mm: f64,
+    pub thickness_mm: f64,
+    pub mass_kg: f64,
+}
+
+/// One finger (or the thumb).
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Finger {
+    pub name: String,
+    pub palm_joint_mm: [f64; 3],
+    /// `None`: the proximal phalanx is welded to the palm (the middle finger).
+    #[serde(default)]
+    pub abduction: Option<Abduction>,
+    pub flexion_axis: [f64; 3],
+    /// Rolling-joint axes, two per flexion joint, proximal first.
+    pub axes_mm: Vec<[f64; 3]>,
+    /// Proximal first; one more than the rolling joints.
+    pub phalanges: Vec<Phalanx>,
+}
+
+impl SimulationConfig {
+    /// The table of `hand`, or the built-in softhand table for a softhand preset without one.
+    ///
+    /// # Errors
+    /// No table for a non-softhand hand, or a malformed table.
+    pub fn of_hand(hand: &HandModel) -> Result<Self> {
+        match &hand.simulation {
+            Some(table) => Self::from_table(&hand.name, table.clone()),
+            None if hand.name.starts_with("softhand") => Self::softhand(),
+            None => Err(Error::Hand {
+                hand: hand.name.clone(),
+                message: "has no [simulation] table: the physics trial needs the hand's bodies, \
+                          joints and actuation there (see boxgrasp-sim's \
+                          hands/softhand-simulation.toml)"
+                    .into(),
+            }),
+        }
+    }
+
+    /// The built-in softhand model.
+    ///
+    /// # Errors
+    /// Never for the shipped file (a test checks it).
+    pub fn softhand() -> Result<Self> {
+        let doc: toml::Table = toml::from_str(SOFTHAND_TOML).map_err(|e| Error::Hand {
+            hand: "softhand".into(),
+            message: format!("built-in simulation table: {e}"),
+        })?;
+        let table = match doc.get("simulation") {
+            Some(toml::Value::Table(t)) => t.clone(),
+            _ => toml::Table::new(),
+        };
+        Self::from_table("softhand", table)
+    }
+
+    /// Parse and check a `[simulation]` table.
+    ///
+    /// # Errors
+    /// A missing or unknown field, a value of the wrong type or out of range.
+    pub fn from_table(hand: &str, table: toml::Table) -> Result<Self> {
+        let bad = |message: String| Error::Hand { hand: hand.to_string(), message };
+        let config: SimulationConfig = toml::Value::Table(table)
+            .try_into()
+            .map_err(|e| bad(format!("[simulation] table: {e}")))?;
+        config.check().map_err(|m| bad(format!("[simulation] table: {m}")))?;
+        Ok(config)
+    }
+
+    fn check(&self) -> std::result::Result<(), String> {
+        let positive = [
+            ("time_step_s", self.time_step_s),
+            ("closing_s", self.closing_s),
+            ("hold_s", self.hold_s),
+            ("object_density_kg_m3", self.object_density_kg_m3),
+            ("max_speed_m_s", self.max_speed_m_s),
+            ("max_penetration_m", self.max_penetration_m),
+            ("paper_max_speed_m_s", self.paper_max_speed_m_s),
+            ("lift_max_displacement_m", self.lift_max_displacement_m),
+            ("lift_max_rotation_deg", self.lift_max_rotation_deg),
+            ("rolling_link_mass_kg", self.rolling_link_mass_kg),
+            ("flexion.time_constant_s", self.flexion.time_constant_s),
+            ("flexion.spring_n_m_rad", self.flexion.spring_n_m_rad),
+            ("flexion.limit_deg", self.flexion.limit_deg),
+        ];
+        for (name, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("{name} must be a positive number, got {v}"));
+            }
+        }
+        if self.time_step_s > 0.05 {
+            return Err(format!("time_step_s {} is too coarse (at most 0.05 s)", self.time_step_s));
+        }
+        if self.solver_iterations == 0 {
+            return Err("solver_iterations must be at least 1".into());
+        }
+        if self.palm.size_mm.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
+            return Err("palm.size_mm must be positive".into());
+        }
+        if self.fingers.is_empty() {
+            return Err("needs at least one [[simulation.fingers]]".into());
+        }
+        for f in &self.fingers {
+            if f.axes_mm.len() % 2 != 0 {
+                return Err(format!(
+                    "finger {}: axes_mm holds {} axes, expected pairs (two per rolling joint)",
+                    f.name,
+                    f.axes_mm.len()
+                ));
+            }
+            if f.phalanges.len() != f.axes_mm.len() / 2 + 1 {
+                return Err(format!(
+                    "finger {}: {} phalanges for {} rolling joints (expected one more)",
+                    f.name,
+                    f.phalanges.len(),
+                    f.axes_mm.len() / 2
+                ));
+            }
+            for p in &f.phalanges {
+                let dims = [p.length_mm, p.width_mm, p.thickness_mm, p.mass_kg];
+                if dims.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
+                    return Err(format!(
+                        "finger {} phalanx {}: sizes and mass must be positive",
+                        f.name, p.name
+                    ));
+                }
+            }
+            if let Some(a) = &f.abduction
+                && !(a.limit_deg[0] <= a.limit_deg[1] && a.time_constant_s > 0.0)
+            {
+                return Err(format!(
+                    "finger {}: abduction limit_deg must be [low, high] and time_constant_s > 0",
+                    f.name
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The synergy torque at time `t_s`, N m.
+    pub fn flexion_torque_n_m(&self, t_s: f64) -> f64 {
+        self.flexion.torque_max_n_m * (1.0 - (-t_s / self.flexion.time_constant_s).exp())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shipped_softhand_table_parses() {
+        let c = SimulationConfig::softhand().unwrap();
+        assert_eq!(c.fingers.len(), 5);
+        let phalanges: usize = c.fingers.iter().map(|f| f.phalanges.len()).sum();
+        assert_eq!(phalanges, 19, "the ADAMS model has 19 phalanges");
+        // 0.40 N m at 3 s (method.md section 8).
+        assert!((c.flexion_torque_n_m(3.0) - 0.398).abs() < 0.002);
+    }
+
+    #[test]
+    fn malformed_tables_are_refused_with_the_field_named() {
+        let doc: toml::Table = toml::from_str(SOFTHAND_TOML).unwrap();
+        let mut table = doc["simulation"].as_table().unwrap().clone();
+        table.insert("time_step_s".into(), toml::Value::Float(-1.0));
+        let e = SimulationConfig::from_table("h", table.clone()).unwrap_err().to_string();
+        assert!(e.contains("time_step_s"), "{e}");
+        table.remove("time_step_s");
+        let e = SimulationConfig::from_table("h", table).unwrap_err().to_string();
+        assert!(e.contains("time_step_s"), "{e}");
+    }
+}

@@ -1,0 +1,153 @@
+//! The object as a rigid body: convex parts from VHACD (so that thin walls, a mug's handle or a
+//! colander's holes stay open) and mass properties from the closed mesh.
+
+use rapier3d::parry::transformation::vhacd::VHACDParameters;
+use rapier3d::prelude::{MassProperties, SharedShape, Vector};
+
+use boxgrasp::error::{Error, Result};
+use boxgrasp::input::{Object, TriMesh};
+
+use crate::config::SimulationConfig;
+
+/// What a trial needs of the object, in the object frame (f32, rapier's precision).
+#[derive(Clone)]
+pub struct ObjectBody {
+    /// The convex parts, as one compound shape.
+    pub shape: SharedShape,
+    pub parts: usize,
+    /// Mass, centre of mass and inertia in the object frame.
+    pub mass_properties: MassProperties,
+    pub mass_kg: f64,
+    /// Whether the mesh is closed (every edge shared by exactly two triangles).
+    pub closed: bool,
+}
+
+/// The message for an object that has no mesh.
+pub fn no_mesh_error(object: &Object) -> Error {
+    Error::Object {
+        object: object.source.clone(),
+        message: "is a point cloud: the physics trial needs a triangle mesh; give the object as \
+                  a PLY with faces, an STL or an OBJ file (or a builtin: object)"
+            .into(),
+    }
+}
+
+impl ObjectBody {
+    /// Build the object's body; `warnings` receives what the user should know.
+    ///
+    /// # Errors
+    /// No mesh, a mesh without triangles or volume, or an invalid mass.
+    pub fn new(
+        object: &Object,
+        config: &SimulationConfig,
+        mass_kg: Option<f64>,
+        warnings: &mut Vec<String>,
+    ) -> Result<Self> {
+        let mesh = object.mesh.as_ref().ok_or_else(|| no_mesh_error(object))?;
+        let bad = |message: String| Error::Object { object: object.source.clone(), message };
+        if mesh.triangles.is_empty() || mesh.vertices.len() < 4 {
+            return Err(bad("the mesh has no triangles: the physics trial needs a surface".into()));
+        }
+        if let Some(i) = mesh.triangles.iter().flatten().find(|&&i| i as usize >= mesh.vertices.len())
+        {
+            return Err(bad(format!("triangle index {i} is out of range of the mesh vertices")));
+        }
+        if let Some(m) = mass_kg
+            && !(m.is_finite() && m > 0.0)
+        {
+            return Err(bad(format!("the object mass must be positive, got {m} kg")));
+        }
+        let vertices: Vec<Vector> = mesh
+            .vertices
+            .iter()
+            .map(|v| Vector::new(v.x as f32, v.y as f32, v.z as f32))
+            .collect();
+        let closed = is_closed(mesh);
+        let density = config.object_density_kg_m3 as f32;
+        let unit_props = if closed {
+            let volume = signed_volume(mesh);
+            let triangles: Vec<[u32; 3]> = if volume < 0.0 {
+                mesh.triangles.iter().map(|t| [t[0], t[2], t[1]]).collect()
+            } else {
+                mesh.triangles.clone()
+            };
+            MassProperties::from_trimesh(density, &vertices, &triangles)
+        } else {
+            warnings.push(format!(
+                "{}: the mesh is not closed (some edges are not shared by exactly two \
+                 triangles): its mass comes from its convex hull",
+                object.source
+            ));
+            let hull = boxgrasp::geometry::convex_hull(&mesh.vertices)
+                .ok_or_else(|| bad("the mesh is flat: it has no volume to simulate".into()))?;
+            let hv: Vec<Vector> =
+                hull.vertices.iter().map(|v| Vector::new(v.x as f32, v.y as f32, v.z as f32)).collect();
+            MassProperties::from_trimesh(density, &hv, &hull.triangles)
+        };
+        let natural_mass = unit_props.mass();
+        if !(natural_mass.is_finite() && natural_mass > 0.0) {
+            return Err(bad("the mesh encloses no volume: the physics trial cannot weigh it".into()));
+        }
+        let mass_properties = match mass_kg {
+            Some(m) => scale_mass(unit_props, m as f32 / natural_mass),
+            None => unit_props,
+        };
+        let params = VHACDParameters {
+            resolution: config.vhacd_resolution,
+            concavity: config.vhacd_concavity as f32,
+            max_convex_hulls: config.vhacd_max_parts as u32,
+            ..VHACDParameters::default()
+        };
+        let shape = SharedShape::convex_decomposition_with_params(&vertices, &mesh.triangles, &params);
+        let parts = shape.as_compound().map_or(1, |c| c.shapes().len());
+        if parts == 0 {
+            return Err(bad("the convex decomposition of the mesh is empty".into()));
+        }
+        Ok(Self { shape, parts, mass_kg: mass_properties.mass() as f64, mass_properties, closed })
+    }
+}
+
+/// Scale mass and inertia by `factor` (same shape, another density).
+fn scale_mass(props: MassProperties, factor: f32) -> MassProperties {
+    MassProperties::with_principal_inertia_frame(
+        props.local_com,
+        props.mass() * factor,
+        props.principal_inertia() * factor,
+        props.principal_inertia_local_frame,
+    )
+}
+
+/// Whether every undirected edge is used by exactly two triangles.
+pub fn is_closed(mesh: &TriMesh) -> bool {
+    let mut edges: Vec<(u32, u32)> = mesh
+        .triangles
+        .iter()
+        .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
+        .map(|(a, b)| (a.min(b), a.max(b)))
+        .collect();
+    edges.sort_unstable();
+    let mut i = 0;
+    while i < edges.len() {
+        let mut j = i;
+        while j < edges.len() && edges[j] == edges[i] {
+            j += 1;
+        }
+        if j - i != 2 {
+            return false;
+        }
+        i = j;
+    }
+    !edges.is_empty()
+}
+
+/// The signed volume of a closed mesh, m^3 (negative when its triangles face inwards).
+pub fn signed_volume(mesh: &TriMesh) -> f64 {
+    let o = mesh.vertices[0];
+    mesh.triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|i| mesh.vertices[i as usize] - o);
+            a.dot(b.cross(c)) / 6.0
+        })
+        .sum()
+}

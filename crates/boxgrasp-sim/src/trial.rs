@@ -1,0 +1,355 @@
+//! One grasp trial (method.md section 8): open hand at the pose, early-contact check, 3 s of
+//! closing on the supported object, support removed, then each criterion on its own copy of the
+//! world for 2 s. Runs in the hand frame (palm fixed at the identity), with a fixed time step
+//! and one thread, so the same pose always gives the same result.
+
+use rapier3d::prelude::*;
+
+use boxgrasp::math::{Pose as PoseF64, Quat as QuatF64, Vec3 as Vec3F64};
+use boxgrasp::simulation::{Criterion, CriterionResult, Outcome, TrialResult};
+
+use crate::hand_body::{HAND_GROUP, HandBodies, OBJECT_GROUP, TABLE_GROUP, actuate, build_hand};
+use crate::scene::Scene;
+
+/// Half extents of the table, m (its top face is the object's support plane).
+const TABLE_HALF_EXTENTS: [f32; 3] = [0.5, 0.5, 0.02];
+
+fn to_f32_pose(p: &PoseF64) -> Pose {
+    let q = p.rotation;
+    let t = p.translation;
+    Pose::from_parts(
+        Vector::new(t.x as f32, t.y as f32, t.z as f32),
+        Rotation::from_xyzw(q.x as f32, q.y as f32, q.z as f32, q.w as f32).normalize(),
+    )
+}
+
+fn to_f32(v: Vec3F64) -> Vector {
+    Vector::new(v.x as f32, v.y as f32, v.z as f32)
+}
+
+/// A world being simulated, with the handles a trial needs.
+struct TrialWorld {
+    world: PhysicsWorld,
+    hand: HandBodies,
+    object: RigidBodyHandle,
+    object_collider: ColliderHandle,
+    table_collider: ColliderHandle,
+    /// Simulated time, s.
+    t_s: f64,
+}
+
+impl TrialWorld {
+    fn new(scene: &Scene, object_from_hand: &PoseF64) -> Self {
+        let config = &scene.config;
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::ZERO;
+        world.integration_parameters.dt = config.time_step_s as f32;
+        world.integration_parameters.num_solver_iterations = config.solver_iterations;
+        // Hand-sized scene: rapier's tolerances are tuned for metre-sized bodies (5 mm slop, 2 cm
+        // prediction, 5 cm contact recycling); scale them to a decimetre, and never recycle
+        // contacts (a finger moves millimetres per step: recycled contacts go stale and sink in).
+        world.integration_parameters.length_unit = 0.1;
+        world.integration_parameters.contact_recycling = false;
+        let hand = build_hand(&mut world, config);
+        let hand_from_object = object_from_hand.inverse();
+        let object = world.insert_body(
+            RigidBodyBuilder::dynamic()
+                .pose(to_f32_pose(&hand_from_object))
+                .additional_mass_properties(scene.object.mass_properties)
+                .can_sleep(false),
+        );
+        let object_collider = world.insert_collider(
+            ColliderBuilder::new(scene.object.shape.clone())
+                .density(0.0)
+                .friction(config.hand_object_friction as f32)
+                .friction_combine_rule(CoefficientCombineRule::Min)
+                .collision_groups(InteractionGroups::new(
+                    OBJECT_GROUP,
+                    HAND_GROUP | TABLE_GROUP,
+                    InteractionTestMode::And,
+                )),
+            Some(object),
+        );
+        // The table: top face on the support plane, under the object's centre.
+        let up = scene.up;
+        let c = scene.center;
+        let on_plane = c - up * (c.dot(up) - scene.support_height_m);
+        let half = TABLE_HALF_EXTENTS;
+        let object_from_table = PoseF64::new(
+            QuatF64::from_rotation_arc(Vec3F64::Z, up),
+            on_plane - up * f64::from(half[2]),
+        );
+        let table = world.insert_body(
+            RigidBodyBuilder::fixed().pose(to_f32_pose(&(hand_from_object * object_from_table))),
+        );
+        let table_collider = world.insert_collider(
+            ColliderBuilder::cuboid(half[0], half[1], half[2])
+                .friction(config.object_table_friction as f32)
+                .friction_combine_rule(CoefficientCombineRule::Min)
+                .collision_groups(InteractionGroups::new(
+                    TABLE_GROUP,
+                    OBJECT_GROUP,
+                    InteractionTestMode::And,
+                )),
+            Some(table),
+        );
+        Self { world, hand, object, object_collider, table_collider, t_s: 0.0 }
+    }
+
+    /// A copy to run one criterion on.
+    fn fork(&self) -> Self {
+        let w = &self.world;
+        let world = PhysicsWorld {
+            gravity: w.gravity,
+            integration_parameters: w.integration_parameters,
+            physics_pipeline: PhysicsPipeline::new(),
+            collision_pipeline: CollisionPipeline::new(),
+            islands: w.islands.clone(),
+            broad_phase: w.broad_phase.clone(),
+            narrow_phase: w.narrow_phase.clone(),
+            bodies: w.bodies.clone(),
+            colliders: w.colliders.clone(),
+            impulse_joints: w.impulse_joints.clone(),
+            multibody_joints: w.multibody_joints.clone(),
+            soft_bodies: w.soft_bodies.clone(),
+            ccd_solver: CCDSolver::new(),
+        };
+        Self {
+            world,
+            hand: self.hand.clone(),
+            object: self.object,
+            object_collider: self.object_collider,
+            table_collider: self.table_collider,
+            t_s: self.t_s,
+        }
+    }
+
+    fn step(&mut self) {
+        actuate(&mut self.world, &self.hand, self.t_s);
+        self.world.step();
+        self.t_s += f64::from(self.world.integration_parameters.dt);
+    }
+
+    /// Hand links touching the object, and the deepest contact (m, positive = penetration).
+    fn contacts(&self, contact_distance_m: f32) -> (usize, f32) {
+        let mut touching = 0;
+        let mut deepest = 0.0_f32;
+        for (collider, _) in &self.hand.link_colliders {
+            let Some(pair) = self.world.narrow_phase.contact_pair(*collider, self.object_collider)
+            else {
+                continue;
+            };
+            let mut touches = false;
+            for manifold in pair.manifolds() {
+                for point in &manifold.points {
+                    touches |= point.dist <= contact_distance_m;
+                    deepest = deepest.max(-point.dist);
+                }
+            }
+            touching += usize::from(touches);
+        }
+        (touching, deepest)
+    }
+
+    /// Why the state is not a trustworthy simulation, if it is not.
+    fn invalid_reason(&self, max_speed_m_s: f32, max_penetration_m: f32) -> Option<String> {
+        for (_, body) in self.world.bodies.iter() {
+            let pose = body.position();
+            let (v, w) = (body.linvel(), body.angvel());
+            if !(pose.translation.is_finite() && pose.rotation.is_finite() && v.is_finite())
+                || !w.is_finite()
+            {
+                return Some("not a number in a body's state".into());
+            }
+            if v.length() > max_speed_m_s {
+                return Some(format!(
+                    "a body moved at {:.2} m/s (limit {max_speed_m_s} m/s)",
+                    v.length()
+                ));
+            }
+        }
+        let (_, deepest) = self.contacts(f32::NEG_INFINITY);
+        if deepest > max_penetration_m {
+            return Some(format!(
+                "hand and object overlap by {:.1} mm (limit {:.1} mm)",
+                deepest * 1e3,
+                max_penetration_m * 1e3
+            ));
+        }
+        None
+    }
+
+    fn object_pose(&self) -> Pose {
+        *self.world.bodies[self.object].position()
+    }
+
+    fn object_speed(&self) -> f32 {
+        self.world.bodies[self.object].linvel().length()
+    }
+}
+
+/// Run one trial of `scene` with the hand at `object_from_hand`.
+pub fn run(scene: &Scene, object_from_hand: &PoseF64) -> TrialResult {
+    let config = &scene.config;
+    let dt = config.time_step_s;
+    let max_speed = config.max_speed_m_s as f32;
+    let max_depth = config.max_penetration_m as f32;
+    let touch = config.contact_distance_m as f32;
+    let mut w = TrialWorld::new(scene, object_from_hand);
+    let mut result = TrialResult {
+        early_contact: false,
+        links_in_contact_after_closing: 0,
+        invalid_reason: None,
+        criteria: Vec::new(),
+        simulated_s: 0.0,
+    };
+    let all_invalid = |result: &mut TrialResult, reason: String, t_s: f64| {
+        result.criteria = scene
+            .criteria
+            .iter()
+            .map(|&criterion| CriterionResult {
+                criterion,
+                outcome: Outcome::Invalid,
+                displacement_m: f64::NAN,
+                rotation_rad: f64::NAN,
+                speed_m_s: f64::NAN,
+                links_in_contact: 0,
+                reason: Some(reason.clone()),
+            })
+            .collect();
+        result.invalid_reason = Some(reason);
+        result.simulated_s = t_s;
+    };
+    let closing_steps = (config.closing_s / dt).round() as usize;
+    for _ in 0..closing_steps {
+        w.step();
+        if w.t_s <= config.early_contact_s + 1e-9 && w.contacts(touch).0 > 0 {
+            result.early_contact = true;
+            result.simulated_s = w.t_s;
+            result.criteria = scene
+                .criteria
+                .iter()
+                .map(|&criterion| CriterionResult {
+                    criterion,
+                    outcome: Outcome::Failure,
+                    displacement_m: 0.0,
+                    rotation_rad: 0.0,
+                    speed_m_s: f64::from(w.object_speed()),
+                    links_in_contact: w.contacts(touch).0,
+                    reason: Some(format!(
+                        "the open hand touches the object within the first {:.0} ms",
+                        config.early_contact_s * 1e3
+                    )),
+                })
+                .collect();
+            return result;
+        }
+        if let Some(reason) = w.invalid_reason(max_speed, max_depth) {
+            let t = w.t_s;
+            all_invalid(&mut result, format!("{reason} at t = {t:.3} s"), t);
+            return result;
+        }
+    }
+    result.links_in_contact_after_closing = w.contacts(touch).0;
+    let closed_pose = w.object_pose();
+    if let Some(c) = w.world.colliders.get_mut(w.table_collider) {
+        c.set_enabled(false);
+    }
+    let hold_steps = (config.hold_s / dt).round() as usize;
+    let mut simulated = w.t_s;
+    for &criterion in &scene.criteria {
+        let mut run = w.fork();
+        if criterion == Criterion::Lift {
+            run.world.gravity = to_f32(
+                object_from_hand.inverse().transform_vector(-scene.up * config.lift_gravity_m_s2),
+            );
+        }
+        let mut invalid = None;
+        let max_rotation = config.lift_max_rotation_deg.to_radians() as f32;
+        for _ in 0..hold_steps {
+            run.step();
+            if let Some(reason) = run.invalid_reason(max_speed, max_depth) {
+                invalid = Some(format!("{reason} at t = {:.3} s", run.t_s));
+                break;
+            }
+            // The object must stay in place throughout: once it has left, the trial has failed
+            // (and a dropped object would only fall on towards the speed limit).
+            let pose = run.object_pose();
+            if criterion == Criterion::Lift
+                && ((pose.translation - closed_pose.translation).length()
+                    > config.lift_max_displacement_m as f32
+                    || closed_pose.rotation.angle_between(pose.rotation) > max_rotation)
+            {
+                break;
+            }
+        }
+        simulated += run.t_s - w.t_s;
+        let pose = run.object_pose();
+        let displacement = f64::from((pose.translation - closed_pose.translation).length());
+        let rotation = f64::from(closed_pose.rotation.angle_between(pose.rotation));
+        let speed = f64::from(run.object_speed());
+        let links = run.contacts(touch).0;
+        let (outcome, reason) = match invalid {
+            Some(reason) => (Outcome::Invalid, Some(reason)),
+            None => judge(criterion, config, displacement, rotation, speed, links),
+        };
+        result.criteria.push(CriterionResult {
+            criterion,
+            outcome,
+            displacement_m: displacement,
+            rotation_rad: rotation,
+            speed_m_s: speed,
+            links_in_contact: links,
+            reason,
+        });
+    }
+    result.simulated_s = simulated;
+    result
+}
+
+fn judge(
+    criterion: Criterion,
+    config: &crate::config::SimulationConfig,
+    displacement_m: f64,
+    rotation_rad: f64,
+    speed_m_s: f64,
+    links: usize,
+) -> (Outcome, Option<String>) {
+    let fail = |m: String| (Outcome::Failure, Some(m));
+    match criterion {
+        Criterion::Paper => {
+            if links == 0 {
+                fail("no hand link touches the object".into())
+            } else if speed_m_s >= config.paper_max_speed_m_s {
+                fail(format!(
+                    "the object still moves at {speed_m_s:.3} m/s (limit {} m/s)",
+                    config.paper_max_speed_m_s
+                ))
+            } else {
+                (Outcome::Success, None)
+            }
+        }
+        Criterion::Lift => {
+            if displacement_m > config.lift_max_displacement_m {
+                fail(format!(
+                    "the object slipped {:.1} mm in the hand (limit {:.0} mm)",
+                    displacement_m * 1e3,
+                    config.lift_max_displacement_m * 1e3
+                ))
+            } else if rotation_rad.to_degrees() > config.lift_max_rotation_deg {
+                fail(format!(
+                    "the object turned {:.1} degrees in the hand (limit {} degrees)",
+                    rotation_rad.to_degrees(),
+                    config.lift_max_rotation_deg
+                ))
+            } else if links < config.lift_min_links {
+                fail(format!(
+                    "{links} hand links touch the object (at least {} needed)",
+                    config.lift_min_links
+                ))
+            } else {
+                (Outcome::Success, None)
+            }
+        }
+    }
+}
