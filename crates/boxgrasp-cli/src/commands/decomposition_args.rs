@@ -1,6 +1,6 @@
 //! The decomposition options shared by `decompose`, `plan` and `evaluate`.
 
-use boxgrasp::decomposition::{Criterion, DecomposeParams, Fit};
+use boxgrasp::decomposition::{Criterion, CutCost, DecomposeParams, Fit};
 
 /// Box fit and split options.
 #[derive(clap::Args, Clone, Debug)]
@@ -23,6 +23,16 @@ pub struct DecompositionArgs {
     /// Deepest level of the box tree (root = 0).
     #[arg(long)]
     pub max_depth: Option<u32>,
+    /// What the cut search minimises across the box faces: `relative` (cost as a share of the
+    /// face area) or `absolute` (summed areas).
+    #[arg(long, value_enum, default_value = "relative")]
+    pub cut_cost: CutCostArg,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub enum CutCostArg {
+    Relative,
+    Absolute,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -54,6 +64,10 @@ impl DecompositionArgs {
             min_points: self.min_points,
             min_volume_m3: self.min_volume_m3,
             max_depth: self.max_depth,
+            cut_cost: match self.cut_cost {
+                CutCostArg::Relative => CutCost::Relative,
+                CutCostArg::Absolute => CutCost::Absolute,
+            },
         }
     }
 }

@@ -1,6 +1,6 @@
 //! An oriented box: a pose and half extents, never eight corners.
 
-use crate::math::{Pose, Real, Vec3};
+use crate::math::{Mat3, Pose, Real, Vec3};
 
 /// A box `{ world_from_box, half_extents }` with its axes ordered by decreasing extent
 /// (`half_extents.x >= half_extents.y >= half_extents.z`).
@@ -33,6 +33,56 @@ impl OrientedBox {
         local.x <= h.x && local.y <= h.y && local.z <= h.z
     }
 
+    /// The tightest box of `points` whose axes are the directions of the columns of `axes` (an
+    /// orthonormal frame), reordered by decreasing extent (ties keep the given order), with each
+    /// of the first two axes pointing towards the side where the points reach farthest from
+    /// their mean (ties: its largest component positive) and the third completing a
+    /// right-handed frame. Extents are measured from the centre of the points' bounds, so clouds
+    /// far from the origin keep their precision. `None` for no points.
+    pub fn enclosing_with_axes(points: &[Vec3], axes: Mat3) -> Option<OrientedBox> {
+        let first = *points.first()?;
+        let (lo, hi) = points.iter().fold((first, first), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+        let reference = (lo + hi) * 0.5;
+        let columns = [axes.x_axis, axes.y_axis, axes.z_axis];
+        let mut min = [Real::INFINITY; 3];
+        let mut max = [Real::NEG_INFINITY; 3];
+        let mut sum = [0.0; 3];
+        for p in points {
+            let d = *p - reference;
+            for k in 0..3 {
+                let s = d.dot(columns[k]);
+                min[k] = min[k].min(s);
+                max[k] = max[k].max(s);
+                sum[k] += s;
+            }
+        }
+        let n = points.len() as Real;
+        let mut order = [0usize, 1, 2];
+        order.sort_by(|&a, &b| (max[b] - min[b]).total_cmp(&(max[a] - min[a])).then(a.cmp(&b)));
+        let mut axis = [Vec3::ZERO; 3];
+        let mut range = [(0.0, 0.0); 3];
+        for (slot, &k) in order.iter().enumerate().take(2) {
+            let mean = sum[k] / n;
+            let (below, above) = (mean - min[k], max[k] - mean);
+            let flip = below > above || (below == above && largest_component(columns[k]) < 0.0);
+            let sign = if flip { -1.0 } else { 1.0 };
+            axis[slot] = columns[k] * sign;
+            range[slot] = if flip { (-max[k], -min[k]) } else { (min[k], max[k]) };
+        }
+        axis[2] = axis[0].cross(axis[1]);
+        let k = order[2];
+        let sign = axis[2].dot(columns[k]).signum();
+        range[2] = if sign < 0.0 { (-max[k], -min[k]) } else { (min[k], max[k]) };
+        let mid = |r: (Real, Real)| (r.0 + r.1) * 0.5;
+        let half = |r: (Real, Real)| ((r.1 - r.0) * 0.5).max(0.0);
+        let center =
+            reference + axis[0] * mid(range[0]) + axis[1] * mid(range[1]) + axis[2] * mid(range[2]);
+        Some(OrientedBox {
+            world_from_box: Pose::from_axes(Mat3::from_cols(axis[0], axis[1], axis[2]), center),
+            half_extents: Vec3::new(half(range[0]), half(range[1]), half(range[2])),
+        })
+    }
+
     /// The axis-aligned box of `points` (world axes, sorted by decreasing extent);
     /// `None` for no points.
     pub fn axis_aligned(points: &[Vec3]) -> Option<OrientedBox> {
@@ -48,5 +98,17 @@ impl OrientedBox {
             world_from_box: Pose::from_axes(rotation, (lo + hi) * 0.5),
             half_extents: Vec3::new(half[order[0]], half[order[1]], half[order[2]]),
         })
+    }
+}
+
+/// The component of `v` with the largest magnitude (the first of equal ones), with its sign.
+fn largest_component(v: Vec3) -> Real {
+    let a = v.abs();
+    if a.x >= a.y && a.x >= a.z {
+        v.x
+    } else if a.y >= a.z {
+        v.y
+    } else {
+        v.z
     }
 }

@@ -1,0 +1,203 @@
+//! The cut search of Algorithm 2 (method.md section 3): over the three faces of a box and both
+//! axes of each face, every distinct coordinate value is a candidate cut, and its cost is the
+//! sum of the areas of the two sides' bounding rectangles in face coordinates. Sorting once per
+//! axis and sweeping prefix and suffix extremes makes every candidate O(1): O(n log n) per node
+//! instead of the authors' O(n^2).
+
+use super::CutCost;
+use crate::math::{Real, Vec3};
+
+/// The cheapest cut of a node's points.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cut {
+    /// The box axis (0, 1, 2) the cut is perpendicular to: points with coordinate `<= value`
+    /// go to the first side.
+    pub axis: usize,
+    /// The other axis of the face the cost was measured on.
+    pub face_axis: usize,
+    pub value: Real,
+    /// Points on the first side.
+    pub first_count: usize,
+    /// Sum of the two sides' bounding-rectangle areas on the face, m^2.
+    pub cost: Real,
+    /// Area of the whole face's bounding rectangle, m^2 (for the `area` criterion).
+    pub face_area: Real,
+}
+
+/// The cut of least cost (by `cut_cost`) over all faces and axes of `local` (points in the box's
+/// frame), among the cuts leaving at least `min_points` points on each side; `None` when there
+/// is none. Ties keep the first in the order axis 0, 1, 2, face axis ascending, value ascending.
+pub fn best_cut(local: &[Vec3], min_points: usize, cut_cost: CutCost) -> Option<Cut> {
+    let n = local.len();
+    let min_points = min_points.max(1);
+    if n < 2 * min_points {
+        return None;
+    }
+    let mut order: Vec<(u64, u32)> = Vec::with_capacity(n);
+    let mut sorted = vec![0.0; n];
+    // Suffix extremes of the two other coordinates: [min b, max b, min c, max c].
+    let mut suffix = vec![[0.0; 4]; n];
+    let mut best: Option<(Real, Cut)> = None;
+    for axis in 0..3 {
+        let others = match axis {
+            0 => [1, 2],
+            1 => [0, 2],
+            _ => [0, 1],
+        };
+        order.clear();
+        order.extend(local.iter().enumerate().map(|(i, p)| (sortable_bits(p[axis]), i as u32)));
+        order.sort_unstable();
+        for (slot, &(_, i)) in sorted.iter_mut().zip(&order) {
+            *slot = local[i as usize][axis] + 0.0;
+        }
+        let mut acc = [Real::INFINITY, Real::NEG_INFINITY, Real::INFINITY, Real::NEG_INFINITY];
+        for k in (0..n).rev() {
+            let p = local[order[k].1 as usize];
+            acc = extend(acc, p[others[0]], p[others[1]]);
+            suffix[k] = acc;
+        }
+        let whole = suffix[0];
+        let span = sorted[n - 1] - sorted[0];
+        let face_areas = [span * (whole[1] - whole[0]), span * (whole[3] - whole[2])];
+        let mut prefix = [Real::INFINITY, Real::NEG_INFINITY, Real::INFINITY, Real::NEG_INFINITY];
+        for k in 0..n - 1 {
+            let p = local[order[k].1 as usize];
+            prefix = extend(prefix, p[others[0]], p[others[1]]);
+            let first_count = k + 1;
+            if first_count < min_points || n - first_count < min_points {
+                continue;
+            }
+            if sorted[k] >= sorted[k + 1] {
+                continue; // not between two distinct values
+            }
+            let first_span = sorted[k] - sorted[0];
+            let second_span = sorted[n - 1] - sorted[k + 1];
+            let rest = suffix[k + 1];
+            for (f, &face_axis) in others.iter().enumerate() {
+                let cost = first_span * (prefix[2 * f + 1] - prefix[2 * f])
+                    + second_span * (rest[2 * f + 1] - rest[2 * f]);
+                let score = cut_score(cost, face_areas[f], cut_cost);
+                if best.is_none_or(|(b, _)| score < b) {
+                    best = Some((
+                        score,
+                        Cut {
+                            axis,
+                            face_axis,
+                            value: sorted[k],
+                            first_count,
+                            cost,
+                            face_area: face_areas[f],
+                        },
+                    ));
+                }
+            }
+        }
+    }
+    best.map(|(_, cut)| cut)
+}
+
+/// What the search minimises: the cost itself, or the cost as a share of its face's area
+/// (a face of zero area offers nothing: share 1).
+fn cut_score(cost: Real, face_area: Real, cut_cost: CutCost) -> Real {
+    match cut_cost {
+        CutCost::Absolute => cost,
+        CutCost::Relative if face_area > 0.0 => cost / face_area,
+        CutCost::Relative => 1.0,
+    }
+}
+
+fn extend(acc: [Real; 4], b: Real, c: Real) -> [Real; 4] {
+    [acc[0].min(b), acc[1].max(b), acc[2].min(c), acc[3].max(c)]
+}
+
+/// A key whose unsigned order is the order of the finite float `x` (-0 and +0 made equal).
+fn sortable_bits(x: Real) -> u64 {
+    let bits = (x + 0.0).to_bits();
+    if bits >> 63 == 1 { !bits } else { bits | (1 << 63) }
+}
+
+/// The score (cost or share, by `cut_cost`) of the best cut by trying every axis, face and value against every point, O(n^2):
+/// the reference [`best_cut`] is tested against.
+pub fn best_cut_cost_brute_force(
+    local: &[Vec3],
+    min_points: usize,
+    cut_cost: CutCost,
+) -> Option<Real> {
+    let min_points = min_points.max(1);
+    let mut best: Option<Real> = None;
+    let span = |side: &[Vec3], k: usize| {
+        let (lo, hi) = side
+            .iter()
+            .fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| (lo.min(p[k]), hi.max(p[k])));
+        hi - lo
+    };
+    for axis in 0..3 {
+        for face_axis in (0..3).filter(|&a| a != axis) {
+            for v in local.iter().map(|p| p[axis]) {
+                let (first, second): (Vec<Vec3>, Vec<Vec3>) =
+                    local.iter().partition(|p| p[axis] <= v);
+                if first.len() < min_points || second.len() < min_points {
+                    continue;
+                }
+                let area = |side: &[Vec3]| {
+                    let span = |k: usize| {
+                        let (lo, hi) = side
+                            .iter()
+                            .fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| {
+                                (lo.min(p[k]), hi.max(p[k]))
+                            });
+                        hi - lo
+                    };
+                    span(axis) * span(face_axis)
+                };
+                let face_area = span(local, axis) * span(local, face_axis);
+                let score = cut_score(area(&first) + area(&second), face_area, cut_cost);
+                if best.is_none_or(|b| score < b) {
+                    best = Some(score);
+                }
+            }
+        }
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn two_cubes_are_cut_apart() {
+        // Two 0.1 x 0.3 x 0.3 m slabs of points 0.2 m apart along x.
+        let mut points = Vec::new();
+        for i in 0..=5 {
+            for j in 0..=5 {
+                for k in 0..=5 {
+                    let p = Vec3::new(i as f64 * 0.02, j as f64 * 0.06, k as f64 * 0.06);
+                    points.push(p);
+                    points.push(p + Vec3::new(0.3, 0.0, 0.0));
+                }
+            }
+        }
+        let cut = best_cut(&points, 3, CutCost::Absolute).unwrap();
+        let slow = best_cut_cost_brute_force(&points, 3, CutCost::Absolute).unwrap();
+        assert!((cut.cost - slow).abs() < 1e-12);
+        let relative = best_cut(&points, 3, CutCost::Relative).unwrap();
+        assert_eq!(relative, cut);
+        let slow = best_cut_cost_brute_force(&points, 3, CutCost::Relative).unwrap();
+        assert!((relative.cost / relative.face_area - slow).abs() < 1e-12);
+        // x <= 0.1 leaves two 0.1 x 0.3 rectangles on the xy face (the first face tried).
+        assert!((cut.cost - 0.06).abs() < 1e-12, "{cut:?}");
+        assert_eq!((cut.axis, cut.face_axis, cut.first_count), (0, 1, 216));
+        assert!((cut.value - 0.1).abs() < 1e-12);
+        assert!((cut.face_area - 0.12).abs() < 1e-12);
+    }
+
+    #[test]
+    fn no_cut_between_equal_values_or_below_min_points() {
+        let points = vec![Vec3::ZERO; 10];
+        assert!(best_cut(&points, 1, CutCost::Relative).is_none());
+        let two: Vec<Vec3> = (0..4).map(|i| Vec3::new(i as f64, 0.0, 0.0)).collect();
+        assert!(best_cut(&two, 3, CutCost::Relative).is_none());
+        assert_eq!(best_cut(&two, 2, CutCost::Relative).unwrap().first_count, 2);
+    }
+}

@@ -1,0 +1,188 @@
+//! Fit-and-split (the paper's Algorithm 1, as method.md section 3 specifies it): fit a box, find
+//! the cheapest cut of its points over all faces and axes, fit a box to each side, and keep the
+//! split when it shrinks the volume enough; breadth-first, until no split is accepted.
+
+use std::collections::VecDeque;
+
+use super::best_cut::best_cut;
+use super::{Criterion, DecomposeParams, Fit};
+use crate::error::{Error, Result};
+use crate::geometry::{OrientedBox, min_volume_box, pca_box};
+use crate::math::{Real, Vec3};
+
+/// One leaf box of a decomposition.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoxNode {
+    /// Index of the node in breadth-first order of the whole tree (root = 0).
+    pub node_id: usize,
+    /// The parent's `node_id` (`None` for the root).
+    pub parent: Option<usize>,
+    pub depth: u32,
+    pub oriented_box: OrientedBox,
+    /// Indices into the object's points held by this leaf, ascending.
+    pub point_indices: Vec<u32>,
+}
+
+/// The leaves of a decomposition, in the requested order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Decomposition {
+    /// The root box of all points.
+    pub root: OrientedBox,
+    /// Leaves in the chosen order; they partition the input points.
+    pub leaves: Vec<BoxNode>,
+}
+
+/// The box of `points` by `fit`; `None` for no points.
+pub fn fit_box(points: &[Vec3], fit: Fit) -> Option<OrientedBox> {
+    match fit {
+        Fit::Pca => pca_box(points),
+        Fit::MinVolume => min_volume_box(points),
+    }
+}
+
+/// Decompose `points` into boxes; the leaves come in breadth-first order (use
+/// [`order_boxes`](super::order_boxes) for another). Same input, same output.
+///
+/// # Errors
+/// [`Error::Parameter`] for no points or invalid parameters.
+///
+/// ```
+/// use boxgrasp::decomposition::{DecomposeParams, decompose};
+/// use boxgrasp::math::Vec3;
+/// // Two 10 cm cubes of points joined by a thin 20 cm bar: the bar and the cubes come apart.
+/// let mut points = Vec::new();
+/// for i in 0..=20 { for j in 0..=20 { for k in 0..=20 {
+///     let p = Vec3::new(i as f64, j as f64, k as f64) * 0.005;
+///     points.push(p);
+///     points.push(p + Vec3::new(0.3, 0.0, 0.0));
+/// } } }
+/// for i in 0..=40 { points.push(Vec3::new(0.1 + i as f64 * 0.005, 0.05, 0.05)); }
+/// let d = decompose(&points, &DecomposeParams::default()).unwrap();
+/// assert!(d.leaves.len() >= 2);
+/// assert_eq!(d.leaves.iter().map(|l| l.point_indices.len()).sum::<usize>(), points.len());
+/// ```
+pub fn decompose(points: &[Vec3], params: &DecomposeParams) -> Result<Decomposition> {
+    params.validate()?;
+    let root = fit_box(points, params.fit).ok_or_else(|| Error::Parameter {
+        name: "points",
+        message: "no points to decompose: the object is empty".into(),
+    })?;
+    let mut queue = VecDeque::from([Pending {
+        node_id: 0,
+        parent: None,
+        depth: 0,
+        oriented_box: root,
+        indices: (0..points.len() as u32).collect(),
+    }]);
+    let mut next_id = 1;
+    let mut leaves = Vec::new();
+    while let Some(node) = queue.pop_front() {
+        match split(points, &node, params) {
+            Some(children) => {
+                for (oriented_box, indices) in children {
+                    queue.push_back(Pending {
+                        node_id: next_id,
+                        parent: Some(node.node_id),
+                        depth: node.depth + 1,
+                        oriented_box,
+                        indices,
+                    });
+                    next_id += 1;
+                }
+            }
+            None => leaves.push(BoxNode {
+                node_id: node.node_id,
+                parent: node.parent,
+                depth: node.depth,
+                oriented_box: node.oriented_box,
+                point_indices: node.indices,
+            }),
+        }
+    }
+    Ok(Decomposition { root, leaves })
+}
+
+/// A node waiting for its split decision.
+struct Pending {
+    node_id: usize,
+    parent: Option<usize>,
+    depth: u32,
+    oriented_box: OrientedBox,
+    indices: Vec<u32>,
+}
+
+/// The two children of `node` when its best cut is accepted, `None` when it stays a leaf.
+fn split(
+    points: &[Vec3],
+    node: &Pending,
+    params: &DecomposeParams,
+) -> Option<[(OrientedBox, Vec<u32>); 2]> {
+    if params.max_depth.is_some_and(|max| node.depth >= max) {
+        return None;
+    }
+    let box_from_world = node.oriented_box.world_from_box.inverse();
+    let local: Vec<Vec3> =
+        node.indices.iter().map(|&i| box_from_world.transform_point(points[i as usize])).collect();
+    let cut = best_cut(&local, params.min_points, params.cut_cost)?;
+    if params.criterion == Criterion::Area && !(cut.cost < params.threshold * cut.face_area) {
+        return None;
+    }
+    let (mut first, mut second) = (Vec::with_capacity(cut.first_count), Vec::new());
+    for (&i, p) in node.indices.iter().zip(&local) {
+        if p[cut.axis] <= cut.value { first.push(i) } else { second.push(i) }
+    }
+    drop(local);
+    let fit = |indices: &[u32]| {
+        let side: Vec<Vec3> = indices.iter().map(|&i| points[i as usize]).collect();
+        fit_box(&side, params.fit)
+    };
+    let (first_box, second_box) = (fit(&first)?, fit(&second)?);
+    let (v1, v2): (Real, Real) = (first_box.volume(), second_box.volume());
+    if v1 < params.min_volume_m3 || v2 < params.min_volume_m3 {
+        return None;
+    }
+    if params.criterion == Criterion::Volume
+        && !(v1 + v2 < params.threshold * node.oriented_box.volume())
+    {
+        return None;
+    }
+    Some([(first_box, first), (second_box, second)])
+}
+
+/// Check that `decomposition` partitions the indices `0..point_count` and that every point lies
+/// in its leaf's box grown by `tolerance`: the invariant tests and property tests share.
+///
+/// # Errors
+/// A description of the first violation.
+pub fn check_decomposition(
+    points: &[Vec3],
+    decomposition: &Decomposition,
+    tolerance: Real,
+) -> std::result::Result<(), String> {
+    let mut seen = vec![false; points.len()];
+    for leaf in &decomposition.leaves {
+        for &i in &leaf.point_indices {
+            let slot = seen
+                .get_mut(i as usize)
+                .ok_or(format!("leaf {} holds index {i} past the points", leaf.node_id))?;
+            if *slot {
+                return Err(format!("point {i} is in two leaves"));
+            }
+            *slot = true;
+            if !leaf.oriented_box.contains(points[i as usize], tolerance) {
+                return Err(format!("point {i} is outside leaf {}", leaf.node_id));
+            }
+        }
+        let b = &leaf.oriented_box;
+        if !(b.half_extents.is_finite()
+            && b.center().is_finite()
+            && b.half_extents.min_element() >= 0.0)
+        {
+            return Err(format!("leaf {} has an invalid box {b:?}", leaf.node_id));
+        }
+    }
+    match seen.iter().position(|s| !s) {
+        Some(i) => Err(format!("point {i} is in no leaf")),
+        None => Ok(()),
+    }
+}
