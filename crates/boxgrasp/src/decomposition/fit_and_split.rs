@@ -49,16 +49,16 @@ pub fn fit_box(points: &[Vec3], fit: Fit) -> Option<OrientedBox> {
 /// ```
 /// use boxgrasp::decomposition::{DecomposeParams, decompose};
 /// use boxgrasp::math::Vec3;
-/// // Two 10 cm cubes of points joined by a thin 20 cm bar: the bar and the cubes come apart.
+/// // An L of two 30 x 5 x 5 cm bars of points: its first split separates the two bars.
 /// let mut points = Vec::new();
-/// for i in 0..=20 { for j in 0..=20 { for k in 0..=20 {
-///     let p = Vec3::new(i as f64, j as f64, k as f64) * 0.005;
-///     points.push(p);
-///     points.push(p + Vec3::new(0.3, 0.0, 0.0));
+/// for i in 0..=30 { for j in 0..=5 { for k in 0..=5 {
+///     let (a, b, c) = (i as f64 * 0.01, j as f64 * 0.01, k as f64 * 0.01);
+///     points.push(Vec3::new(a, b, c));
+///     points.push(Vec3::new(b, a, c));
 /// } } }
-/// for i in 0..=40 { points.push(Vec3::new(0.1 + i as f64 * 0.005, 0.05, 0.05)); }
-/// let d = decompose(&points, &DecomposeParams::default()).unwrap();
-/// assert!(d.leaves.len() >= 2);
+/// let d = decompose(&points, &DecomposeParams { max_depth: Some(1), ..Default::default() }).unwrap();
+/// assert_eq!(d.leaves.len(), 2);
+/// assert!(d.leaves.iter().all(|l| (l.oriented_box.volume() - 0.3 * 0.05 * 0.05).abs() < 2e-4));
 /// assert_eq!(d.leaves.iter().map(|l| l.point_indices.len()).sum::<usize>(), points.len());
 /// ```
 pub fn decompose(points: &[Vec3], params: &DecomposeParams) -> Result<Decomposition> {
@@ -124,7 +124,7 @@ fn split(
     let local: Vec<Vec3> =
         node.indices.iter().map(|&i| box_from_world.transform_point(points[i as usize])).collect();
     let cut = best_cut(&local, params.min_points, params.cut_cost)?;
-    if params.criterion == Criterion::Area && !(cut.cost < params.threshold * cut.face_area) {
+    if params.criterion == Criterion::Area && cut.cost >= params.threshold * cut.face_area {
         return None;
     }
     let (mut first, mut second) = (Vec::with_capacity(cut.first_count), Vec::new());
@@ -142,7 +142,7 @@ fn split(
         return None;
     }
     if params.criterion == Criterion::Volume
-        && !(v1 + v2 < params.threshold * node.oriented_box.volume())
+        && v1 + v2 >= params.threshold * node.oriented_box.volume()
     {
         return None;
     }

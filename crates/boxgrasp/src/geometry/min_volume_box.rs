@@ -33,12 +33,11 @@ pub fn min_volume_box(points: &[Vec3]) -> Option<OrientedBox> {
     let pca = pca_box(points)?;
     let aabb = OrientedBox::axis_aligned(points)?;
     let mut best = if pca.volume() <= aabb.volume() { pca } else { aabb };
-    if let Some(axes) = search_axes(points) {
-        if let Some(found) = OrientedBox::enclosing_with_axes(points, axes) {
-            if found.volume() < best.volume() {
-                best = found;
-            }
-        }
+    if let Some(found) =
+        search_axes(points).and_then(|axes| OrientedBox::enclosing_with_axes(points, axes))
+        && found.volume() < best.volume()
+    {
+        best = found;
     }
     Some(best)
 }
@@ -71,10 +70,10 @@ fn search_axes(points: &[Vec3]) -> Option<Mat3> {
             let mut best: Option<(Real, Mat3)> = None;
             let mut scratch = Scratch::default();
             for d in directions {
-                if let Some((volume, axes)) = shadow.box_along(d, &mut scratch) {
-                    if best.as_ref().is_none_or(|(v, _)| volume < *v) {
-                        best = Some((volume, axes));
-                    }
+                if let Some((volume, axes)) = shadow.box_along(d, &mut scratch)
+                    && best.as_ref().is_none_or(|(v, _)| volume < *v)
+                {
+                    best = Some((volume, axes));
                 }
             }
             best.map(|(_, axes)| axes)
