@@ -1,9 +1,181 @@
-//! `boxgrasp plan`.
+//! `boxgrasp plan`: collision-free hand poses on an object's boxes (or the surface baseline),
+//! written as JSON with a ROS `moveit_msgs/Grasp` per pose.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use boxgrasp::decomposition::BoxOrder;
+use boxgrasp::hand::{self, HandModel};
+use boxgrasp::math::Vec3;
+use boxgrasp::output;
+use boxgrasp::planning::{self, Method, Plan, PlanParams, Rejection};
+
+use super::decomposition_args::DecompositionArgs;
+use super::object::ObjectArgs;
 
 /// Options of `boxgrasp plan`.
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct Args {
+    #[command(flatten)]
+    pub object: ObjectArgs,
+    /// A built-in hand (softhand-paper, softhand-urdf, parallel-gripper) or a hand TOML file.
+    #[arg(long, default_value = "softhand-paper")]
+    pub hand: String,
+    /// `mvbb`: the hand aligned to the object's boxes, collision filtered (the paper's method);
+    /// `surface`: the paper's baseline, unfiltered poses along surface normals.
+    #[arg(long, value_enum, default_value = "mvbb")]
+    pub method: MethodArg,
+    /// How many boxes, in order, get poses.
+    #[arg(long, default_value_t = 5)]
+    pub boxes: usize,
+    /// Poses per box.
+    #[arg(long = "per-box", default_value_t = 40)]
+    pub per_box: usize,
+    /// Which boxes first: outermost, largest, topmost, closest:X,Y,Z (metres, object frame), or
+    /// a list of box node ids (as `boxgrasp decompose` prints them), e.g. `3,5`.
+    #[arg(long, default_value = "outermost", value_parser = parse_order)]
+    pub order: OrderArg,
+    /// Seed of every random choice.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Palm distance from the box face, metres (default: the hand's, 0.005 for the SoftHand).
+    #[arg(long)]
+    pub standoff: Option<f64>,
+    /// Write the JSON here (default: to stdout, with the summary on stderr).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub decomposition: DecompositionArgs,
+}
 
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("`boxgrasp plan` is not built yet")
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub enum MethodArg {
+    Mvbb,
+    Surface,
+}
+
+/// A box order criterion, or explicit box node ids.
+#[derive(Clone, Debug)]
+pub enum OrderArg {
+    Criterion(BoxOrder),
+    Nodes(Vec<usize>),
+}
+
+fn parse_order(text: &str) -> Result<OrderArg, String> {
+    let criterion = |order| Ok(OrderArg::Criterion(order));
+    match text {
+        "outermost" => return criterion(BoxOrder::Outermost),
+        "largest" => return criterion(BoxOrder::Largest),
+        "topmost" => return criterion(BoxOrder::Topmost),
+        _ => {}
+    }
+    if let Some(point) = text.strip_prefix("closest:") {
+        let values: Vec<f64> = point
+            .split(',')
+            .map(|v| v.trim().parse())
+            .collect::<Result<_, _>>()
+            .map_err(|_| format!("`{point}`: closest: needs three numbers X,Y,Z in metres"))?;
+        let [x, y, z] = values[..] else {
+            return Err(format!("`{point}`: closest: needs three numbers X,Y,Z in metres"));
+        };
+        return criterion(BoxOrder::ClosestTo(Vec3::new(x, y, z)));
+    }
+    let ids: Result<Vec<usize>, _> = text.split(',').map(|v| v.trim().parse()).collect();
+    match ids {
+        Ok(ids) if !ids.is_empty() => Ok(OrderArg::Nodes(ids)),
+        _ => Err(format!(
+            "`{text}`: give outermost, largest, topmost, closest:X,Y,Z or box node ids like 3,5"
+        )),
+    }
+}
+
+impl Args {
+    fn params(&self) -> PlanParams {
+        let (order, box_selection) = match &self.order {
+            OrderArg::Criterion(order) => (*order, None),
+            OrderArg::Nodes(ids) => (BoxOrder::Outermost, Some(ids.clone())),
+        };
+        PlanParams {
+            method: match self.method {
+                MethodArg::Mvbb => Method::Mvbb,
+                MethodArg::Surface => Method::Surface,
+            },
+            decompose: self.decomposition.params(),
+            order,
+            boxes: self.boxes,
+            per_box: self.per_box,
+            standoff_m: self.standoff,
+            seed: self.seed,
+            box_selection,
+            ..PlanParams::default()
+        }
+    }
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let hand = hand::load_hand(&args.hand)?;
+    let loaded = args.object.load()?;
+    let object = &loaded.object;
+    let params = args.params();
+    let plan = planning::plan(object, &hand, &params)
+        .with_context(|| format!("planning grasps of {}", object.source))?;
+    let file = planning::plan_file(object, &hand, &params, &plan);
+    let json = serde_json::to_string_pretty(&file)? + "\n";
+    let summary = summary(&plan, &hand);
+    match &args.out {
+        Some(path) => {
+            output::write_atomic(path, json.as_bytes())?;
+            print!("{summary}");
+            println!("wrote {}", path.display());
+        }
+        None => {
+            eprint!("{summary}");
+            print!("{json}");
+        }
+    }
+    Ok(())
+}
+
+/// What a person wants to know: how many poses, from which boxes, and why not more.
+fn summary(plan: &Plan, hand: &HandModel) -> String {
+    let mut text = format!(
+        "{} of {} poses kept ({}, hand {})\n",
+        plan.grasps.len(),
+        plan.poses_wanted,
+        match plan.method {
+            Method::Mvbb => "boxes aligned, collision filtered",
+            Method::Surface => "surface baseline, not collision filtered",
+        },
+        hand.name
+    );
+    for r in &plan.box_reports {
+        let range = match r.x_range_m {
+            Some((lo, hi)) => format!("x_t in [{:.1}, {:.1}] mm", lo * 1e3, hi * 1e3),
+            None => "no collision-free x_t".to_string(),
+        };
+        let approach = if r.alignment.upright { "from the side" } else { "from above" };
+        text += &format!(
+            "  box {} (node {}): {} poses in {} tries, {range}, {approach}\n",
+            r.box_id, r.node_id, r.kept, r.tries
+        );
+    }
+    let reasons: Vec<String> = Rejection::ALL
+        .iter()
+        .filter(|r| plan.rejected(**r) > 0)
+        .map(|r| format!("  {:>6} {}: {}", plan.rejected(*r), r.as_str(), r.describe()))
+        .collect();
+    if !reasons.is_empty() {
+        text += "rejected or missing:\n";
+        text += &(reasons.join("\n") + "\n");
+    }
+    if plan.grasps.is_empty() {
+        text += "0 grasps: ";
+        text += &if reasons.is_empty() {
+            "the object gave no box to grasp".to_string()
+        } else {
+            "see the reasons above (try another --order, more --boxes, or --up)".to_string()
+        };
+        text += "\n";
+    }
+    text
 }

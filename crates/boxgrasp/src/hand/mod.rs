@@ -1,6 +1,13 @@
 //! Hand models: the hand frame, the open-hand collision boxes, the standoff, and the simulator's
-//! section, read from a TOML file or a built-in preset.
+//! section, read from a TOML file or a built-in preset (format: `docs/hand-format.md`).
 
+mod hand_file;
+mod presets;
+
+pub use hand_file::parse_hand_toml;
+pub use presets::{PRESET_NAMES, preset_toml};
+
+use crate::error::{Error, Result};
 use crate::math::{Pose, Vec3};
 
 /// One collision box of the open hand, in the hand frame.
@@ -22,24 +29,49 @@ pub struct HandModel {
     pub frame: String,
     /// Distance from the box face to the palm surface along the approach, metres.
     pub standoff_m: f64,
+    /// The narrowest finger, metres: an object smaller than this cannot be grasped.
+    pub finger_width_m: f64,
     /// Open-hand collision boxes.
     pub boxes: Vec<HandBox>,
     /// The `[simulation]` table of the hand file, read by the physics crate (`None` when absent).
     pub simulation: Option<toml::Table>,
 }
 
-/// The built-in hand presets: `softhand-paper`, `softhand-urdf`, `parallel-gripper`.
-pub const PRESET_NAMES: [&str; 3] = ["softhand-paper", "softhand-urdf", "parallel-gripper"];
-
 /// A hand by preset name, or from a TOML file path.
 ///
-/// PLACEHOLDER (issue 4 replaces the body).
+/// ```
+/// let hand = boxgrasp::hand::load_hand("softhand-paper").unwrap();
+/// assert_eq!(hand.boxes.len(), 6);
+/// assert_eq!(hand.standoff_m, 0.005);
+/// ```
 ///
 /// # Errors
-/// An unknown name, an unreadable file, a missing field or a negative size.
-pub fn load_hand(name_or_path: &str) -> crate::Result<HandModel> {
-    Err(crate::Error::Hand {
-        hand: name_or_path.into(),
-        message: "hand models are not built yet".into(),
-    })
+/// An unknown name (the message lists the presets), an unreadable file, or a file with a missing
+/// field, a zero or negative size, or a rotation that is not a rotation.
+pub fn load_hand(name_or_path: &str) -> Result<HandModel> {
+    if let Some(text) = preset_toml(name_or_path) {
+        return parse_hand_toml(text, name_or_path);
+    }
+    let path = std::path::Path::new(name_or_path);
+    if path.is_file() {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::Hand {
+            hand: name_or_path.into(),
+            message: format!("cannot read the hand file: {e}"),
+        })?;
+        return parse_hand_toml(&text, name_or_path);
+    }
+    let presets = PRESET_NAMES.join(", ");
+    let looks_like_path = name_or_path.contains(['/', '\\']) || name_or_path.ends_with(".toml");
+    let message = if looks_like_path {
+        format!("no such file; give an existing hand TOML file or a built-in hand ({presets})")
+    } else {
+        format!(
+            "unknown hand; the built-in hands are {presets}, or give the path of a hand TOML \
+             file (docs/hand-format.md)"
+        )
+    };
+    Err(Error::Hand { hand: name_or_path.into(), message })
 }
+
+#[cfg(test)]
+mod tests;

@@ -1,6 +1,35 @@
 //! Grasp candidates: hand alignment to boxes, pose variations, collision filtering, and the
-//! surface-normal baseline the paper compares with.
+//! surface-normal baseline the paper compares with (method.md sections 4-7 and 9).
 
+mod alignment;
+mod collision;
+mod plan_record;
+mod point_tree;
+mod rejection;
+mod surface;
+mod variations;
+
+#[cfg(test)]
+mod tests;
+
+pub use alignment::{Alignment, align_hand, varied_pose};
+pub use collision::{CollisionChecker, brute_force_check};
+pub use plan_record::{moveit_grasp, plan_file};
+pub use point_tree::{BoxQuery, PointTree};
+pub use rejection::Rejection;
+pub use surface::{mesh_vertex_normals, surface_poses};
+pub use variations::{BoxDraws, SWEEP_STEP_M, XRange, collision_free_x_range, draw_poses};
+
+use std::collections::BTreeMap;
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use crate::decomposition::{self, BoxOrder, DecomposeParams, Decomposition};
+use crate::error::{Error, Result};
+use crate::geometry::OrientedBox;
+use crate::hand::HandModel;
+use crate::input::Object;
 use crate::math::Pose;
 
 /// One hand pose proposed for an object.
@@ -18,12 +47,6 @@ pub struct Grasp {
     pub alpha_t_rad: f64,
 }
 
-use std::collections::BTreeMap;
-
-use crate::decomposition::{BoxOrder, DecomposeParams, Decomposition};
-use crate::hand::HandModel;
-use crate::input::Object;
-
 /// How poses are proposed.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -33,6 +56,16 @@ pub enum Method {
     Mvbb,
     /// The paper's baseline: palm along the normal at random surface points, unfiltered.
     Surface,
+}
+
+impl Method {
+    /// The name used on the command line and in output files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Method::Mvbb => "mvbb",
+            Method::Surface => "surface",
+        }
+    }
 }
 
 /// Parameters of [`plan`].
@@ -48,6 +81,16 @@ pub struct PlanParams {
     /// Overrides the hand's standoff, metres.
     pub standoff_m: Option<f64>,
     pub seed: u64,
+    /// Grasp exactly these boxes, by `node_id`, in this order (overrides `order` and `boxes`).
+    pub box_selection: Option<Vec<usize>>,
+    /// Largest |alpha_t|, radians (the authors': 40 degrees).
+    pub max_alpha_rad: f64,
+    /// Draws allowed per wanted pose before a box gives up (`tries_exhausted`).
+    pub tries_per_pose: usize,
+    /// Surface baseline: how many surface points (paper: 100).
+    pub surface_points: usize,
+    /// Surface baseline: rotations about the palm normal at each point (paper: 8, 45 degrees).
+    pub surface_rotations: usize,
 }
 
 impl Default for PlanParams {
@@ -60,26 +103,265 @@ impl Default for PlanParams {
             per_box: 40,
             standoff_m: None,
             seed: 0,
+            box_selection: None,
+            max_alpha_rad: 40f64.to_radians(),
+            tries_per_pose: 25,
+            surface_points: 100,
+            surface_rotations: 8,
         }
     }
+}
+
+/// What happened on one box of the plan.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoxReport {
+    /// Index into the plan's boxes (`decomposition.leaves`).
+    pub box_id: usize,
+    pub node_id: usize,
+    pub alignment: Alignment,
+    /// The collision-free x_t range, `None` when the sweep found none.
+    pub x_range_m: Option<(f64, f64)>,
+    /// Sweep positions checked.
+    pub sweep_checks: usize,
+    /// Poses drawn and poses kept.
+    pub tries: usize,
+    pub kept: usize,
 }
 
 /// The result of planning: the boxes (in order), the kept poses and why others were rejected.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Plan {
+    pub method: Method,
     pub decomposition: Decomposition,
     pub grasps: Vec<Grasp>,
-    /// Rejected poses counted by reason (`object_contact`, `support_plane`,
-    /// `no_collision_free_range`, `tries_exhausted`).
+    /// How many poses were asked for (`boxes * per_box`, or the baseline's points x rotations).
+    pub poses_wanted: usize,
+    /// One report per box that was given poses to find (mvbb only).
+    pub box_reports: Vec<BoxReport>,
+    /// Rejected or missing poses by reason ([`Rejection::as_str`]), every reason present:
+    /// `object_contact` and `support_plane` count drawn poses that collided;
+    /// `no_collision_free_range`, `tries_exhausted` and `too_few_boxes` count wanted poses that
+    /// were never made, so for mvbb `grasps + those three = poses_wanted`.
     pub rejections: BTreeMap<String, u64>,
+}
+
+impl Plan {
+    /// The count of one reason.
+    pub fn rejected(&self, reason: Rejection) -> u64 {
+        self.rejections.get(reason.as_str()).copied().unwrap_or(0)
+    }
 }
 
 /// Plan grasps of `object` with `hand`.
 ///
-/// PLACEHOLDER (issue 4 replaces the body).
+/// mvbb (the paper's method): decompose, order the boxes, align the hand to each of the first
+/// `boxes`, sweep x_t for its collision-free range and draw `per_box` collision-free variations.
+/// surface (the baseline): unfiltered poses along the normals of random surface points.
 ///
 /// # Errors
-/// Invalid parameters, or an object the hand cannot grasp (with the reason).
-pub fn plan(_object: &Object, _hand: &HandModel, _params: &PlanParams) -> crate::Result<Plan> {
-    Err(crate::Error::Planning { message: "planning is not built yet".into() })
+/// Invalid parameters, an object smaller than the hand's finger width, a box selection naming a
+/// box the decomposition does not have, or a decomposition error.
+pub fn plan(object: &Object, hand: &HandModel, params: &PlanParams) -> Result<Plan> {
+    validate(object, hand, params)?;
+    let standoff_m = params.standoff_m.unwrap_or(hand.standoff_m);
+    match params.method {
+        Method::Mvbb => plan_on_boxes(object, hand, params, standoff_m),
+        Method::Surface => Ok(plan_on_surface(object, params, standoff_m)),
+    }
+}
+
+fn validate(object: &Object, hand: &HandModel, params: &PlanParams) -> Result<()> {
+    let parameter = |name, message: String| Err(Error::Parameter { name, message });
+    if params.boxes == 0 {
+        return parameter("boxes", "must be at least 1".into());
+    }
+    if params.per_box == 0 {
+        return parameter("per_box", "must be at least 1".into());
+    }
+    if let Some(d) = params.standoff_m
+        && !(d.is_finite() && d >= 0.0)
+    {
+        return parameter("standoff", format!("{d} must be a distance >= 0 in metres"));
+    }
+    if !(params.max_alpha_rad.is_finite() && params.max_alpha_rad >= 0.0) {
+        return parameter("max_alpha_rad", format!("{} must be >= 0", params.max_alpha_rad));
+    }
+    if params.tries_per_pose == 0 {
+        return parameter("tries_per_pose", "must be at least 1".into());
+    }
+    if params.surface_points == 0 || params.surface_rotations == 0 {
+        return parameter("surface_points", "points and rotations must be at least 1".into());
+    }
+    if object.points.is_empty() {
+        return Err(Error::Object {
+            object: object.source.clone(),
+            message: "has no points".into(),
+        });
+    }
+    let (lo, hi) = object.bounds();
+    let size_m = (hi - lo).max_element();
+    if size_m < hand.finger_width_m {
+        return Err(Error::Planning {
+            message: format!(
+                "{} is {:.1} mm across, smaller than the finger width of {} ({:.1} mm): check \
+                 the object's units (--units), or use a smaller hand",
+                object.source,
+                size_m * 1e3,
+                hand.name,
+                hand.finger_width_m * 1e3
+            ),
+        });
+    }
+    Ok(())
+}
+
+fn empty_rejections() -> BTreeMap<String, u64> {
+    Rejection::ALL.iter().map(|r| (r.as_str().to_string(), 0)).collect()
+}
+
+fn plan_on_boxes(
+    object: &Object,
+    hand: &HandModel,
+    params: &PlanParams,
+    standoff_m: f64,
+) -> Result<Plan> {
+    let mut decomposition = decomposition::decompose(&object.points, &params.decompose)?;
+    let center = object.center();
+    decomposition::order_boxes(&mut decomposition, params.order, center, object.up);
+    let box_count = match &params.box_selection {
+        Some(selection) => select_boxes(&mut decomposition, selection)?,
+        None => params.boxes,
+    };
+    let checker = CollisionChecker::for_object(object, hand);
+    let mut rejections = empty_rejections();
+    let mut count = |reason: Rejection, n: u64| *rejections.get_mut(reason.as_str()).unwrap() += n;
+    let mut grasps = Vec::new();
+    let mut box_reports = Vec::new();
+    let per_box = params.per_box;
+    for (box_id, leaf) in decomposition.leaves.iter().enumerate().take(box_count) {
+        let alignment = align_hand(&leaf.oriented_box, object.up, center, standoff_m);
+        let aligned = alignment.object_from_hand;
+        let mut report = BoxReport {
+            box_id,
+            node_id: leaf.node_id,
+            alignment,
+            x_range_m: None,
+            sweep_checks: 0,
+            tries: 0,
+            kept: 0,
+        };
+        match collision_free_x_range(&checker, &aligned, alignment.half_length_m) {
+            Err(checks) => {
+                report.sweep_checks = checks;
+                count(Rejection::NoCollisionFreeRange, per_box as u64);
+            }
+            Ok(range) => {
+                report.sweep_checks = range.checks;
+                report.x_range_m = Some((range.min_m, range.max_m));
+                // One stream per box: a box's poses do not depend on how many tries others took.
+                let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
+                rng.set_stream(box_id as u64);
+                let max_tries = per_box.saturating_mul(params.tries_per_pose);
+                let draws = draw_poses(
+                    &checker,
+                    &aligned,
+                    &range,
+                    params.max_alpha_rad,
+                    per_box,
+                    max_tries,
+                    &mut rng,
+                );
+                count(Rejection::ObjectContact, draws.object_contact);
+                count(Rejection::SupportPlane, draws.support_plane);
+                count(Rejection::TriesExhausted, (per_box - draws.poses.len()) as u64);
+                report.tries = draws.tries;
+                report.kept = draws.poses.len();
+                for (object_from_hand, x_t_m, alpha_t_rad) in draws.poses {
+                    let id = grasps.len();
+                    grasps.push(Grasp {
+                        id,
+                        box_id: Some(box_id),
+                        object_from_hand,
+                        x_t_m,
+                        alpha_t_rad,
+                    });
+                }
+            }
+        }
+        box_reports.push(report);
+    }
+    let missing_boxes = box_count.saturating_sub(decomposition.leaves.len());
+    count(Rejection::TooFewBoxes, (missing_boxes * per_box) as u64);
+    Ok(Plan {
+        method: Method::Mvbb,
+        decomposition,
+        grasps,
+        poses_wanted: box_count * per_box,
+        box_reports,
+        rejections,
+    })
+}
+
+/// Put the selected leaves (by `node_id`) first, in the given order; the rest keep their order
+/// after them. Returns how many were selected.
+fn select_boxes(decomposition: &mut Decomposition, selection: &[usize]) -> Result<usize> {
+    let leaves = &mut decomposition.leaves;
+    let mut chosen = Vec::with_capacity(selection.len());
+    for (i, &node_id) in selection.iter().enumerate() {
+        if selection[..i].contains(&node_id) {
+            return Err(Error::Parameter {
+                name: "order",
+                message: format!("box {node_id} is named twice: name each box once"),
+            });
+        }
+        let Some(at) = leaves.iter().position(|l| l.node_id == node_id) else {
+            let mut ids: Vec<usize> = leaves.iter().map(|l| l.node_id).collect();
+            ids.extend(chosen.iter().map(|l: &decomposition::BoxNode| l.node_id));
+            ids.sort_unstable();
+            return Err(Error::Parameter {
+                name: "order",
+                message: format!(
+                    "names box {node_id}, but the decomposition's boxes are {ids:?} (their \
+                     node_id, as `boxgrasp decompose` prints them)"
+                ),
+            });
+        };
+        chosen.push(leaves.remove(at));
+    }
+    let count = chosen.len();
+    chosen.append(leaves);
+    *leaves = chosen;
+    Ok(count)
+}
+
+/// The baseline looks at no hand box: it does no collision filtering.
+fn plan_on_surface(object: &Object, params: &PlanParams, standoff_m: f64) -> Plan {
+    let tree = PointTree::new(&object.points);
+    let poses = surface_poses(
+        object,
+        &tree,
+        params.surface_points,
+        params.surface_rotations,
+        standoff_m,
+        params.seed,
+    );
+    let root = OrientedBox::axis_aligned(&object.points).expect("validated: the object has points");
+    Plan {
+        method: Method::Surface,
+        decomposition: Decomposition { root, leaves: Vec::new() },
+        grasps: poses
+            .into_iter()
+            .enumerate()
+            .map(|(id, object_from_hand)| Grasp {
+                id,
+                box_id: None,
+                object_from_hand,
+                x_t_m: 0.0,
+                alpha_t_rad: 0.0,
+            })
+            .collect(),
+        poses_wanted: params.surface_points * params.surface_rotations,
+        box_reports: Vec::new(),
+        rejections: empty_rejections(),
+    }
 }

@@ -1,0 +1,300 @@
+//! A bounding-volume hierarchy over the object's points (median splits along the longest side,
+//! axis-aligned node boxes), built once per plan. It answers "is any point inside this oriented
+//! box?" by skipping whole nodes that a separating axis proves disjoint and accepting whole nodes
+//! that lie inside, so a query costs about the number of nodes along the box's surface rather
+//! than the number of points. It also answers k-nearest-neighbour queries for normal estimation.
+
+use crate::math::Vec3;
+
+/// Points per leaf: small enough that leaves near a hand box are cheap to test point by point.
+const LEAF_SIZE: usize = 8;
+
+#[derive(Clone, Copy, Debug)]
+struct Node {
+    /// Centre and half extents of the axis-aligned box of the node's points.
+    center: Vec3,
+    half: Vec3,
+    /// The node's points are `points[start..end]`.
+    start: u32,
+    end: u32,
+    /// Index of the first child (the second is `first_child + 1`); 0 for a leaf.
+    first_child: u32,
+}
+
+/// An oriented box as the queries want it: centre, unit axes (object frame), half extents, and
+/// the half extents of its axis-aligned bounding box.
+#[derive(Clone, Copy, Debug)]
+pub struct BoxQuery {
+    pub center: Vec3,
+    pub axes: [Vec3; 3],
+    pub half_extents: Vec3,
+    abs_axes: [Vec3; 3],
+    aabb_half: Vec3,
+}
+
+impl BoxQuery {
+    /// A box with centre `center`, unit orthogonal `axes` and `half_extents` along them.
+    pub fn new(center: Vec3, axes: [Vec3; 3], half_extents: Vec3) -> Self {
+        let abs_axes = axes.map(Vec3::abs);
+        let aabb_half = abs_axes[0] * half_extents.x
+            + abs_axes[1] * half_extents.y
+            + abs_axes[2] * half_extents.z;
+        Self { center, axes, half_extents, abs_axes, aabb_half }
+    }
+
+    /// Whether `p` lies inside the closed box.
+    #[inline]
+    pub fn contains(&self, p: Vec3) -> bool {
+        let d = p - self.center;
+        d.dot(self.axes[0]).abs() <= self.half_extents.x
+            && d.dot(self.axes[1]).abs() <= self.half_extents.y
+            && d.dot(self.axes[2]).abs() <= self.half_extents.z
+    }
+}
+
+/// How an axis-aligned node box relates to an oriented query box.
+enum Overlap {
+    Disjoint,
+    Inside,
+    Partial,
+}
+
+/// A bounding-volume hierarchy over points.
+#[derive(Clone, Debug)]
+pub struct PointTree {
+    nodes: Vec<Node>,
+    /// The points, reordered so that every node's points are contiguous.
+    points: Vec<Vec3>,
+    /// `original[i]` is the input index of `points[i]`.
+    original: Vec<u32>,
+}
+
+impl PointTree {
+    /// Build the tree over `points` in O(n log n).
+    pub fn new(points: &[Vec3]) -> Self {
+        let mut order: Vec<u32> = (0..points.len() as u32).collect();
+        let mut nodes = Vec::with_capacity(2 * points.len() / LEAF_SIZE + 1);
+        if !points.is_empty() {
+            nodes.push(node_of(points, &order, 0, points.len()));
+            let mut next = 0;
+            while next < nodes.len() {
+                let Node { start, end, half, .. } = nodes[next];
+                let (start, end) = (start as usize, end as usize);
+                if end - start > LEAF_SIZE {
+                    let axis = if half.x >= half.y && half.x >= half.z {
+                        0
+                    } else if half.y >= half.z {
+                        1
+                    } else {
+                        2
+                    };
+                    let mid = start + (end - start) / 2;
+                    order[start..end].select_nth_unstable_by(mid - start, |&a, &b| {
+                        points[a as usize][axis].total_cmp(&points[b as usize][axis])
+                    });
+                    nodes[next].first_child = nodes.len() as u32;
+                    nodes.push(node_of(points, &order, start, mid));
+                    nodes.push(node_of(points, &order, mid, end));
+                }
+                next += 1;
+            }
+        }
+        let sorted = order.iter().map(|&i| points[i as usize]).collect();
+        Self { nodes, points: sorted, original: order }
+    }
+
+    pub fn len(&self) -> usize {
+        self.points.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+
+    /// Whether any point lies inside the closed oriented box.
+    pub fn any_inside(&self, query: &BoxQuery) -> bool {
+        if self.nodes.is_empty() {
+            return false;
+        }
+        let mut stack = [0u32; 64];
+        let mut depth = 1;
+        while depth > 0 {
+            depth -= 1;
+            let node = &self.nodes[stack[depth] as usize];
+            match overlap(node, query) {
+                Overlap::Disjoint => {}
+                Overlap::Inside => return true,
+                Overlap::Partial if node.first_child == 0 => {
+                    let points = &self.points[node.start as usize..node.end as usize];
+                    if points.iter().any(|p| query.contains(*p)) {
+                        return true;
+                    }
+                }
+                Overlap::Partial => {
+                    stack[depth] = node.first_child;
+                    stack[depth + 1] = node.first_child + 1;
+                    depth += 2;
+                }
+            }
+        }
+        false
+    }
+
+    /// The input indices of the `k` points nearest to `target` (fewer when the tree holds fewer),
+    /// nearest first.
+    pub fn k_nearest(&self, target: Vec3, k: usize) -> Vec<u32> {
+        // (squared distance, index into self.points), kept sorted, at most k long.
+        let mut best: Vec<(f64, u32)> = Vec::with_capacity(k + 1);
+        if k == 0 || self.nodes.is_empty() {
+            return Vec::new();
+        }
+        let mut stack = vec![0u32];
+        while let Some(id) = stack.pop() {
+            let node = &self.nodes[id as usize];
+            let gap = ((target - node.center).abs() - node.half).max(Vec3::ZERO);
+            if best.len() == k && gap.length_squared() > best[k - 1].0 {
+                continue;
+            }
+            if node.first_child == 0 {
+                for i in node.start..node.end {
+                    let d = (self.points[i as usize] - target).length_squared();
+                    if best.len() < k || d < best[k - 1].0 {
+                        let at = best.partition_point(|(bd, _)| *bd <= d);
+                        best.insert(at, (d, i));
+                        best.truncate(k);
+                    }
+                }
+            } else {
+                // Visit the nearer child first (pushed last).
+                let (a, b) = (node.first_child, node.first_child + 1);
+                let da = (target - self.nodes[a as usize].center).length_squared();
+                let db = (target - self.nodes[b as usize].center).length_squared();
+                if da < db {
+                    stack.extend([b, a]);
+                } else {
+                    stack.extend([a, b]);
+                }
+            }
+        }
+        best.into_iter().map(|(_, i)| self.original[i as usize]).collect()
+    }
+}
+
+fn node_of(points: &[Vec3], order: &[u32], start: usize, end: usize) -> Node {
+    let first = points[order[start] as usize];
+    let (lo, hi) = order[start..end].iter().fold((first, first), |(lo, hi), &i| {
+        (lo.min(points[i as usize]), hi.max(points[i as usize]))
+    });
+    Node {
+        center: (lo + hi) * 0.5,
+        half: (hi - lo) * 0.5,
+        start: start as u32,
+        end: end as u32,
+        first_child: 0,
+    }
+}
+
+/// Separating-axis test of an axis-aligned node box against an oriented box, on the three world
+/// axes and the three box axes (the nine edge-pair axes are skipped: a node they would separate
+/// is merely opened, never wrongly accepted).
+#[inline]
+fn overlap(node: &Node, q: &BoxQuery) -> Overlap {
+    let t = node.center - q.center;
+    let world_gap = t.abs() - node.half - q.aabb_half;
+    if world_gap.max_element() > 0.0 {
+        return Overlap::Disjoint;
+    }
+    let mut inside = true;
+    for i in 0..3 {
+        let d = t.dot(q.axes[i]).abs();
+        let r = node.half.dot(q.abs_axes[i]);
+        let h = q.half_extents[i];
+        if d > h + r {
+            return Overlap::Disjoint;
+        }
+        inside &= d + r <= h;
+    }
+    if inside { Overlap::Inside } else { Overlap::Partial }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn random_points(n: usize, seed: u64) -> Vec<Vec3> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        (0..n)
+            .map(|_| {
+                Vec3::new(
+                    rng.random_range(-0.1..0.1),
+                    rng.random_range(-0.05..0.05),
+                    rng.random_range(0.0..0.02),
+                )
+            })
+            .collect()
+    }
+
+    #[test]
+    fn box_queries_agree_with_a_loop_over_all_points() {
+        let points = random_points(3000, 1);
+        let tree = PointTree::new(&points);
+        let mut rng = ChaCha8Rng::seed_from_u64(2);
+        let mut hits = 0;
+        for _ in 0..2000 {
+            let rotation = crate::math::Quat::from_scaled_axis(Vec3::new(
+                rng.random_range(-3.0..3.0),
+                rng.random_range(-3.0..3.0),
+                rng.random_range(-3.0..3.0),
+            ));
+            let m = crate::math::Mat3::from_quat(rotation);
+            let q = BoxQuery::new(
+                Vec3::new(
+                    rng.random_range(-0.12..0.12),
+                    rng.random_range(-0.07..0.07),
+                    rng.random_range(-0.02..0.04),
+                ),
+                [m.x_axis, m.y_axis, m.z_axis],
+                Vec3::new(
+                    rng.random_range(0.0001..0.03),
+                    rng.random_range(0.0001..0.01),
+                    rng.random_range(0.0001..0.005),
+                ),
+            );
+            let expected = points.iter().any(|p| q.contains(*p));
+            assert_eq!(tree.any_inside(&q), expected);
+            hits += usize::from(expected);
+        }
+        assert!(hits > 200 && hits < 1800, "{hits}");
+    }
+
+    #[test]
+    fn nearest_neighbours_agree_with_sorting() {
+        let mut points = random_points(500, 3);
+        points.extend_from_slice(&points.clone()[..20]); // duplicates
+        let tree = PointTree::new(&points);
+        for target in [Vec3::ZERO, Vec3::new(0.3, 0.0, 0.0), points[7]] {
+            let got = tree.k_nearest(target, 10);
+            let mut all: Vec<f64> = points.iter().map(|p| (*p - target).length_squared()).collect();
+            all.sort_by(f64::total_cmp);
+            let dist: Vec<f64> =
+                got.iter().map(|&i| (points[i as usize] - target).length_squared()).collect();
+            assert_eq!(dist, all[..10]);
+        }
+        assert_eq!(tree.k_nearest(Vec3::ZERO, 2000).len(), 520);
+    }
+
+    #[test]
+    fn empty_and_tiny_trees() {
+        let q = BoxQuery::new(Vec3::ZERO, [Vec3::X, Vec3::Y, Vec3::Z], Vec3::splat(1.0));
+        assert!(!PointTree::new(&[]).any_inside(&q));
+        assert!(PointTree::new(&[]).k_nearest(Vec3::ZERO, 3).is_empty());
+        let one = PointTree::new(&[Vec3::splat(0.5)]);
+        assert!(one.any_inside(&q));
+        // Many identical points must not break the median splits.
+        let same = PointTree::new(&vec![Vec3::splat(2.0); 100]);
+        assert!(!same.any_inside(&q));
+        assert_eq!(same.k_nearest(Vec3::ZERO, 5).len(), 5);
+    }
+}

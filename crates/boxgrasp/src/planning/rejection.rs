@@ -1,0 +1,50 @@
+//! Why a pose was not kept, by name, so that "0 grasps" always comes with a reason.
+
+/// The reasons a pose is rejected or could not be made, counted in [`super::Plan::rejections`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Rejection {
+    /// An object point lies inside a hand box.
+    ObjectContact,
+    /// A hand box reaches below the support plane.
+    SupportPlane,
+    /// The box's x_t sweep found no collision-free position: its poses were never drawn.
+    NoCollisionFreeRange,
+    /// The bounded number of tries ran out before the box got all its poses.
+    TriesExhausted,
+    /// The decomposition has fewer boxes than asked for.
+    TooFewBoxes,
+}
+
+impl Rejection {
+    /// The key in the output's `rejections` map.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Rejection::ObjectContact => "object_contact",
+            Rejection::SupportPlane => "support_plane",
+            Rejection::NoCollisionFreeRange => "no_collision_free_range",
+            Rejection::TriesExhausted => "tries_exhausted",
+            Rejection::TooFewBoxes => "too_few_boxes",
+        }
+    }
+
+    /// What the count means, for the human summary.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Rejection::ObjectContact => "drawn poses where the hand hits the object",
+            Rejection::SupportPlane => "drawn poses where the hand goes below the support plane",
+            Rejection::NoCollisionFreeRange => {
+                "poses not drawn: their box has no collision-free position along its length"
+            }
+            Rejection::TriesExhausted => "poses missing: the box ran out of tries",
+            Rejection::TooFewBoxes => "poses missing: the decomposition has fewer boxes than asked",
+        }
+    }
+
+    pub const ALL: [Rejection; 5] = [
+        Rejection::ObjectContact,
+        Rejection::SupportPlane,
+        Rejection::NoCollisionFreeRange,
+        Rejection::TriesExhausted,
+        Rejection::TooFewBoxes,
+    ];
+}
