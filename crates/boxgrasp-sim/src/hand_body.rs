@@ -84,7 +84,11 @@ pub fn build_hand(world: &mut PhysicsWorld, config: &SimulationConfig) -> HandBo
 }
 
 /// `q(second) = q(first)`: the two axes of one rolling joint turn by the same angle.
-fn couple(joints: &mut MultibodyJointSet, first: MultibodyJointHandle, second: MultibodyJointHandle) {
+fn couple(
+    joints: &mut MultibodyJointSet,
+    first: MultibodyJointHandle,
+    second: MultibodyJointHandle,
+) {
     let (Some((_, link1)), Some((_, link2))) = (joints.get(first), joints.get(second)) else {
         return;
     };
@@ -120,11 +124,8 @@ fn add_finger(
     let axes: Vec<Vector> = finger.axes_mm.iter().map(|p| mm(*p)).collect();
     let base = mm(finger.palm_joint_mm);
     let joints = axes.len() / 2;
-    let along = if axes.len() >= 2 {
-        (axes[axes.len() - 1] - axes[0]).normalize()
-    } else {
-        Vector::Y
-    };
+    let along =
+        if axes.len() >= 2 { (axes[axes.len() - 1] - axes[0]).normalize() } else { Vector::Y };
     // Flexion closes the hand: the tip moves towards the palm normal (+z) for a positive angle.
     let mut flex_axis = v3(finger.flexion_axis).normalize();
     if flex_axis.cross(along).z < 0.0 {
@@ -193,8 +194,10 @@ fn add_finger(
             if axis.cross(center - base).dot(v3(a.closing_direction)) < 0.0 {
                 axis = -axis;
             }
-            let limits = [(a.limit_deg[0] as f32).to_radians(), (a.limit_deg[1] as f32).to_radians()];
-            let joint = revolute(axis, base - parent_pos, base - center, limits, a.spring_n_m_rad, damping);
+            let limits =
+                [(a.limit_deg[0] as f32).to_radians(), (a.limit_deg[1] as f32).to_radians()];
+            let joint =
+                revolute(axis, base - parent_pos, base - center, limits, a.spring_n_m_rad, damping);
             let handle = world.insert_multibody_joint(parent, body, joint);
             if let Some(handle) = handle {
                 hand.actuators.push(Actuator {
@@ -222,8 +225,16 @@ fn add_finger(
             );
             hand.bodies.push(link);
             let spring = config.flexion.spring_n_m_rad;
-            let j1 = revolute(flex_axis, a1 - parent_pos, a1 - link_pos, [0.0, flex_limit], spring, damping);
-            let j2 = revolute(flex_axis, a2 - link_pos, a2 - center, [0.0, flex_limit], spring, damping);
+            let j1 = revolute(
+                flex_axis,
+                a1 - parent_pos,
+                a1 - link_pos,
+                [0.0, flex_limit],
+                spring,
+                damping,
+            );
+            let j2 =
+                revolute(flex_axis, a2 - link_pos, a2 - center, [0.0, flex_limit], spring, damping);
             let h1 = world.insert_multibody_joint(parent, link, j1);
             let h2 = world.insert_multibody_joint(link, body, j2);
             for h in [h1, h2].into_iter().flatten() {

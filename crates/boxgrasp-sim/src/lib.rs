@@ -14,8 +14,8 @@ mod scene;
 mod trial;
 
 pub use config::{SOFTHAND_TOML, SimulationConfig};
-pub use object_body::{is_closed, signed_volume};
 pub use object_body::ObjectBody;
+pub use object_body::{is_closed, signed_volume};
 pub use scene::Scene;
 
 use boxgrasp::error::{Error, Result};
@@ -45,7 +45,8 @@ impl PhysicsEngine for RapierEngine {
             });
         }
         let mut warnings = Vec::new();
-        let body = object_body::ObjectBody::new(object, &config, settings.object_mass_kg, &mut warnings)?;
+        let body =
+            object_body::ObjectBody::new(object, &config, settings.object_mass_kg, &mut warnings)?;
         let up = object.up.normalize_or_zero();
         if up == boxgrasp::math::Vec3::ZERO || !up.is_finite() {
             return Err(Error::Object {

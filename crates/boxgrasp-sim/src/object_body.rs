@@ -48,7 +48,8 @@ impl ObjectBody {
         if mesh.triangles.is_empty() || mesh.vertices.len() < 4 {
             return Err(bad("the mesh has no triangles: the physics trial needs a surface".into()));
         }
-        if let Some(i) = mesh.triangles.iter().flatten().find(|&&i| i as usize >= mesh.vertices.len())
+        if let Some(i) =
+            mesh.triangles.iter().flatten().find(|&&i| i as usize >= mesh.vertices.len())
         {
             return Err(bad(format!("triangle index {i} is out of range of the mesh vertices")));
         }
@@ -57,11 +58,8 @@ impl ObjectBody {
         {
             return Err(bad(format!("the object mass must be positive, got {m} kg")));
         }
-        let vertices: Vec<Vector> = mesh
-            .vertices
-            .iter()
-            .map(|v| Vector::new(v.x as f32, v.y as f32, v.z as f32))
-            .collect();
+        let vertices: Vec<Vector> =
+            mesh.vertices.iter().map(|v| Vector::new(v.x as f32, v.y as f32, v.z as f32)).collect();
         let closed = is_closed(mesh);
         let density = config.object_density_kg_m3 as f32;
         let unit_props = if closed {
@@ -80,13 +78,18 @@ impl ObjectBody {
             ));
             let hull = boxgrasp::geometry::convex_hull(&mesh.vertices)
                 .ok_or_else(|| bad("the mesh is flat: it has no volume to simulate".into()))?;
-            let hv: Vec<Vector> =
-                hull.vertices.iter().map(|v| Vector::new(v.x as f32, v.y as f32, v.z as f32)).collect();
+            let hv: Vec<Vector> = hull
+                .vertices
+                .iter()
+                .map(|v| Vector::new(v.x as f32, v.y as f32, v.z as f32))
+                .collect();
             MassProperties::from_trimesh(density, &hv, &hull.triangles)
         };
         let natural_mass = unit_props.mass();
         if !(natural_mass.is_finite() && natural_mass > 0.0) {
-            return Err(bad("the mesh encloses no volume: the physics trial cannot weigh it".into()));
+            return Err(bad(
+                "the mesh encloses no volume: the physics trial cannot weigh it".into()
+            ));
         }
         let mass_properties = match mass_kg {
             Some(m) => scale_mass(unit_props, m as f32 / natural_mass),
@@ -98,7 +101,8 @@ impl ObjectBody {
             max_convex_hulls: config.vhacd_max_parts as u32,
             ..VHACDParameters::default()
         };
-        let shape = SharedShape::convex_decomposition_with_params(&vertices, &mesh.triangles, &params);
+        let shape =
+            SharedShape::convex_decomposition_with_params(&vertices, &mesh.triangles, &params);
         let parts = shape.as_compound().map_or(1, |c| c.shapes().len());
         if parts == 0 {
             return Err(bad("the convex decomposition of the mesh is empty".into()));

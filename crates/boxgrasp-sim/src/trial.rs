@@ -156,9 +156,11 @@ impl TrialWorld {
         for (_, body) in self.world.bodies.iter() {
             let pose = body.position();
             let (v, w) = (body.linvel(), body.angvel());
-            if !(pose.translation.is_finite() && pose.rotation.is_finite() && v.is_finite())
-                || !w.is_finite()
-            {
+            let finite = pose.translation.is_finite()
+                && pose.rotation.is_finite()
+                && v.is_finite()
+                && w.is_finite();
+            if !finite {
                 return Some("not a number in a body's state".into());
             }
             if v.length() > max_speed_m_s {

@@ -1,7 +1,7 @@
 //! Trials on a closed cylinder that the hand obviously grasps and obviously misses, and the
 //! checks that mark a trial invalid or failed for the protocol's reasons.
 
-use boxgrasp::hand::{HandBox, HandModel};
+use boxgrasp::hand::HandModel;
 use boxgrasp::math::{Mat3, Pose, Vec3};
 use boxgrasp::simulation::{Criterion, Outcome, PhysicsEngine, TrialSettings};
 use boxgrasp_sim::fixtures::{closed_cylinder, object_from_mesh};
@@ -10,17 +10,23 @@ use boxgrasp_sim::{RapierEngine, SimulationConfig};
 const RADIUS: f64 = 0.02;
 const HEIGHT: f64 = 0.10;
 
+/// The `softhand-paper` preset (its `[simulation]` table included), or with `simulation`
+/// replacing that table.
 fn hand(simulation: Option<toml::Table>) -> HandModel {
-    HandModel {
-        name: "softhand-paper".into(),
-        frame: "test".into(),
-        standoff_m: 0.005,
-        boxes: vec![HandBox {
-            name: "palm".into(),
-            hand_from_box: Pose::from_translation(Vec3::new(-0.010, -0.041, -0.014)),
-            half_extents: Vec3::new(0.055, 0.056, 0.014),
-        }],
-        simulation,
+    let mut hand = boxgrasp::hand::load_hand("softhand-paper").unwrap();
+    if simulation.is_some() {
+        hand.simulation = simulation;
+    }
+    hand
+}
+
+#[test]
+fn the_softhand_presets_carry_the_simulation_table() {
+    let shipped = SimulationConfig::softhand().unwrap();
+    for name in ["softhand-paper", "softhand-urdf"] {
+        let preset = boxgrasp::hand::load_hand(name).unwrap();
+        assert!(preset.simulation.is_some(), "{name}");
+        assert_eq!(SimulationConfig::of_hand(&preset).unwrap(), shipped, "{name}");
     }
 }
 
@@ -116,8 +122,7 @@ fn bad_objects_are_clear_errors_or_warnings() {
     let prepared = engine.prepare(&open, &hand(None), &TrialSettings::default()).unwrap();
     assert!(prepared.warnings.iter().any(|w| w.contains("not closed")), "{:?}", prepared.warnings);
 
-    let mut other_hand = hand(None);
-    other_hand.name = "parallel-gripper".into();
+    let other_hand = boxgrasp::hand::load_hand("parallel-gripper").unwrap();
     let e = engine.prepare(&cylinder(), &other_hand, &TrialSettings::default()).err().unwrap();
     assert!(e.to_string().contains("[simulation]"), "{e}");
 }

@@ -160,7 +160,10 @@ pub struct Tally {
 
 impl Tally {
     /// Count `criterion` over `results` (trials without that criterion are skipped).
-    pub fn of<'a>(results: impl IntoIterator<Item = &'a TrialResult>, criterion: Criterion) -> Self {
+    pub fn of<'a>(
+        results: impl IntoIterator<Item = &'a TrialResult>,
+        criterion: Criterion,
+    ) -> Self {
         let mut tally = Tally::default();
         for result in results {
             if let Some(c) = result.get(criterion) {

@@ -8,3 +8,4 @@ pub mod object;
 pub mod plan;
 pub mod render;
 pub mod simulate;
+pub mod trials;

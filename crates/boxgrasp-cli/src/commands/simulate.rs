@@ -1,9 +1,182 @@
-//! `boxgrasp simulate`.
+//! `boxgrasp simulate`: the physics trial (method.md section 8) at every pose of a grasps file.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use boxgrasp::hand;
+use boxgrasp::input::Object;
+use boxgrasp::output::{self, ObjectRecord, PlanFile};
+use boxgrasp::simulation::{Criterion, PhysicsEngine, Tally, TrialResult, TrialSettings};
+use boxgrasp_sim::RapierEngine;
+use serde::Serialize;
+
+use super::object::ObjectArgs;
+use super::trials::{self, CriterionArg};
 
 /// Options of `boxgrasp simulate`.
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct Args {
+    #[command(flatten)]
+    pub object: ObjectArgs,
+    /// The grasps of this object, as written by `boxgrasp plan`.
+    #[arg(long)]
+    pub grasps: PathBuf,
+    /// Which success criteria to run after closing.
+    #[arg(long, value_enum, default_value = "both")]
+    pub criterion: CriterionArg,
+    /// Worker threads (default: one per core). Results do not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// The hand to simulate (default: the one the grasps were planned with).
+    #[arg(long)]
+    pub hand: Option<String>,
+    /// The object's mass, kg (default: its closed volume at the hand file's density, 548 kg/m^3).
+    #[arg(long = "mass")]
+    pub mass_kg: Option<f64>,
+    /// Write the results as JSON here (default: only the summary is printed).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
 
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("`boxgrasp simulate` is not built yet")
+/// One trial beside its pose.
+#[derive(Serialize)]
+struct TrialRecord<'a> {
+    grasp_id: usize,
+    box_id: Option<usize>,
+    position: [f64; 3],
+    quat_xyzw: [f64; 4],
+    #[serde(flatten)]
+    result: &'a TrialResult,
+}
+
+/// The success share of one criterion.
+#[derive(Serialize)]
+pub struct Summary {
+    pub criterion: Criterion,
+    #[serde(flatten)]
+    pub tally: Tally,
+    pub success_rate: f64,
+}
+
+pub fn summaries(results: &[TrialResult], criteria: &[Criterion]) -> Vec<Summary> {
+    criteria
+        .iter()
+        .map(|&criterion| {
+            let tally = Tally::of(results, criterion);
+            Summary { criterion, tally, success_rate: tally.success_rate() }
+        })
+        .collect()
+}
+
+#[derive(Serialize)]
+struct ResultsFile<'a> {
+    boxgrasp_version: &'static str,
+    object: ObjectRecord,
+    hand: &'a str,
+    method: &'a str,
+    criteria: Vec<Criterion>,
+    summary: Vec<Summary>,
+    trials: Vec<TrialRecord<'a>>,
+}
+
+/// Refuse a grasps file made from another object.
+///
+/// # Errors
+/// The fingerprint or the bounds differ.
+pub fn check_same_object(plan: &PlanFile, object: &Object) -> anyhow::Result<()> {
+    let here = ObjectRecord::of(object);
+    if plan.object.fingerprint != here.fingerprint {
+        anyhow::bail!(
+            "the grasps were planned on another object (fingerprint {} from {}, this object \
+             is {}): plan again on this object with `boxgrasp plan`",
+            plan.object.fingerprint,
+            plan.object.source,
+            here.fingerprint
+        );
+    }
+    let scale = (here.bounds_max[0] - here.bounds_min[0]).abs().max(1e-9);
+    let close =
+        |a: [f64; 3], b: [f64; 3]| a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-6 * scale);
+    if !close(plan.object.bounds_min, here.bounds_min)
+        || !close(plan.object.bounds_max, here.bounds_max)
+    {
+        anyhow::bail!(
+            "the grasps file's object bounds differ from this object's (read with other \
+             --units or --up?): plan again on this object"
+        );
+    }
+    Ok(())
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let text = std::fs::read_to_string(&args.grasps)
+        .with_context(|| format!("{}: cannot read the grasps file", args.grasps.display()))?;
+    let plan: PlanFile = serde_json::from_str(&text).with_context(|| {
+        format!("{}: not a grasps file written by `boxgrasp plan`", args.grasps.display())
+    })?;
+    let loaded = args.object.load()?;
+    let object = &loaded.object;
+    check_same_object(&plan, object)?;
+    let hand_name = args.hand.clone().unwrap_or_else(|| plan.hand.name.clone());
+    let hand = hand::load_hand(&hand_name)?;
+    let poses = plan.grasps.iter().map(trials::grasp_pose).collect::<anyhow::Result<Vec<_>>>()?;
+    let criteria = args.criterion.criteria();
+    let settings = TrialSettings { criteria: criteria.clone(), object_mass_kg: args.mass_kg };
+    let engine = RapierEngine;
+    let prepared = engine
+        .prepare(object, &hand, &settings)
+        .with_context(|| format!("preparing the physics trial of {}", object.source))?;
+    for w in &prepared.warnings {
+        eprintln!("warning: {w}");
+    }
+    let pool = trials::pool(args.threads)?;
+    let start = std::time::Instant::now();
+    let bar = trials::progress(poses.len(), "simulating");
+    let results = trials::run_all(&engine, &prepared.scene, &poses, &pool, &bar);
+    let elapsed = start.elapsed().as_secs_f64();
+    let summary = summaries(&results, &criteria);
+    println!(
+        "{} trials of {} ({} poses, hand {}, object {:.0} g in {} convex parts) in {elapsed:.1} s",
+        results.len(),
+        object.source,
+        plan.method,
+        hand.name,
+        prepared.scene.object.mass_kg * 1e3,
+        prepared.scene.object.parts
+    );
+    for s in &summary {
+        println!(
+            "  {:<5} {:>4} of {:>4} held ({:.1}%), {} invalid",
+            s.criterion.name(),
+            s.tally.successes,
+            s.tally.poses,
+            100.0 * s.success_rate,
+            s.tally.invalid
+        );
+    }
+    if let Some(path) = &args.out {
+        let file = ResultsFile {
+            boxgrasp_version: env!("CARGO_PKG_VERSION"),
+            object: ObjectRecord::of(object),
+            hand: &hand.name,
+            method: &plan.method,
+            criteria,
+            summary,
+            trials: plan
+                .grasps
+                .iter()
+                .zip(&results)
+                .map(|(g, result)| TrialRecord {
+                    grasp_id: g.id,
+                    box_id: g.box_id,
+                    position: g.position,
+                    quat_xyzw: g.quat_xyzw,
+                    result,
+                })
+                .collect(),
+        };
+        output::write_atomic(path, (serde_json::to_string_pretty(&file)? + "\n").as_bytes())?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
 }
