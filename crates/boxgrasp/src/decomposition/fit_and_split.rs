@@ -136,7 +136,9 @@ fn split(
         let side: Vec<Vec3> = indices.iter().map(|&i| points[i as usize]).collect();
         fit_box(&side, params.fit)
     };
-    let (first_box, second_box) = (fit(&first)?, fit(&second)?);
+    // The two fits are independent: run them side by side (same result whatever the threads).
+    let (first_box, second_box) = rayon::join(|| fit(&first), || fit(&second));
+    let (first_box, second_box) = (first_box?, second_box?);
     let (v1, v2): (Real, Real) = (first_box.volume(), second_box.volume());
     if v1 < params.min_volume_m3 || v2 < params.min_volume_m3 {
         return None;

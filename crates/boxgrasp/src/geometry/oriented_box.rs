@@ -40,9 +40,17 @@ impl OrientedBox {
     /// right-handed frame. Extents are measured from the centre of the points' bounds, so clouds
     /// far from the origin keep their precision. `None` for no points.
     pub fn enclosing_with_axes(points: &[Vec3], axes: Mat3) -> Option<OrientedBox> {
-        let first = *points.first()?;
-        let (lo, hi) = points.iter().fold((first, first), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
-        let reference = (lo + hi) * 0.5;
+        let (lo, hi) = bounds(points)?;
+        Some(Self::enclosing_with_axes_about(points, axes, (lo + hi) * 0.5))
+    }
+
+    /// [`Self::enclosing_with_axes`] measuring from `reference` (a point near the cloud, for
+    /// precision); `points` must not be empty.
+    pub(crate) fn enclosing_with_axes_about(
+        points: &[Vec3],
+        axes: Mat3,
+        reference: Vec3,
+    ) -> OrientedBox {
         let columns = [axes.x_axis, axes.y_axis, axes.z_axis];
         let mut min = [Real::INFINITY; 3];
         let mut max = [Real::NEG_INFINITY; 3];
@@ -77,27 +85,31 @@ impl OrientedBox {
         let half = |r: (Real, Real)| ((r.1 - r.0) * 0.5).max(0.0);
         let center =
             reference + axis[0] * mid(range[0]) + axis[1] * mid(range[1]) + axis[2] * mid(range[2]);
-        Some(OrientedBox {
+        OrientedBox {
             world_from_box: Pose::from_axes(Mat3::from_cols(axis[0], axis[1], axis[2]), center),
             half_extents: Vec3::new(half(range[0]), half(range[1]), half(range[2])),
-        })
+        }
     }
 
     /// The axis-aligned box of `points` (world axes, sorted by decreasing extent);
     /// `None` for no points.
     pub fn axis_aligned(points: &[Vec3]) -> Option<OrientedBox> {
-        let first = *points.first()?;
-        let (lo, hi) = points.iter().fold((first, first), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+        let (lo, hi) = bounds(points)?;
+        Some(Self::from_bounds(lo, hi))
+    }
+
+    /// The axis-aligned box with corners `lo` and `hi` (world axes, sorted by decreasing extent).
+    pub(crate) fn from_bounds(lo: Vec3, hi: Vec3) -> OrientedBox {
         let half = (hi - lo) * 0.5;
         let mut order = [0usize, 1, 2];
         order.sort_by(|&a, &b| half[b].total_cmp(&half[a]));
         let axes = [Vec3::X, Vec3::Y, Vec3::Z];
         let (x, y) = (axes[order[0]], axes[order[1]]);
         let rotation = crate::math::Mat3::from_cols(x, y, x.cross(y));
-        Some(OrientedBox {
+        OrientedBox {
             world_from_box: Pose::from_axes(rotation, (lo + hi) * 0.5),
             half_extents: Vec3::new(half[order[0]], half[order[1]], half[order[2]]),
-        })
+        }
     }
 }
 
@@ -111,4 +123,10 @@ fn largest_component(v: Vec3) -> Real {
     } else {
         v.z
     }
+}
+
+/// The corners `(min, max)` of the axis-aligned bounds of `points`; `None` for no points.
+pub(crate) fn bounds(points: &[Vec3]) -> Option<(Vec3, Vec3)> {
+    let first = *points.first()?;
+    Some(points.iter().fold((first, first), |(lo, hi), p| (lo.min(*p), hi.max(*p))))
 }

@@ -1,5 +1,6 @@
 //! The principal-axes box (the paper's FindBoundingBox, method.md section 2).
 
+use super::oriented_box::bounds;
 use super::{OrientedBox, symmetric_eigen};
 use crate::math::{Mat3, Real, Vec3};
 
@@ -17,25 +18,31 @@ use crate::math::{Mat3, Real, Vec3};
 /// assert!((b.half_extents.x - 0.495).abs() < 1e-12 && b.half_extents.y == 0.0);
 /// ```
 pub fn pca_box(points: &[Vec3]) -> Option<OrientedBox> {
-    OrientedBox::enclosing_with_axes(points, principal_axes(points)?)
+    let (lo, hi) = bounds(points)?;
+    let reference = (lo + hi) * 0.5;
+    let axes = principal_axes_about(points, reference, (hi - lo).max_element());
+    Some(OrientedBox::enclosing_with_axes_about(points, axes, reference))
 }
 
 /// The principal axes of `points` (columns, decreasing variance, right-handed); identity for a
 /// single repeated point. `None` for no points.
 pub fn principal_axes(points: &[Vec3]) -> Option<Mat3> {
-    let first = *points.first()?;
-    let (lo, hi) = points.iter().fold((first, first), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
-    let reference = (lo + hi) * 0.5;
-    // Normalise by the size so the solver sees numbers near 1 whatever the units and offset.
-    let scale = (hi - lo).max_element();
-    if scale <= 0.0 || !scale.is_finite() {
-        return Some(Mat3::IDENTITY);
+    let (lo, hi) = bounds(points)?;
+    Some(principal_axes_about(points, (lo + hi) * 0.5, (hi - lo).max_element()))
+}
+
+/// [`principal_axes`] in one pass, with the points taken relative to `reference` and divided by
+/// `scale` (the cloud's size) so that the solver sees numbers near 1 whatever the units and offset.
+pub(crate) fn principal_axes_about(points: &[Vec3], reference: Vec3, scale: Real) -> Mat3 {
+    if points.is_empty() || scale <= 0.0 || !scale.is_finite() {
+        return Mat3::IDENTITY;
     }
-    let n = points.len() as Real;
-    let mean = points.iter().fold(Vec3::ZERO, |acc, p| acc + (*p - reference) / scale) / n;
+    let inverse_scale = 1.0 / scale;
+    let mut sum = Vec3::ZERO;
     let mut c = [0.0; 6];
     for p in points {
-        let d = (*p - reference) / scale - mean;
+        let d = (*p - reference) * inverse_scale;
+        sum += d;
         c[0] += d.x * d.x;
         c[1] += d.x * d.y;
         c[2] += d.x * d.z;
@@ -43,12 +50,14 @@ pub fn principal_axes(points: &[Vec3]) -> Option<Mat3> {
         c[4] += d.y * d.z;
         c[5] += d.z * d.z;
     }
+    let n = points.len() as Real;
+    let m = sum / n;
     let covariance = Mat3::from_cols(
-        Vec3::new(c[0], c[1], c[2]) / n,
-        Vec3::new(c[1], c[3], c[4]) / n,
-        Vec3::new(c[2], c[4], c[5]) / n,
+        Vec3::new(c[0] / n - m.x * m.x, c[1] / n - m.x * m.y, c[2] / n - m.x * m.z),
+        Vec3::new(c[1] / n - m.x * m.y, c[3] / n - m.y * m.y, c[4] / n - m.y * m.z),
+        Vec3::new(c[2] / n - m.x * m.z, c[4] / n - m.y * m.z, c[5] / n - m.z * m.z),
     );
-    Some(symmetric_eigen(covariance).vectors)
+    symmetric_eigen(covariance).vectors
 }
 
 #[cfg(test)]
