@@ -1,9 +1,99 @@
-//! `boxgrasp info`.
+//! `boxgrasp info`: what was read from an object, as text or one JSON object.
+
+use boxgrasp::input::{BUILTINS, Loaded};
+
+use crate::commands::object::ObjectArgs;
 
 /// Options of `boxgrasp info`.
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct Args {
+    #[command(flatten)]
+    pub object: ObjectArgs,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
 
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("`boxgrasp info` is not built yet")
+/// What `info` reports, also its JSON form.
+#[derive(serde::Serialize)]
+pub struct Info {
+    pub source: String,
+    pub points: usize,
+    pub triangles: usize,
+    pub mesh_closed: bool,
+    pub bounds_min: [f64; 3],
+    pub bounds_max: [f64; 3],
+    pub size_m: [f64; 3],
+    pub units_assumed: boxgrasp::input::Units,
+    pub units_guessed: bool,
+    pub up: [f64; 3],
+    pub support_height_m: f64,
+    pub dropped_non_finite: usize,
+    pub warnings: Vec<String>,
+}
+
+impl Info {
+    pub fn new(loaded: &Loaded) -> Self {
+        let object = &loaded.object;
+        let (lo, hi) = object.bounds();
+        Info {
+            source: object.source.clone(),
+            points: object.points.len(),
+            triangles: object.mesh.as_ref().map_or(0, |m| m.triangles.len()),
+            mesh_closed: object.mesh.as_ref().is_some_and(|m| m.is_closed()),
+            bounds_min: lo.to_array(),
+            bounds_max: hi.to_array(),
+            size_m: (hi - lo).to_array(),
+            units_assumed: object.units_assumed,
+            units_guessed: object.units_guessed,
+            up: object.up.to_array(),
+            support_height_m: object.support_height_m,
+            dropped_non_finite: object.dropped_non_finite,
+            warnings: loaded.warnings.clone(),
+        }
+    }
+
+    /// The text form, one fact per line.
+    pub fn text(&self) -> String {
+        let v = |a: [f64; 3]| format!("[{:.4}, {:.4}, {:.4}]", a[0], a[1], a[2]);
+        let mesh = match (self.triangles, self.mesh_closed) {
+            (0, _) => "none (point cloud)".to_string(),
+            (n, true) => format!("{n} triangles, closed"),
+            (n, false) => format!("{n} triangles, open"),
+        };
+        format!(
+            "object      {}\npoints      {}\nmesh        {mesh}\nbounds min  {} m\nbounds max  {} m\n\
+             size        {:.4} x {:.4} x {:.4} m\nunits       {}{}\nup          {}\n\
+             support     {:.4} m along up\ndropped     {} non-finite points\n",
+            self.source,
+            self.points,
+            v(self.bounds_min),
+            v(self.bounds_max),
+            self.size_m[0],
+            self.size_m[1],
+            self.size_m[2],
+            self.units_assumed.name(),
+            if self.units_guessed { " (guessed from size)" } else { "" },
+            v(self.up),
+            self.support_height_m,
+            self.dropped_non_finite,
+        )
+    }
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    if args.object.object == "builtin:list" {
+        for (name, description) in BUILTINS {
+            println!("builtin:{name:<8} {description}");
+        }
+        return Ok(());
+    }
+    let loaded = args.object.load()?;
+    let info = Info::new(&loaded);
+    if args.json {
+        println!("{}", serde_json::to_string(&info)?);
+    } else {
+        print!("{}", info.text());
+    }
+    Ok(())
 }

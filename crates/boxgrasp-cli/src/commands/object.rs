@@ -1,21 +1,59 @@
 //! The object options shared by every command that reads an object (OBJECT, --units, --up, ...).
 
-use boxgrasp::input::{self, LoadOptions, Loaded};
+use anyhow::Context;
+use boxgrasp::input::{self, LoadOptions, Loaded, Units, UpAxis};
 
 /// Where the object comes from and how to read it.
 #[derive(clap::Args, Clone, Debug)]
 pub struct ObjectArgs {
-    /// A point cloud or mesh file (.ply .pcd .stl .obj .xyz .shl) or `builtin:NAME`.
+    /// A point cloud or mesh file (.ply .pcd .stl .obj .xyz .shl) or `builtin:NAME`
+    /// (`builtin:list` lists them).
     pub object: String,
+    /// Length unit of the file; default: guessed from its size (over 3 across: mm).
+    #[arg(long, value_enum)]
+    pub units: Option<UnitsArg>,
+    /// The object's up direction in the file's frame; `auto` finds the pose it rests in.
+    #[arg(long, default_value = "auto", value_parser = parse_up)]
+    pub up: UpAxis,
+    /// For a mesh: use this many area-weighted surface samples instead of its vertices.
+    #[arg(long, value_name = "N")]
+    pub sample: Option<usize>,
+    /// Seed of the surface sampling.
+    #[arg(long, default_value_t = 0)]
+    pub sample_seed: u64,
+}
+
+/// `--units`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub enum UnitsArg {
+    Mm,
+    M,
+}
+
+fn parse_up(text: &str) -> Result<UpAxis, String> {
+    text.parse()
 }
 
 impl ObjectArgs {
+    /// The library's load options.
+    pub fn options(&self) -> LoadOptions {
+        LoadOptions {
+            units: self.units.map(|u| match u {
+                UnitsArg::Mm => Units::Millimetres,
+                UnitsArg::M => Units::Metres,
+            }),
+            up: self.up,
+            sample_points: self.sample,
+            seed: self.sample_seed,
+        }
+    }
+
     /// Read the object, printing the loader's warnings to stderr.
-    #[allow(dead_code)] // used once the subcommands are built
     pub fn load(&self) -> anyhow::Result<Loaded> {
-        let loaded = input::load(&self.object, &LoadOptions::default())?;
+        let loaded = input::load(&self.object, &self.options())
+            .with_context(|| format!("cannot use {}", self.object))?;
         for warning in &loaded.warnings {
-            eprintln!("warning: {warning}");
+            eprintln!("warning: {}: {warning}", self.object);
         }
         Ok(loaded)
     }

@@ -1,11 +1,29 @@
-//! Reading objects: file formats (each into plain records), built-in objects made in code, and
-//! the one place that turns records into a clean, metric [`Object`].
+//! Reading objects: file formats (each into plain [`Records`]), built-in objects made in code, and
+//! the one place ([`load`]) that turns records into a clean, metric [`Object`].
 
+mod builtin;
+mod convert;
+pub mod lzf;
+mod mesh;
+pub mod obj;
 mod object;
+pub mod pcd;
+pub mod ply;
+mod records;
+pub mod resting_pose;
+mod sampling;
+mod shapes;
+pub mod shl;
+pub mod stl;
+pub mod units;
+pub mod xyz;
 
+pub use builtin::{BUILTINS, builtin, builtin_names};
 pub use object::{Object, TriMesh, Units};
+pub use records::{FormatError, Records};
+pub use sampling::sample_surface;
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::math::Vec3;
 
 /// The object's up direction, given or found.
@@ -13,8 +31,29 @@ use crate::math::Vec3;
 pub enum UpAxis {
     /// A given unit direction in the file's frame.
     Given(Vec3),
-    /// Find the resting pose: the most stable convex-hull facet (method.md section 1).
+    /// Find the resting pose: the most stable convex-hull facet (method.md section 1). For a
+    /// built-in object: its base (+z).
     Auto,
+}
+
+impl std::str::FromStr for UpAxis {
+    type Err = String;
+
+    /// `x`, `y`, `z`, `-x`, `-y`, `-z` or `auto`.
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        Ok(match s.trim().to_ascii_lowercase().as_str() {
+            "auto" => UpAxis::Auto,
+            "x" | "+x" => UpAxis::Given(Vec3::X),
+            "y" | "+y" => UpAxis::Given(Vec3::Y),
+            "z" | "+z" => UpAxis::Given(Vec3::Z),
+            "-x" => UpAxis::Given(Vec3::NEG_X),
+            "-y" => UpAxis::Given(Vec3::NEG_Y),
+            "-z" => UpAxis::Given(Vec3::NEG_Z),
+            other => {
+                return Err(format!("`{other}` is not an up axis: use x, y, z, -x, -y, -z or auto"));
+            }
+        })
+    }
 }
 
 /// How to turn a file (or `builtin:NAME`) into an [`Object`].
@@ -43,12 +82,80 @@ pub struct Loaded {
     pub warnings: Vec<String>,
 }
 
-/// Read `source` (a file path, or `builtin:NAME`) into a clean, metric object.
-///
-/// PLACEHOLDER (issue 2 replaces the body).
+/// The file extensions [`load`] reads.
+pub const EXTENSIONS: &[&str] = &["ply", "pcd", "stl", "obj", "xyz", "shl"];
+
+/// Read a file into records, choosing the reader by extension.
 ///
 /// # Errors
-/// A missing, empty, truncated or malformed file; an unusable object.
-pub fn load(source: &str, _options: &LoadOptions) -> Result<Loaded> {
-    Err(Error::Object { object: source.to_string(), message: "readers are not built yet".into() })
+/// A missing or empty file, an unknown extension, a malformed file.
+pub fn read_records(path: &std::path::Path) -> Result<Records> {
+    let extension = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let reader: fn(&std::path::Path) -> Result<Records> = match extension.as_deref() {
+        Some("ply") => ply::read_path,
+        Some("pcd") => pcd::read_path,
+        Some("stl") => stl::read_path,
+        Some("obj") => obj::read_path,
+        Some("xyz" | "txt") => xyz::read_path,
+        Some("shl") => shl::read_path,
+        other => {
+            return Err(crate::Error::Format {
+                path: path.to_path_buf(),
+                message: format!(
+                    "{}: boxgrasp reads .{} files, or builtin:NAME",
+                    match other {
+                        Some(e) => format!("unknown extension `.{e}`"),
+                        None => "no file extension".to_string(),
+                    },
+                    EXTENSIONS.join(" .")
+                ),
+            });
+        }
+    };
+    reader(path)
+}
+
+/// Read `source` (a file path, or `builtin:NAME`) into a clean, metric object.
+///
+/// # Errors
+/// A missing, empty, truncated or malformed file; an unusable object (no finite points, fewer
+/// than 4 distinct points, all on a line, units that cannot be right, an up direction that
+/// cannot be found).
+///
+/// ```
+/// use boxgrasp::input::{load, LoadOptions, UpAxis};
+/// let loaded = load("builtin:mug", &LoadOptions { up: UpAxis::Auto, ..LoadOptions::default() }).unwrap();
+/// let (lo, hi) = loaded.object.bounds();
+/// assert!((hi.z - lo.z - 0.10).abs() < 1e-9);
+/// assert_eq!(loaded.object.up, boxgrasp::Vec3::Z);
+/// ```
+pub fn load(source: &str, options: &LoadOptions) -> Result<Loaded> {
+    if let Some(name) = source.strip_prefix("builtin:") {
+        let mesh = builtin(name).ok_or_else(|| crate::Error::Object {
+            object: source.to_string(),
+            message: match name {
+                "list" => format!("the built-in objects are {}", builtin_names()),
+                _ => {
+                    format!("no such built-in object; the built-in objects are {}", builtin_names())
+                }
+            },
+        })?;
+        let records = Records {
+            positions: mesh.vertices.iter().map(|v| v.to_array()).collect(),
+            triangles: mesh.triangles,
+            units: Some(Units::Metres),
+        };
+        // Built-ins are made in metres, base down: `auto` is their +z.
+        let options = LoadOptions {
+            units: None,
+            up: match options.up {
+                UpAxis::Auto => UpAxis::Given(Vec3::Z),
+                given => given,
+            },
+            ..options.clone()
+        };
+        return convert::to_object(source, records, &options);
+    }
+    let records = read_records(std::path::Path::new(source))?;
+    convert::to_object(source, records, options)
 }
