@@ -50,7 +50,9 @@ impl std::str::FromStr for UpAxis {
             "-y" => UpAxis::Given(Vec3::NEG_Y),
             "-z" => UpAxis::Given(Vec3::NEG_Z),
             other => {
-                return Err(format!("`{other}` is not an up axis: use x, y, z, -x, -y, -z or auto"));
+                return Err(format!(
+                    "`{other}` is not an up axis: use x, y, z, -x, -y, -z or auto"
+                ));
             }
         })
     }
