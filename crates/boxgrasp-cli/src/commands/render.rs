@@ -1,9 +1,113 @@
-//! `boxgrasp render`.
+//! `boxgrasp render`: draw an object, its boxes and hand poses as a figure (PNG, SVG) or a 3D
+//! scene (glTF binary).
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use boxgrasp::decomposition::{BoxOrder, decompose, order_boxes};
+use boxgrasp::output::PlanFile;
+use boxgrasp_render::{OutputFormat, Scene, View};
+
+use super::decomposition_args::DecompositionArgs;
+use super::object::ObjectArgs;
+mod pose_outcomes;
+
+use pose_outcomes::read_pose_outcomes;
 
 /// Options of `boxgrasp render`.
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct Args {
+    #[command(flatten)]
+    pub object: ObjectArgs,
+    /// Grasps file written by `boxgrasp plan` (its boxes and hand poses). Without it the object
+    /// is decomposed here with the decomposition options.
+    #[arg(long, value_name = "GRASPS.json")]
+    pub grasps: Option<PathBuf>,
+    /// Results file written by `boxgrasp simulate`: poses drawn green (held) or red (failed).
+    #[arg(long, value_name = "RESULTS.json", requires = "grasps")]
+    pub results: Option<PathBuf>,
+    /// The hand drawn at each pose (preset name or TOML file); default: the grasps file's hand.
+    #[arg(long)]
+    pub hand: Option<String>,
+    /// Which views a figure shows: `all` is front, side and top side by side.
+    #[arg(long, value_enum, default_value = "all")]
+    pub view: ViewArg,
+    #[command(flatten)]
+    pub decomposition: DecompositionArgs,
+    /// Output file: FIGURE.png, FIGURE.svg or SCENE.glb.
+    #[arg(long, short = 'o', value_name = "FILE")]
+    pub out: PathBuf,
+}
 
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("`boxgrasp render` is not built yet")
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub enum ViewArg {
+    Front,
+    Side,
+    Top,
+    Iso,
+    All,
+}
+
+impl ViewArg {
+    fn views(self) -> Vec<View> {
+        match self {
+            ViewArg::Front => vec![View::Front],
+            ViewArg::Side => vec![View::Side],
+            ViewArg::Top => vec![View::Top],
+            ViewArg::Iso => vec![View::Iso],
+            ViewArg::All => View::STANDARD.to_vec(),
+        }
+    }
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    // Refuse a bad output name before any work.
+    let format = OutputFormat::from_path(&args.out)?;
+    let loaded = args.object.load()?;
+    let object = &loaded.object;
+    let mut scene = match &args.grasps {
+        Some(path) => {
+            let plan = read_plan_file(path)?;
+            let hand_name = args.hand.clone().unwrap_or_else(|| plan.hand.name.clone());
+            let hand = boxgrasp::hand::load_hand(&hand_name)
+                .with_context(|| format!("cannot draw the hand poses of {}", path.display()))?;
+            Scene::from_plan_file(object, &plan, &hand)
+                .with_context(|| path.display().to_string())?
+        }
+        None => {
+            let mut decomposition = decompose(&object.points, &args.decomposition.params())?;
+            order_boxes(&mut decomposition, BoxOrder::Outermost, object.center(), object.up);
+            Scene::of_object(object).with_box_nodes(&decomposition.leaves, 1)
+        }
+    };
+    if let Some(path) = &args.results {
+        let outcomes = read_pose_outcomes(path, object)?;
+        scene.apply_outcomes(&outcomes).with_context(|| path.display().to_string())?;
+    }
+    match format {
+        OutputFormat::Glb => boxgrasp_render::write_scene_glb(&args.out, &scene)?,
+        OutputFormat::Png | OutputFormat::Svg => {
+            boxgrasp_render::write_figure(&args.out, &scene, &args.view.views())?
+        }
+    }
+    eprintln!(
+        "wrote {} ({} points, {} boxes, {} hand poses)",
+        args.out.display(),
+        scene.points.len(),
+        scene.boxes.len(),
+        scene.poses.len()
+    );
+    Ok(())
+}
+
+/// Read a grasps file of `boxgrasp plan`.
+fn read_plan_file(path: &Path) -> anyhow::Result<PlanFile> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("{}: cannot read the grasps file", path.display()))?;
+    serde_json::from_str(&text).with_context(|| {
+        format!(
+            "{}: not a grasps file of `boxgrasp plan` (write one with `boxgrasp plan --out`)",
+            path.display()
+        )
+    })
 }

@@ -1,0 +1,55 @@
+//! Trial outcomes by pose id: the plain input that colours hand poses. The CLI fills it from the
+//! simulator's results file, so this crate does not depend on that file's schema.
+
+use std::collections::BTreeMap;
+
+/// What a physics trial of one pose concluded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Outcome {
+    /// The hand held the object.
+    Success,
+    /// The object slipped or was pushed away.
+    Failure,
+    /// The trial itself was unusable (NaN, explosion): neither success nor failure.
+    Invalid,
+}
+
+/// Outcomes keyed by grasp (pose) id, as in the grasps file.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct PoseOutcomes {
+    pub by_pose_id: BTreeMap<usize, Outcome>,
+}
+
+impl PoseOutcomes {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Record the outcome of pose `pose_id`; returns the previous one if the id was repeated.
+    pub fn insert(&mut self, pose_id: usize, outcome: Outcome) -> Option<Outcome> {
+        self.by_pose_id.insert(pose_id, outcome)
+    }
+
+    pub fn get(&self, pose_id: usize) -> Option<Outcome> {
+        self.by_pose_id.get(&pose_id).copied()
+    }
+
+    pub fn len(&self) -> usize {
+        self.by_pose_id.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.by_pose_id.is_empty()
+    }
+}
+
+impl FromIterator<(usize, bool)> for PoseOutcomes {
+    /// From `(pose id, success)` pairs.
+    fn from_iter<I: IntoIterator<Item = (usize, bool)>>(pairs: I) -> Self {
+        let by_pose_id = pairs
+            .into_iter()
+            .map(|(id, success)| (id, if success { Outcome::Success } else { Outcome::Failure }))
+            .collect();
+        Self { by_pose_id }
+    }
+}

@@ -1,0 +1,221 @@
+//! The plain scene every figure and 3D file is drawn from: points, ordered boxes, the hand's
+//! boxes and the hand poses, in the object frame (metres).
+
+use boxgrasp::decomposition::BoxNode;
+use boxgrasp::geometry::OrientedBox;
+use boxgrasp::hand::{HandBox, HandModel};
+use boxgrasp::input::Object;
+use boxgrasp::math::{Mat3, Pose, Quat, Vec3};
+use boxgrasp::output::{BoxRecord, GraspRecord, PlanFile};
+
+use crate::error::{Error, Result};
+use crate::outcomes::{Outcome, PoseOutcomes};
+
+/// One box of the decomposition, in grasp order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneBox {
+    /// Position in the grasp order (0 = grasped first); picks the box's colour.
+    pub id: usize,
+    pub oriented_box: OrientedBox,
+    /// Drawn highlighted: the boxes the planner put hand poses on (or the first box).
+    pub selected: bool,
+}
+
+/// One hand pose.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScenePose {
+    /// The grasp id of the grasps file.
+    pub id: usize,
+    pub box_id: Option<usize>,
+    /// `p_in_object = object_from_hand * p_in_hand`.
+    pub object_from_hand: Pose,
+    /// The trial outcome, when results were given.
+    pub outcome: Option<Outcome>,
+}
+
+/// Everything a figure or a scene file shows, in the object frame, metres.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    /// Shown in figure titles and as the glTF scene name (usually the object source).
+    pub title: String,
+    pub points: Vec<Vec3>,
+    /// Unit vector pointing up in the object frame; views keep it vertical.
+    pub up: Vec3,
+    pub boxes: Vec<SceneBox>,
+    /// The hand's name, for the legend.
+    pub hand_name: String,
+    /// The open hand's collision boxes in the hand frame: what each pose draws.
+    pub hand_boxes: Vec<HandBox>,
+    pub poses: Vec<ScenePose>,
+}
+
+impl Scene {
+    /// An empty scene (z up) titled `title`, to fill field by field.
+    pub fn empty(title: &str) -> Self {
+        Self {
+            title: title.to_string(),
+            points: Vec::new(),
+            up: Vec3::Z,
+            boxes: Vec::new(),
+            hand_name: String::new(),
+            hand_boxes: Vec::new(),
+            poses: Vec::new(),
+        }
+    }
+
+    /// A scene of the object's points alone.
+    pub fn of_object(object: &Object) -> Self {
+        Self { points: object.points.clone(), up: object.up, ..Self::empty(&object.source) }
+    }
+
+    /// Add decomposition leaves in the given (grasp) order; the first `selected` are highlighted.
+    pub fn with_box_nodes(mut self, leaves: &[BoxNode], selected: usize) -> Self {
+        self.boxes = leaves
+            .iter()
+            .enumerate()
+            .map(|(id, node)| SceneBox {
+                id,
+                oriented_box: node.oriented_box,
+                selected: id < selected,
+            })
+            .collect();
+        self
+    }
+
+    /// A scene of `object` with the boxes and grasps of a plan file, poses drawn as `hand`'s
+    /// boxes. Boxes that carry grasps are highlighted (the first box when there are none).
+    ///
+    /// # Errors
+    /// The plan file was made from another object (fingerprint differs), a grasp names a box
+    /// that is not in the file, or a rotation or quaternion in the file is not a rotation.
+    pub fn from_plan_file(object: &Object, plan: &PlanFile, hand: &HandModel) -> Result<Self> {
+        let fingerprint = object.fingerprint();
+        if plan.object.fingerprint != fingerprint {
+            return Err(Error::Input {
+                message: format!(
+                    "the grasps file was made from {} (fingerprint {}), not from {} (fingerprint \
+                     {}): plan this object again or render the object the file was made from",
+                    plan.object.source, plan.object.fingerprint, object.source, fingerprint
+                ),
+            });
+        }
+        let mut boxes = plan.boxes.iter().map(scene_box).collect::<Result<Vec<_>>>()?;
+        let mut poses = Vec::with_capacity(plan.grasps.len());
+        for grasp in &plan.grasps {
+            if let Some(box_id) = grasp.box_id {
+                let Some(b) = boxes.iter_mut().find(|b| b.id == box_id) else {
+                    return Err(Error::Input {
+                        message: format!(
+                            "grasp {} is on box {box_id}, which the grasps file does not list",
+                            grasp.id
+                        ),
+                    });
+                };
+                b.selected = true;
+            }
+            poses.push(scene_pose(grasp)?);
+        }
+        if !boxes.iter().any(|b| b.selected)
+            && let Some(first) = boxes.first_mut()
+        {
+            first.selected = true;
+        }
+        Ok(Self {
+            boxes,
+            hand_name: hand.name.clone(),
+            hand_boxes: hand.boxes.clone(),
+            poses,
+            ..Self::of_object(object)
+        })
+    }
+
+    /// Colour the poses by trial outcome.
+    ///
+    /// # Errors
+    /// An outcome names a pose id that is not among the scene's poses (the results belong to
+    /// another grasps file); the scene is left unchanged.
+    pub fn apply_outcomes(&mut self, outcomes: &PoseOutcomes) -> Result<()> {
+        let unknown: Vec<usize> = outcomes
+            .by_pose_id
+            .keys()
+            .copied()
+            .filter(|id| !self.poses.iter().any(|p| p.id == *id))
+            .collect();
+        if !unknown.is_empty() {
+            let shown: Vec<String> = unknown.iter().take(5).map(usize::to_string).collect();
+            let more = if unknown.len() > 5 { ", ..." } else { "" };
+            return Err(Error::Input {
+                message: format!(
+                    "the results name {} pose(s) that are not in the grasps file (ids {}{more}): \
+                     give the grasps file the results were simulated from",
+                    unknown.len(),
+                    shown.join(", ")
+                ),
+            });
+        }
+        for pose in &mut self.poses {
+            pose.outcome = outcomes.get(pose.id);
+        }
+        Ok(())
+    }
+
+    /// Centre of the points' axis-aligned bounds (the origin of every view); zero when empty.
+    pub fn center(&self) -> Vec3 {
+        let Some(first) = self.points.first() else { return Vec3::ZERO };
+        let (lo, hi) =
+            self.points.iter().fold((*first, *first), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+        (lo + hi) * 0.5
+    }
+}
+
+/// A box of a plan file as an oriented box.
+fn scene_box(record: &BoxRecord) -> Result<SceneBox> {
+    let r = record.rotation;
+    let rotation = Mat3::from_cols(
+        Vec3::new(r[0][0], r[1][0], r[2][0]),
+        Vec3::new(r[0][1], r[1][1], r[2][1]),
+        Vec3::new(r[0][2], r[1][2], r[2][2]),
+    );
+    let orthonormal = (rotation.transpose() * rotation - Mat3::IDENTITY)
+        .to_cols_array()
+        .iter()
+        .all(|v| v.abs() < 1e-6);
+    let half_extents = Vec3::from_array(record.half_extents);
+    if !orthonormal || rotation.determinant() < 0.0 || !half_extents.is_finite() {
+        return Err(Error::Input {
+            message: format!(
+                "box {} of the grasps file has a rotation that is not a rotation or bad half \
+                 extents: the file is corrupt; write it again with `boxgrasp plan`",
+                record.id
+            ),
+        });
+    }
+    let world_from_box = Pose::from_axes(rotation, Vec3::from_array(record.center));
+    Ok(SceneBox {
+        id: record.id,
+        oriented_box: OrientedBox { world_from_box, half_extents },
+        selected: false,
+    })
+}
+
+/// A grasp of a plan file as a pose.
+fn scene_pose(record: &GraspRecord) -> Result<ScenePose> {
+    let [x, y, z, w] = record.quat_xyzw;
+    let quat = Quat::from_xyzw(x, y, z, w);
+    let position = Vec3::from_array(record.position);
+    if !(quat.length() - 1.0).abs().lt(&1e-3) || !position.is_finite() {
+        return Err(Error::Input {
+            message: format!(
+                "grasp {} of the grasps file has a quaternion that is not of unit length or a \
+                 non-finite position: the file is corrupt; write it again with `boxgrasp plan`",
+                record.id
+            ),
+        });
+    }
+    Ok(ScenePose {
+        id: record.id,
+        box_id: record.box_id,
+        object_from_hand: Pose::new(quat, position),
+        outcome: None,
+    })
+}

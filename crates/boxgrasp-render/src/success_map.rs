@@ -1,0 +1,218 @@
+//! The success map of the paper's Fig. 8: per box, the pose variation x_t (mm) against
+//! alpha_t (deg) of every simulated pose, green where the grasp held and red where it failed.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::error::{Error, Result, draw_error};
+use crate::format::ImageFormat;
+use crate::legend::{self, LegendItem, Swatch};
+use crate::plot_math::label_decimals;
+use crate::{canvas, style};
+
+/// One simulated pose: its box, its variation from the aligned pose, and whether it held.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SuccessSample {
+    /// The box id of the grasps file (position in the grasp order).
+    pub box_id: usize,
+    /// Translation along the hand's x from the aligned pose, metres.
+    pub x_t_m: f64,
+    /// Rotation about the hand's x from the aligned pose, radians.
+    pub alpha_t_rad: f64,
+    pub success: bool,
+}
+
+impl From<(usize, f64, f64, bool)> for SuccessSample {
+    /// From `(box_id, x_t_m, alpha_t_rad, success)`.
+    fn from((box_id, x_t_m, alpha_t_rad, success): (usize, f64, f64, bool)) -> Self {
+        Self { box_id, x_t_m, alpha_t_rad, success }
+    }
+}
+
+/// The success map of `samples` as PNG or SVG bytes: one panel per box, titled `title`
+/// (for example the object's name).
+///
+/// # Errors
+/// No samples, or a non-finite x_t or alpha_t.
+pub fn render_success_map(
+    title: &str,
+    samples: &[SuccessSample],
+    format: ImageFormat,
+) -> Result<Vec<u8>> {
+    canvas::render(&SuccessMap::new(title, samples)?, format)
+}
+
+/// Write the success map of `samples` to `path` (`.png` or `.svg`), whole or not at all.
+///
+/// # Errors
+/// An unknown extension, no samples, a non-finite value, or an unwritable path.
+///
+/// ```no_run
+/// use boxgrasp_render::{SuccessSample, write_success_map};
+/// let samples: Vec<SuccessSample> =
+///     vec![(0, 0.01, 0.2, true).into(), (0, -0.02, -0.5, false).into()];
+/// write_success_map("cup-success.png".as_ref(), "cup", &samples).unwrap();
+/// ```
+pub fn write_success_map(path: &Path, title: &str, samples: &[SuccessSample]) -> Result<()> {
+    let format = ImageFormat::from_path(path)?;
+    let bytes = render_success_map(title, samples, format)?;
+    boxgrasp::output::write_atomic(path, &bytes)?;
+    Ok(())
+}
+
+const PANEL_PX: (u32, u32) = (500, 420);
+const TITLE_PX: u32 = 40;
+const MAX_COLUMNS: usize = 3;
+const LABELS: usize = 7;
+
+struct SuccessMap<'a> {
+    title: &'a str,
+    by_box: BTreeMap<usize, Vec<SuccessSample>>,
+    columns: usize,
+    rows: usize,
+    legend: Vec<LegendItem>,
+    legend_px: u32,
+}
+
+impl<'a> SuccessMap<'a> {
+    fn new(title: &'a str, samples: &[SuccessSample]) -> Result<Self> {
+        if samples.is_empty() {
+            return Err(Error::Input {
+                message: "no simulated poses to draw in the success map".into(),
+            });
+        }
+        if let Some(bad) =
+            samples.iter().find(|s| !(s.x_t_m.is_finite() && s.alpha_t_rad.is_finite()))
+        {
+            return Err(Error::Input {
+                message: format!(
+                    "a pose of box {} has a non-finite x_t or alpha_t: the results are corrupt",
+                    bad.box_id
+                ),
+            });
+        }
+        let mut by_box: BTreeMap<usize, Vec<SuccessSample>> = BTreeMap::new();
+        for s in samples {
+            by_box.entry(s.box_id).or_default().push(*s);
+        }
+        let columns = by_box.len().min(MAX_COLUMNS);
+        let rows = by_box.len().div_ceil(columns);
+        let legend = vec![
+            LegendItem::new(Swatch::Dot(style::SUCCESS), "grasp held"),
+            LegendItem::new(Swatch::Cross(style::FAILURE), "grasp failed"),
+        ];
+        let legend_px = legend::height_px(&legend, PANEL_PX.0 * columns as u32);
+        Ok(Self { title, by_box, columns, rows, legend, legend_px })
+    }
+}
+
+impl canvas::Picture for SuccessMap<'_> {
+    fn size_px(&self) -> (u32, u32) {
+        (
+            PANEL_PX.0 * self.columns as u32,
+            TITLE_PX + PANEL_PX.1 * self.rows as u32 + self.legend_px,
+        )
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        _format: ImageFormat,
+    ) -> Result<()> {
+        let (title_area, rest) = root.split_vertically(TITLE_PX);
+        let (panels, legend_area) = rest.split_vertically(PANEL_PX.1 * self.rows as u32);
+        let total = self.by_box.values().flatten().count();
+        let held = self.by_box.values().flatten().filter(|s| s.success).count();
+        let title = format!(
+            "{}: {held} of {total} simulated poses held ({:.1}%)",
+            self.title,
+            100.0 * held as f64 / total as f64
+        );
+        title_area
+            .titled(&title, ("sans-serif", 20.0).into_font().style(FontStyle::Bold))
+            .map_err(draw_error)?;
+        for (area, (box_id, samples)) in
+            panels.split_evenly((self.rows, self.columns)).iter().zip(&self.by_box)
+        {
+            draw_box_panel(area, *box_id, samples)?;
+        }
+        legend::draw(&legend_area, &self.legend)
+    }
+}
+
+/// `lo..hi` padded by 6%, and widened around its middle to at least `min_span`.
+fn padded(lo: f64, hi: f64, min_span: f64) -> std::ops::Range<f64> {
+    let middle = (lo + hi) / 2.0;
+    let half = ((hi - lo) * 0.53).max(min_span / 2.0);
+    middle - half..middle + half
+}
+
+fn draw_box_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    box_id: usize,
+    samples: &[SuccessSample],
+) -> Result<()> {
+    let held = samples.iter().filter(|s| s.success).count();
+    let title = format!(
+        "box {box_id}: {held} of {} held ({:.0}%)",
+        samples.len(),
+        100.0 * held as f64 / samples.len() as f64
+    );
+    let points: Vec<(f64, f64, bool)> =
+        samples.iter().map(|s| (s.x_t_m * 1000.0, s.alpha_t_rad.to_degrees(), s.success)).collect();
+    let (x_lo, x_hi) = points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p.0), hi.max(p.0)));
+    let (a_lo, a_hi) = points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p.1), hi.max(p.1)));
+    let x = padded(x_lo, x_hi, 10.0);
+    // The planner's alpha_t range is +-40 degrees: keep that frame unless the data leave it.
+    let alpha = if a_lo >= -45.0 && a_hi <= 45.0 { -45.0..45.0 } else { padded(a_lo, a_hi, 10.0) };
+    let area = area.margin(4, 4, 4, 12);
+    let mut chart = ChartBuilder::on(&area)
+        .caption(title, ("sans-serif", 17.0))
+        .margin(6)
+        .x_label_area_size(44)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x.clone(), alpha.clone())
+        .map_err(draw_error)?;
+    let x_decimals = label_decimals(x.end - x.start, LABELS);
+    let a_decimals = label_decimals(alpha.end - alpha.start, LABELS);
+    let x_label = move |v: &f64| format!("{v:.x_decimals$}");
+    let a_label = move |v: &f64| format!("{v:.a_decimals$}");
+    chart
+        .configure_mesh()
+        .x_desc("x_t (mm)")
+        .y_desc("α_t (deg)")
+        .x_labels(LABELS)
+        .y_labels(LABELS)
+        .x_label_formatter(&x_label)
+        .y_label_formatter(&a_label)
+        .label_style(("sans-serif", 14.0))
+        .axis_desc_style(("sans-serif", 15.0))
+        .bold_line_style(style::GRID)
+        .light_line_style(TRANSPARENT)
+        .draw()
+        .map_err(draw_error)?;
+    chart
+        .draw_series(
+            points
+                .iter()
+                .filter(|p| !p.2)
+                .map(|p| Cross::new((p.0, p.1), 4, style::FAILURE.stroke_width(2))),
+        )
+        .map_err(draw_error)?;
+    chart
+        .draw_series(
+            points
+                .iter()
+                .filter(|p| p.2)
+                .map(|p| Circle::new((p.0, p.1), 4, style::SUCCESS.filled())),
+        )
+        .map_err(draw_error)?;
+    Ok(())
+}
