@@ -4,7 +4,7 @@
 #![allow(dead_code)] // each test binary uses a part
 
 use boxgrasp::geometry::OrientedBox;
-use boxgrasp::hand::{HandBox, HandModel};
+use boxgrasp::hand::HandModel;
 use boxgrasp::math::{Mat3, Pose, Quat, Vec3};
 use boxgrasp_render::{Scene, SceneBox, ScenePose};
 
@@ -31,51 +31,9 @@ pub fn mug_points(n: usize) -> (Vec<Vec3>, Vec<Vec3>) {
     (body, handle)
 }
 
-/// The `softhand-paper` collision boxes of method.md section 7 (open hand, hand frame).
+/// The `softhand-paper` preset (the paper's open-hand collision boxes).
 pub fn softhand_paper() -> HandModel {
-    let finger = |name: &str, center: [f64; 3], rz_deg: f64| HandBox {
-        name: name.into(),
-        hand_from_box: Pose::new(
-            Quat::from_rotation_z(rz_deg.to_radians()),
-            Vec3::from_array(center),
-        ),
-        half_extents: Vec3::new(0.0085, 0.041, 0.014),
-    };
-    let thumb_rows = [
-        [-0.174881, 0.906308, 0.384737],
-        [0.375033, 0.422618, -0.825072],
-        [-0.910366, 0.0, -0.413803],
-    ];
-    let thumb_rotation = Mat3::from_cols(
-        Vec3::new(thumb_rows[0][0], thumb_rows[1][0], thumb_rows[2][0]),
-        Vec3::new(thumb_rows[0][1], thumb_rows[1][1], thumb_rows[2][1]),
-        Vec3::new(thumb_rows[0][2], thumb_rows[1][2], thumb_rows[2][2]),
-    );
-    HandModel {
-        name: "softhand-paper".into(),
-        frame: "z palm normal towards the object, y along the fingers".into(),
-        standoff_m: 0.005,
-        boxes: vec![
-            HandBox {
-                name: "palm".into(),
-                hand_from_box: Pose::from_translation(Vec3::new(-0.010, -0.041, -0.014)),
-                half_extents: Vec3::new(0.055, 0.056, 0.014),
-            },
-            finger("little", [-0.056272, 0.0204545, -0.014], 20.0),
-            finger("ring", [-0.0280956, 0.035248, -0.014], 10.0),
-            finger("middle", [0.0, 0.0505, -0.014], 0.0),
-            finger("index", [0.036772, 0.0339545, -0.014], -20.0),
-            HandBox {
-                name: "thumb".into(),
-                hand_from_box: Pose::from_axes(
-                    thumb_rotation,
-                    Vec3::new(0.0700355, -0.0366905, -0.00161972),
-                ),
-                half_extents: Vec3::new(0.0085, 0.041, 0.014),
-            },
-        ],
-        simulation: None,
-    }
+    boxgrasp::hand::load_hand("softhand-paper").expect("the softhand-paper preset")
 }
 
 /// The mug with its body box (0, selected) and handle box (1), and `poses` hand poses from
