@@ -3,7 +3,8 @@
 use std::process::Command;
 
 fn boxgrasp(args: &[&str]) -> (bool, String) {
-    let output = Command::new(env!("CARGO_BIN_EXE_boxgrasp")).args(args).output().expect("boxgrasp runs");
+    let output =
+        Command::new(env!("CARGO_BIN_EXE_boxgrasp")).args(args).output().expect("boxgrasp runs");
     (output.status.success(), String::from_utf8_lossy(&output.stderr).into_owned())
 }
 
@@ -14,7 +15,10 @@ fn an_unknown_extension_is_refused_before_reading_the_object() {
     let out = dir.join("figure.jpg");
     let (ok, stderr) = boxgrasp(&["render", "no-such-object.ply", "--out", out.to_str().unwrap()]);
     assert!(!ok);
-    assert!(stderr.contains("unknown output format") && stderr.contains(".png or .svg"), "{stderr}");
+    assert!(
+        stderr.contains("unknown output format") && stderr.contains(".png or .svg"),
+        "{stderr}"
+    );
     assert!(!out.exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
