@@ -108,3 +108,18 @@ fn every_pacman_scan_reads() {
     }
     assert_eq!(count, 87, "PLY, STL and PCD files under pacman/laser");
 }
+
+/// The scanned ceramic mug lies upside down in the scanner's frame: its opening faces -y (the
+/// surface under the centre of mass is 9 cm below that hull facet), its base +y. `--up auto`
+/// must stand it on its base, not on its rim or its handle side.
+#[test]
+fn auto_up_stands_the_scanned_mug_on_its_base() {
+    let Some(dir) = data_dir("pacman/laser/9_Mug/9_a_Ceramic_mugs") else { return };
+    let options = LoadOptions { up: UpAxis::Auto, ..LoadOptions::default() };
+    for extension in ["ply", "stl", "pcd"] {
+        let path = dir.join(format!("cyl_w_closed_handle.{extension}"));
+        let loaded = input::load(path.to_str().unwrap(), &options).unwrap();
+        let up = loaded.object.up;
+        assert!(up.y < -0.999, "{extension}: up {up:?}");
+    }
+}

@@ -1,6 +1,5 @@
 //! The object options shared by every command that reads an object (OBJECT, --units, --up, ...).
 
-use anyhow::Context;
 use boxgrasp::input::{self, LoadOptions, Loaded, Units, UpAxis};
 
 /// Where the object comes from and how to read it.
@@ -50,8 +49,8 @@ impl ObjectArgs {
 
     /// Read the object, printing the loader's warnings to stderr.
     pub fn load(&self) -> anyhow::Result<Loaded> {
-        let loaded = input::load(&self.object, &self.options())
-            .with_context(|| format!("cannot use {}", self.object))?;
+        // The library's errors already name the file.
+        let loaded = input::load(&self.object, &self.options())?;
         for warning in &loaded.warnings {
             eprintln!("warning: {}: {warning}", self.object);
         }

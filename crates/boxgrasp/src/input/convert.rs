@@ -137,10 +137,9 @@ fn check_spans_space(points: &[Vec3]) -> std::result::Result<(), String> {
         }
     }
     if distinct.len() < 4 {
-        return Err(format!(
-            "only {} distinct point(s): an object needs at least 4",
-            distinct.len()
-        ));
+        let n = distinct.len();
+        let points = if n == 1 { "point" } else { "points" };
+        return Err(format!("only {n} distinct {points}: an object needs at least 4"));
     }
     let origin = points[0];
     let far = points

@@ -85,6 +85,21 @@ impl TriMesh {
             .sum()
     }
 
+    /// Area-weighted centroid of the surface (the centre of mass of a thin shell); `None` for
+    /// a mesh without area.
+    pub fn area_centroid(&self) -> Option<Vec3> {
+        let origin = *self.vertices.first()?;
+        let mut area = 0.0;
+        let mut moment = Vec3::ZERO;
+        for &t in &self.triangles {
+            let [a, b, c] = self.corners(t).map(|p| p - origin);
+            let w = (b - a).cross(c - a).length() * 0.5;
+            area += w;
+            moment += (a + b + c) * (w / 3.0);
+        }
+        (area > 0.0).then(|| moment / area + origin)
+    }
+
     /// Reverse every triangle's orientation.
     pub fn flip(&mut self) {
         for t in &mut self.triangles {

@@ -356,6 +356,14 @@ fn read_ascii(
     axes: [usize; 3],
 ) -> Result<Vec<[f64; 3]>, FormatError> {
     let text = records::as_text(data)?;
+    let lines = text.lines().count();
+    if header.points > lines {
+        return Err(FormatError::new(format!(
+            "the header claims {} points but only {lines} data lines follow (truncated file or \
+             wrong POINTS)",
+            header.points
+        )));
+    }
     // Token index of each field's first value in a line.
     let mut first_token = Vec::with_capacity(header.fields.len());
     let mut at = 0;

@@ -65,8 +65,10 @@ pub(crate) fn read_path_with(
             message: "the file is empty".into(),
         });
     }
-    read_bytes(&bytes)
-        .map_err(|e| crate::Error::Format { path: path.to_path_buf(), message: e.message })
+    read_bytes(&bytes).map_err(|e| crate::Error::Format {
+        path: path.to_path_buf(),
+        message: one_line(&e.message),
+    })
 }
 
 /// Parse one decimal number of a text format, with the line for the error.
@@ -84,4 +86,9 @@ pub(crate) fn as_text(bytes: &[u8]) -> Result<&str, FormatError> {
             e.valid_up_to()
         ))
     })
+}
+
+/// A message on one line (crates' messages may hold newlines and tabs).
+pub(crate) fn one_line(message: &str) -> String {
+    message.split_whitespace().collect::<Vec<_>>().join(" ")
 }

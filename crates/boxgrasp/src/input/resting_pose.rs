@@ -1,14 +1,21 @@
 //! `--up auto`: the pose an object rests in on a table, from its convex hull (method.md
 //! section 1).
 //!
-//! The hull's triangles are grouped into planar facets. The object can rest on a facet when its
-//! centre of mass projects inside it with a margin: tipping it over the nearest facet edge must
-//! take a rotation of at least [`MIN_TIPPING_ANGLE_RAD`]. Among those facets the one with the
-//! lowest centre of mass wins. Without the margin the lowest centre of mass lays a mug on its
-//! side: a thin strip of its cylinder wall holds the centre of mass 4 cm up, the base 4.5 cm, but
-//! the strip tips at the slightest push. When no facet has the margin, the facet with the
-//! largest tipping barrier (`sqrt(h^2 + d^2) - h`, the rise of the centre of mass to tip over)
-//! is taken.
+//! The hull's triangles are grouped into near-planar facets (scanned bases are rarely exactly
+//! flat). The object can rest on a facet when its centre of mass projects inside it; it rests
+//! most stably on the facet with the largest tipping angle `atan(d / h)`, the tilt needed to
+//! topple it over the nearest facet edge, for a centre of mass at height `h` whose projection
+//! lies `d` from that edge. A facet spanning a cavity (a cup's opening: the surface under the
+//! centre of mass lies deep below the facet) counts only when no other facet holds the object,
+//! so open containers stand on their base rather than on their rim.
+//!
+//! Two departures from the plain rule "lowest centre of mass among the facets that hold it",
+//! both found on the PaCMan scans and the built-in mug: the lowest centre of mass lays a mug
+//! on its side (resting on the handle and one line of the wall, 4.0 cm up against 5.1 cm on
+//! its base) and flips bowls and plates onto their rims; and the hull's centroid, dragged by
+//! a handle's share of the hull, put the pot's centre of mass 8 mm from the edge of its base.
+//! The centre of mass is therefore the volume centroid of a closed mesh, the area centroid of
+//! an open one (a scan of a thin-walled object), the mean of a cloud's points.
 
 use std::collections::HashMap;
 
@@ -17,12 +24,15 @@ use crate::input::TriMesh;
 use crate::math::{Vec2, Vec3};
 
 /// Facets: hull triangles whose normals are within this angle of the facet's first triangle.
-const FACET_ANGLE_RAD: f64 = 2.0 * std::f64::consts::PI / 180.0;
+const FACET_ANGLE_RAD: f64 = 10.0 * std::f64::consts::PI / 180.0;
 /// Facets: and whose corners lie within this fraction of the object's size of its plane.
-const FACET_PLANE_TOLERANCE: f64 = 2.5e-3;
-/// Smallest tilt that tips the object off a facet it can rest on: `atan(d / h)` for a centre of
-/// mass at height `h` whose projection lies `d` from the facet's nearest edge.
-pub const MIN_TIPPING_ANGLE_RAD: f64 = 10.0 * std::f64::consts::PI / 180.0;
+const FACET_PLANE_TOLERANCE: f64 = 1e-2;
+/// Radius, relative to the object's size, of the column under the centre of mass searched for
+/// the surface (see [`surface_depth`]).
+const CENTRE_RADIUS: f64 = 0.03;
+/// A facet spans a cavity (a container's opening) when the surface under the centre of mass
+/// lies deeper than this fraction of the object's extent across the facet.
+const CAVITY_FRACTION: f64 = 0.25;
 
 /// The object's up direction and support plane.
 #[derive(Clone, Debug, PartialEq)]
@@ -55,43 +65,69 @@ pub fn resting_pose(points: &[Vec3], mesh: Option<&TriMesh>) -> Result<RestingPo
     }
     let hull = joggled_hull(points)
         .ok_or("could not find the resting facet (no convex hull): pass --up x|y|z|-x|-y|-z")?;
-    let mesh_centroid = mesh.filter(|m| m.is_closed()).and_then(|m| m.volume_and_centroid().1);
-    let centre_of_mass = match mesh_centroid.or_else(|| hull.volume_and_centroid().1) {
-        Some(c) => c,
-        None => return Err("the convex hull has no volume: pass --up x|y|z|-x|-y|-z".into()),
-    };
+    let centre_of_mass = centre_of_mass(points, mesh);
     let (lo, hi) = bounds(&hull.vertices);
     let size = (hi - lo).length();
     let facets = group_facets(&hull, FACET_PLANE_TOLERANCE * size);
     let edges = edge_triangles(&hull);
-    // (height, normal) of the lowest facet with the margin; (barrier, normal) of the best other.
-    let mut lowest_stable: Option<(f64, Vec3)> = None;
-    let mut most_stable: Option<(f64, Vec3)> = None;
+    // The steadiest facet (largest tipping angle) that does not span a cavity, else the
+    // steadiest of all.
+    let mut steadiest: Option<(f64, Vec3)> = None;
+    let mut steadiest_over_cavity: Option<(f64, Vec3)> = None;
     for facet in &facets {
         let height = facet.offset - facet.normal.dot(centre_of_mass);
-        if height.is_nan() || height <= 0.0 {
+        let margin = edge_distance(&hull, facet, &edges, centre_of_mass, size);
+        if height.is_nan() || height <= 0.0 || margin <= 0.0 {
             continue;
         }
-        let margin = edge_distance(&hull, facet, &edges, centre_of_mass, size);
-        if margin >= height * MIN_TIPPING_ANGLE_RAD.tan() {
-            if lowest_stable.is_none_or(|(h, _)| height < h) {
-                lowest_stable = Some((height, facet.normal));
-            }
+        let tipping_angle = margin.atan2(height);
+        let extent = facet.offset - min_height(points, facet.normal);
+        let depth = surface_depth(points, facet, centre_of_mass, CENTRE_RADIUS * size);
+        let slot = if depth <= CAVITY_FRACTION * extent {
+            &mut steadiest
         } else {
-            let barrier = if margin >= 0.0 {
-                (height * height + margin * margin).sqrt() - height
-            } else {
-                margin
-            };
-            if most_stable.is_none_or(|(b, _)| barrier > b) {
-                most_stable = Some((barrier, facet.normal));
-            }
+            &mut steadiest_over_cavity
+        };
+        if slot.is_none_or(|(angle, _)| tipping_angle > angle) {
+            *slot = Some((tipping_angle, facet.normal));
         }
     }
-    let (_, normal) =
-        lowest_stable.or(most_stable).ok_or("no hull facet can hold the object: pass --up")?;
+    let (_, normal) = steadiest
+        .or(steadiest_over_cavity)
+        .ok_or("no hull facet can hold the object: pass --up")?;
     let up = -normal;
     Ok(RestingPose { up, support_height_m: min_height(points, up), note: None })
+}
+
+/// The centre of mass: the volume centroid of a closed mesh, the area centroid of an open one
+/// (a scanned container is a thin shell; its hull's centroid sits far off, dragged by a
+/// handle's share of the hull), the mean of a point cloud's points (an even scan of the
+/// surface, so again the shell's centroid).
+fn centre_of_mass(points: &[Vec3], mesh: Option<&TriMesh>) -> Vec3 {
+    if let Some(mesh) = mesh {
+        if mesh.is_closed() {
+            if let Some(centroid) = mesh.volume_and_centroid().1 {
+                return centroid;
+            }
+        }
+        if let Some(centroid) = mesh.area_centroid() {
+            return centroid;
+        }
+    }
+    let origin = points[0];
+    origin + points.iter().map(|p| *p - origin).sum::<Vec3>() / points.len() as f64
+}
+
+/// How far below `facet`, along its inward normal, the object's surface is under the centre of
+/// mass (the nearest point within `radius_m` of the vertical through it); infinite when no point
+/// is there.
+fn surface_depth(points: &[Vec3], facet: &Facet, centre_of_mass: Vec3, radius_m: f64) -> f64 {
+    let n = facet.normal;
+    points
+        .iter()
+        .filter(|p| (**p - centre_of_mass).reject_from_normalized(n).length() <= radius_m)
+        .map(|p| facet.offset - n.dot(*p))
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// Relative size of the joggle applied before the hull (see [`joggled_hull`]).
@@ -310,7 +346,7 @@ mod tests {
 
     #[test]
     fn builtins_with_a_clear_base_rest_on_it() {
-        for name in ["mug", "pot"] {
+        for name in ["mug", "pot", "plate", "bowl"] {
             let mesh = builtin(name).unwrap();
             let pose = resting_pose(&mesh.vertices, Some(&mesh)).unwrap();
             assert!(pose.up.dot(Vec3::Z) > 0.9999, "{name}: up {:?}", pose.up);

@@ -1,0 +1,88 @@
+//! `boxgrasp info` end to end: output, JSON, and one-line errors with a failing exit code.
+
+use std::process::{Command, Output};
+
+fn boxgrasp(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_boxgrasp")).args(args).output().expect("run boxgrasp")
+}
+
+fn stdout(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stdout).into_owned()
+}
+
+fn stderr(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+#[test]
+fn info_json_on_the_builtin_mug() {
+    let output = boxgrasp(&["info", "builtin:mug", "--json"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let info: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
+    assert!(info["points"].as_u64().unwrap() > 1000);
+    assert!(info["triangles"].as_u64().unwrap() > 1000);
+    assert_eq!(info["units_assumed"], "metres");
+    assert_eq!(info["dropped_non_finite"], 0);
+    assert_eq!(info["up"], serde_json::json!([0.0, 0.0, 1.0]));
+    let min = info["bounds_min"].as_array().unwrap();
+    let max = info["bounds_max"].as_array().unwrap();
+    let height = max[2].as_f64().unwrap() - min[2].as_f64().unwrap();
+    assert!((height - 0.10).abs() < 1e-9, "height {height}");
+}
+
+#[test]
+fn info_text_and_builtin_list() {
+    let output = boxgrasp(&["info", "builtin:pot"]);
+    assert!(output.status.success());
+    let text = stdout(&output);
+    for line in ["points", "mesh", "bounds min", "units       metres", "up", "dropped"] {
+        assert!(text.contains(line), "`{line}` missing in:\n{text}");
+    }
+    let list = boxgrasp(&["info", "builtin:list"]);
+    assert!(list.status.success());
+    for name in ["builtin:mug", "builtin:pot", "builtin:plate", "builtin:bowl", "builtin:box"] {
+        assert!(stdout(&list).contains(name), "{name} not listed");
+    }
+}
+
+#[test]
+fn bad_input_is_one_line_and_a_failing_exit_code() {
+    let dir = std::env::temp_dir().join(format!("boxgrasp-cli-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let truncated = dir.join("truncated.ply");
+    std::fs::write(
+        &truncated,
+        b"ply\nformat binary_little_endian 1.0\nelement vertex 1000000000000\nproperty float x\n\
+          property float y\nproperty float z\nend_header\n\x00\x00",
+    )
+    .unwrap();
+    let missing = dir.join("missing.stl");
+    for (path, expected) in [
+        (truncated.to_str().unwrap(), "1000000000000"),
+        (missing.to_str().unwrap(), "no such file"),
+        ("builtin:teapot", "builtin:mug"),
+    ] {
+        let output = boxgrasp(&["info", path]);
+        assert_eq!(output.status.code(), Some(1), "{path}");
+        let message = stderr(&output);
+        assert_eq!(message.lines().count(), 1, "{message}");
+        assert!(message.starts_with("error: ") && message.contains(path), "{message}");
+        assert!(message.contains(expected), "{message}");
+    }
+    let output = boxgrasp(&["info", "builtin:mug", "--up", "sideways"]);
+    assert!(!output.status.success());
+    assert!(stderr(&output).contains("not an up axis"));
+}
+
+#[test]
+fn help_and_version() {
+    assert!(boxgrasp(&["--version"]).status.success());
+    for command in ["info", "decompose", "plan", "simulate", "evaluate", "render"] {
+        let output = boxgrasp(&[command, "--help"]);
+        assert!(output.status.success(), "{command} --help");
+    }
+    let help = stdout(&boxgrasp(&["info", "--help"]));
+    for flag in ["--units", "--up", "--sample", "--sample-seed", "--json"] {
+        assert!(help.contains(flag), "{flag} missing in info --help");
+    }
+}
