@@ -20,7 +20,9 @@ fn file(name: &str, bytes: &[u8]) -> PathBuf {
 fn error_with(path: &std::path::Path, options: &LoadOptions, expected: &str) -> String {
     let source = path.to_str().unwrap();
     let message = match input::load(source, options) {
-        Ok(loaded) => panic!("{source}: read {} points, expected an error", loaded.object.points.len()),
+        Ok(loaded) => {
+            panic!("{source}: read {} points, expected an error", loaded.object.points.len())
+        }
         Err(e) => e.to_string(),
     };
     assert!(!message.contains('\n'), "more than one line: {message}");
@@ -122,7 +124,8 @@ fn ply_truncated_and_malformed() {
         bytes.extend_from_slice(&i.to_le_bytes());
     }
     error(&file("bad_index.ply", &bytes), "outside the 4 vertices");
-    let no_xyz = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float a\nend_header\n1\n2\n3\n4\n";
+    let no_xyz =
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float a\nend_header\n1\n2\n3\n4\n";
     error(&file("no_xyz.ply", no_xyz.as_bytes()), "no `x` property");
 }
 
@@ -139,9 +142,11 @@ fn pcd_headers_that_lie_about_counts() {
     error(&file("short_binary.pcd", &binary), "truncated");
     let ascii = pcd_header(10, "ascii") + "0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
     error(&file("short_ascii.pcd", ascii.as_bytes()), "only 4 data lines");
-    let mismatch = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 4\nPOINTS 4\nDATA ascii\n";
+    let mismatch =
+        "VERSION 0.7\nFIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 4\nPOINTS 4\nDATA ascii\n";
     error(&file("fields.pcd", mismatch.as_bytes()), "3 FIELDS but 2 SIZE");
-    let no_xyz = "VERSION 0.7\nFIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n";
+    let no_xyz =
+        "VERSION 0.7\nFIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n";
     error(&file("no_xyz.pcd", no_xyz.as_bytes()), "no x y z fields");
     let text = pcd_header(4, "ascii") + "0 0 0\n1 0 0\n0 one 0\n0 0 1\n";
     error(&file("text.pcd", text.as_bytes()), "`one` is not a number");
@@ -210,7 +215,8 @@ fn unusable_objects() {
     let nan_pcd = pcd_header(3, "ascii") + "nan nan nan\nnan nan nan\nnan nan nan\n";
     error(&file("nan.pcd", nan_pcd.as_bytes()), "all 3 points are NaN");
     error(&file("one.xyz", b"0.1 0.2 0.3\n"), "only 1 distinct point");
-    let duplicates = points_text(&[[0.0, 0.0, 0.0], [0.1, 0.0, 0.0], [0.1, 0.0, 0.0], [0.0, 0.2, 0.0]]);
+    let duplicates =
+        points_text(&[[0.0, 0.0, 0.0], [0.1, 0.0, 0.0], [0.1, 0.0, 0.0], [0.0, 0.2, 0.0]]);
     error(&file("three.xyz", duplicates.as_bytes()), "only 3 distinct points");
     let line: Vec<[f64; 3]> = (0..50).map(|i| [i as f64 * 0.01, i as f64 * 0.02, 0.3]).collect();
     error(&file("line.xyz", points_text(&line).as_bytes()), "lie on one line");
@@ -233,7 +239,8 @@ fn coplanar_is_not_an_error_and_auto_takes_its_normal() {
 
 #[test]
 fn non_finite_points_are_dropped_and_counted() {
-    let mut text = points_text(&[[0.0, 0.0, 0.0], [0.1, 0.0, 0.0], [0.0, 0.1, 0.0], [0.0, 0.0, 0.1]]);
+    let mut text =
+        points_text(&[[0.0, 0.0, 0.0], [0.1, 0.0, 0.0], [0.0, 0.1, 0.0], [0.0, 0.0, 0.1]]);
     text += "nan 0 0\n0 inf 0\n";
     let path = file("some_nan.xyz", text.as_bytes());
     let loaded = input::load(path.to_str().unwrap(), &LoadOptions::default()).unwrap();
@@ -260,7 +267,11 @@ fn units_that_cannot_be_right() {
 
 #[test]
 fn sampling_needs_a_mesh() {
-    let path = file("cloud.xyz", points_text(&[[0.0, 0.0, 0.0], [0.1, 0.0, 0.0], [0.0, 0.1, 0.0], [0.0, 0.0, 0.1]]).as_bytes());
+    let path = file(
+        "cloud.xyz",
+        points_text(&[[0.0, 0.0, 0.0], [0.1, 0.0, 0.0], [0.0, 0.1, 0.0], [0.0, 0.0, 0.1]])
+            .as_bytes(),
+    );
     let options = LoadOptions { sample_points: Some(100), ..LoadOptions::default() };
     error_with(&path, &options, "--sample needs a mesh");
 }

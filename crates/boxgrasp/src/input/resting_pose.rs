@@ -105,10 +105,10 @@ pub fn resting_pose(points: &[Vec3], mesh: Option<&TriMesh>) -> Result<RestingPo
 /// surface, so again the shell's centroid).
 fn centre_of_mass(points: &[Vec3], mesh: Option<&TriMesh>) -> Vec3 {
     if let Some(mesh) = mesh {
-        if mesh.is_closed() {
-            if let Some(centroid) = mesh.volume_and_centroid().1 {
-                return centroid;
-            }
+        if mesh.is_closed()
+            && let Some(centroid) = mesh.volume_and_centroid().1
+        {
+            return centroid;
         }
         if let Some(centroid) = mesh.area_centroid() {
             return centroid;
