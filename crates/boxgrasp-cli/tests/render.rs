@@ -29,3 +29,97 @@ fn results_need_a_grasps_file() {
     assert!(!ok);
     assert!(stderr.contains("--grasps"), "{stderr}");
 }
+
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let dir =
+        std::env::temp_dir().join(format!("boxgrasp-render-cli-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn the_builtin_mug_is_drawn_as_png_svg_and_glb() {
+    let dir = temp_dir("mug");
+    for (name, view) in [("mug.png", "all"), ("mug.svg", "iso"), ("mug.glb", "all")] {
+        let out = dir.join(name);
+        let (ok, stderr) =
+            boxgrasp(&["render", "builtin:mug", "--view", view, "--out", out.to_str().unwrap()]);
+        assert!(ok, "{stderr}");
+        let bytes = std::fs::read(&out).unwrap();
+        match name {
+            "mug.png" => assert_eq!(&bytes[1..4], b"PNG"),
+            "mug.svg" => assert!(String::from_utf8(bytes).unwrap().contains("iso view")),
+            _ => assert_eq!(&bytes[0..4], b"glTF"),
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn grasps_and_results_are_drawn_and_foreign_results_refused() {
+    let dir = temp_dir("plan");
+    let grasps = dir.join("grasps.json");
+    let (ok, stderr) =
+        boxgrasp(&["plan", "builtin:mug", "--per-box", "4", "--out", grasps.to_str().unwrap()]);
+    assert!(ok, "{stderr}");
+    let plan: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&grasps).unwrap()).unwrap();
+    let ids: Vec<u64> =
+        plan["grasps"].as_array().unwrap().iter().map(|g| g["id"].as_u64().unwrap()).collect();
+    assert!(!ids.is_empty());
+
+    let results = dir.join("results.json");
+    let entries: Vec<_> = ids
+        .iter()
+        .map(|id| serde_json::json!({ "grasp_id": id, "success": id % 2 == 0 }))
+        .collect();
+    std::fs::write(
+        &results,
+        serde_json::to_string(&serde_json::json!({ "results": entries })).unwrap(),
+    )
+    .unwrap();
+    let out = dir.join("figure.png");
+    let (ok, stderr) = boxgrasp(&[
+        "render",
+        "builtin:mug",
+        "--grasps",
+        grasps.to_str().unwrap(),
+        "--results",
+        results.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    assert!(out.exists());
+
+    let foreign = dir.join("foreign.json");
+    std::fs::write(&foreign, r#"[{"grasp_id": 9999, "success": true}]"#).unwrap();
+    let refused = dir.join("refused.png");
+    let (ok, stderr) = boxgrasp(&[
+        "render",
+        "builtin:mug",
+        "--grasps",
+        grasps.to_str().unwrap(),
+        "--results",
+        foreign.to_str().unwrap(),
+        "--out",
+        refused.to_str().unwrap(),
+    ]);
+    assert!(!ok);
+    assert!(stderr.contains("not in the grasps file") && stderr.contains("9999"), "{stderr}");
+    assert!(!refused.exists());
+
+    // A grasps file of another object is refused too.
+    let (ok, stderr) = boxgrasp(&[
+        "render",
+        "builtin:pot",
+        "--grasps",
+        grasps.to_str().unwrap(),
+        "--out",
+        refused.to_str().unwrap(),
+    ]);
+    assert!(!ok);
+    assert!(stderr.contains("fingerprint"), "{stderr}");
+    assert!(!refused.exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -4,6 +4,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use crate::bitmap_text::BitmapWithText;
 use crate::error::{Error, Result, draw_error};
 use crate::format::ImageFormat;
 
@@ -28,8 +29,8 @@ pub(crate) fn render<P: Picture>(picture: &P, format: ImageFormat) -> Result<Vec
         ImageFormat::Png => {
             let mut rgb = vec![255u8; width as usize * height as usize * 3];
             {
-                let root =
-                    BitMapBackend::with_buffer(&mut rgb, (width, height)).into_drawing_area();
+                let bitmap = BitMapBackend::with_buffer(&mut rgb, (width, height));
+                let root = BitmapWithText::new(bitmap).into_drawing_area();
                 root.fill(&WHITE).map_err(draw_error)?;
                 picture.draw(&root, format)?;
                 root.present().map_err(draw_error)?;

@@ -22,6 +22,7 @@
 //! assert_eq!(&png[1..4], b"PNG");
 //! ```
 
+mod bitmap_text;
 mod canvas;
 mod error;
 mod figure;

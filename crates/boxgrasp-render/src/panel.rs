@@ -21,7 +21,7 @@ const TITLE_FONT_PX: f64 = 18.0;
 const LABEL_FONT_PX: f64 = 14.0;
 const AXIS_LABELS: usize = 7;
 /// Depth shade levels of the points.
-const SHADES: f64 = 12.0;
+const SHADES: f64 = 16.0;
 
 /// How far each view reaches from the object's centre, mm: the object with a margin, and the
 /// hand poses unless they reach so far that the object would shrink to a speck.

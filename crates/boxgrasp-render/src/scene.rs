@@ -1,12 +1,13 @@
 //! The plain scene every figure and 3D file is drawn from: points, ordered boxes, the hand's
 //! boxes and the hand poses, in the object frame (metres).
 
-use boxgrasp::decomposition::BoxNode;
+use boxgrasp::decomposition::{BoxNode, Decomposition};
 use boxgrasp::geometry::OrientedBox;
 use boxgrasp::hand::{HandBox, HandModel};
 use boxgrasp::input::Object;
 use boxgrasp::math::{Mat3, Pose, Quat, Vec3};
 use boxgrasp::output::{BoxRecord, GraspRecord, PlanFile};
+use boxgrasp::planning::Plan;
 
 use crate::error::{Error, Result};
 use crate::outcomes::{Outcome, PoseOutcomes};
@@ -82,6 +83,60 @@ impl Scene {
         self
     }
 
+    /// A scene of `object` and its decomposition (leaves in grasp order, the first selected).
+    pub fn from_decomposition(object: &Object, decomposition: &Decomposition) -> Self {
+        Self::of_object(object).with_box_nodes(&decomposition.leaves, 1)
+    }
+
+    /// A scene of a plan made in memory: its boxes (in order) and poses drawn as `hand`'s
+    /// boxes; boxes that carry grasps are highlighted (the first box when there are none).
+    pub fn from_plan(object: &Object, plan: &Plan, hand: &HandModel) -> Self {
+        let mut scene = Self::from_decomposition(object, &plan.decomposition);
+        scene.poses = plan
+            .grasps
+            .iter()
+            .map(|g| ScenePose {
+                id: g.id,
+                box_id: g.box_id,
+                object_from_hand: g.object_from_hand,
+                outcome: None,
+            })
+            .collect();
+        scene.select_boxes_with_poses();
+        scene.hand_name = hand.name.clone();
+        scene.hand_boxes = hand.boxes.clone();
+        scene
+    }
+
+    /// Highlight the boxes that carry poses, or the first box when none does.
+    fn select_boxes_with_poses(&mut self) {
+        let poses = &self.poses;
+        for b in &mut self.boxes {
+            b.selected = poses.iter().any(|p| p.box_id == Some(b.id));
+        }
+        if !self.boxes.iter().any(|b| b.selected)
+            && let Some(first) = self.boxes.first_mut()
+        {
+            first.selected = true;
+        }
+    }
+
+    /// Keep at most `max` poses, evenly spread over the list (the first always kept), so that
+    /// a crowded figure stays readable.
+    pub fn thin_poses(&mut self, max: usize) {
+        let n = self.poses.len();
+        if n <= max {
+            return;
+        }
+        let keep: Vec<usize> = (0..max).map(|i| i * n / max).collect();
+        let mut index = 0;
+        self.poses.retain(|_| {
+            let kept = keep.binary_search(&index).is_ok();
+            index += 1;
+            kept
+        });
+    }
+
     /// A scene of `object` with the boxes and grasps of a plan file, poses drawn as `hand`'s
     /// boxes. Boxes that carry grasps are highlighted (the first box when there are none).
     ///
@@ -99,34 +154,30 @@ impl Scene {
                 ),
             });
         }
-        let mut boxes = plan.boxes.iter().map(scene_box).collect::<Result<Vec<_>>>()?;
+        let boxes = plan.boxes.iter().map(scene_box).collect::<Result<Vec<_>>>()?;
         let mut poses = Vec::with_capacity(plan.grasps.len());
         for grasp in &plan.grasps {
-            if let Some(box_id) = grasp.box_id {
-                let Some(b) = boxes.iter_mut().find(|b| b.id == box_id) else {
-                    return Err(Error::Input {
-                        message: format!(
-                            "grasp {} is on box {box_id}, which the grasps file does not list",
-                            grasp.id
-                        ),
-                    });
-                };
-                b.selected = true;
+            if let Some(box_id) = grasp.box_id
+                && !boxes.iter().any(|b| b.id == box_id)
+            {
+                return Err(Error::Input {
+                    message: format!(
+                        "grasp {} is on box {box_id}, which the grasps file does not list",
+                        grasp.id
+                    ),
+                });
             }
             poses.push(scene_pose(grasp)?);
         }
-        if !boxes.iter().any(|b| b.selected)
-            && let Some(first) = boxes.first_mut()
-        {
-            first.selected = true;
-        }
-        Ok(Self {
+        let mut scene = Self {
             boxes,
             hand_name: hand.name.clone(),
             hand_boxes: hand.boxes.clone(),
             poses,
             ..Self::of_object(object)
-        })
+        };
+        scene.select_boxes_with_poses();
+        Ok(scene)
     }
 
     /// Colour the poses by trial outcome.

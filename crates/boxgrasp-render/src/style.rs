@@ -54,7 +54,7 @@ pub fn blend(far: RGBColor, near: RGBColor, t: f64) -> RGBColor {
 
 /// Hand wireframes are drawn see-through so that crowded poses stay readable.
 pub fn hand_line(color: RGBColor) -> RGBAColor {
-    RGBAColor(color.0, color.1, color.2, 0.55)
+    RGBAColor(color.0, color.1, color.2, 0.4)
 }
 
 pub const SELECTED_BOX_WIDTH_PX: u32 = 3;

@@ -262,3 +262,15 @@ fn a_plan_file_of_another_object_or_with_a_missing_box_is_refused() {
     let outcomes: PoseOutcomes = [(5, true)].into_iter().collect();
     assert!(matches!(scene.apply_outcomes(&outcomes), Err(Error::Input { .. })));
 }
+
+#[test]
+fn thinning_keeps_evenly_spread_poses_and_the_first() {
+    let mut scene = mug_scene(100, 10);
+    scene.thin_poses(20);
+    assert_eq!(scene.poses.len(), 10);
+    scene.thin_poses(4);
+    let ids: Vec<usize> = scene.poses.iter().map(|p| p.id).collect();
+    assert_eq!(ids, vec![0, 2, 5, 7]);
+    scene.thin_poses(0);
+    assert!(scene.poses.is_empty());
+}

@@ -29,6 +29,9 @@ pub struct Args {
     /// The hand drawn at each pose (preset name or TOML file); default: the grasps file's hand.
     #[arg(long)]
     pub hand: Option<String>,
+    /// Draw at most this many hand poses, evenly spread over the file (the first always).
+    #[arg(long, value_name = "N")]
+    pub max_poses: Option<usize>,
     /// Which views a figure shows: `all` is front, side and top side by side.
     #[arg(long, value_enum, default_value = "all")]
     pub view: ViewArg,
@@ -77,12 +80,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         None => {
             let mut decomposition = decompose(&object.points, &args.decomposition.params())?;
             order_boxes(&mut decomposition, BoxOrder::Outermost, object.center(), object.up);
-            Scene::of_object(object).with_box_nodes(&decomposition.leaves, 1)
+            Scene::from_decomposition(object, &decomposition)
         }
     };
     if let Some(path) = &args.results {
         let outcomes = read_pose_outcomes(path, object)?;
         scene.apply_outcomes(&outcomes).with_context(|| path.display().to_string())?;
+    }
+    if let Some(max) = args.max_poses {
+        scene.thin_poses(max);
     }
     match format {
         OutputFormat::Glb => boxgrasp_render::write_scene_glb(&args.out, &scene)?,
