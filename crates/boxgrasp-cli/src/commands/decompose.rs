@@ -1,9 +1,122 @@
-//! `boxgrasp decompose`.
+//! `boxgrasp decompose`: the object's boxes, as a short table or JSON.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use boxgrasp::decomposition::{Decomposition, decompose};
+use boxgrasp::output::{self, BoxRecord, ObjectRecord};
+
+use super::decomposition_args::{BoxOrderArg, DecompositionArgs, parse_box_order};
+use super::object::ObjectArgs;
 
 /// Options of `boxgrasp decompose`.
 #[derive(clap::Args)]
-pub struct Args {}
+pub struct Args {
+    #[command(flatten)]
+    pub object: ObjectArgs,
+    #[command(flatten)]
+    pub decomposition: DecompositionArgs,
+    /// Which box first: outermost, largest, topmost, closest:X,Y,Z (metres, object frame), or
+    /// box node ids first, e.g. `3,5`.
+    #[arg(long, default_value = "outermost", value_parser = parse_box_order)]
+    pub order: BoxOrderArg,
+    /// Write the boxes as JSON to this file, or `-` for stdout (the table then goes to stderr).
+    #[arg(long, value_name = "PATH|-")]
+    pub json: Option<PathBuf>,
+    /// Put each box's point indices in the JSON.
+    #[arg(long)]
+    pub indices: bool,
+}
 
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("`boxgrasp decompose` is not built yet")
+/// The JSON `decompose` writes.
+#[derive(serde::Serialize)]
+struct DecomposeFile {
+    boxgrasp_version: &'static str,
+    object: ObjectRecord,
+    /// Number of points decomposed.
+    points: usize,
+    fit: boxgrasp::decomposition::Fit,
+    criterion: boxgrasp::decomposition::Criterion,
+    threshold: f64,
+    /// The box of all points, before splitting.
+    root: BoxRecord,
+    /// The leaves, in the chosen order.
+    boxes: Vec<BoxRecord>,
+}
+
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let loaded = args.object.load()?;
+    let object = &loaded.object;
+    let params = args.decomposition.params();
+    let mut decomposition = decompose(&object.points, &params)
+        .with_context(|| format!("decomposing {}", object.source))?;
+    args.order.apply(&mut decomposition, object.center(), object.up)?;
+    let table = table(&decomposition, object.points.len());
+    let Some(path) = &args.json else {
+        print!("{table}");
+        return Ok(());
+    };
+    let root = boxgrasp::decomposition::BoxNode {
+        node_id: 0,
+        parent: None,
+        depth: 0,
+        oriented_box: decomposition.root,
+        point_indices: Vec::new(),
+    };
+    let file = DecomposeFile {
+        boxgrasp_version: env!("CARGO_PKG_VERSION"),
+        object: ObjectRecord::of(object),
+        points: object.points.len(),
+        fit: params.fit,
+        criterion: params.criterion,
+        threshold: params.threshold,
+        root: BoxRecord { point_count: object.points.len(), ..BoxRecord::of(0, &root, false) },
+        boxes: decomposition
+            .leaves
+            .iter()
+            .enumerate()
+            .map(|(id, node)| BoxRecord::of(id, node, args.indices))
+            .collect(),
+    };
+    let json = serde_json::to_string_pretty(&file)? + "\n";
+    if path.as_os_str() == "-" {
+        eprint!("{table}");
+        print!("{json}");
+    } else {
+        output::write_atomic(path, json.as_bytes())?;
+        print!("{table}");
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+/// One line per box: order, node, parent, depth, points, volume, sides and centre.
+fn table(decomposition: &Decomposition, points: usize) -> String {
+    let root = &decomposition.root;
+    let sides =
+        |h: boxgrasp::math::Vec3| format!("{:.1} x {:.1} x {:.1}", 2e3 * h.x, 2e3 * h.y, 2e3 * h.z);
+    let mut text = format!(
+        "{} boxes for {points} points (root {:.1} cm^3, {} mm)\n",
+        decomposition.leaves.len(),
+        root.volume() * 1e6,
+        sides(root.half_extents)
+    );
+    text += "  id  node parent depth points  volume cm^3  sides mm                 centre m\n";
+    for (id, leaf) in decomposition.leaves.iter().enumerate() {
+        let b = &leaf.oriented_box;
+        let c = b.center();
+        text += &format!(
+            "{id:>4} {:>5} {:>6} {:>5} {:>6} {:>12.2}  {:<24} [{:.4}, {:.4}, {:.4}]\n",
+            leaf.node_id,
+            leaf.parent.map_or("-".to_string(), |p| p.to_string()),
+            leaf.depth,
+            leaf.point_indices.len(),
+            b.volume() * 1e6,
+            sides(b.half_extents),
+            c.x,
+            c.y,
+            c.z
+        );
+    }
+    text
 }

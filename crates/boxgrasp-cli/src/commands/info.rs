@@ -29,7 +29,36 @@ pub struct Info {
     pub up: [f64; 3],
     pub support_height_m: f64,
     pub dropped_non_finite: usize,
+    /// The box of all points by each fit (`None` for no points).
+    pub root_box_pca: Option<RootBox>,
+    pub root_box_min_volume: Option<RootBox>,
     pub warnings: Vec<String>,
+}
+
+/// A root box in `info`: its volume and full side lengths (longest first).
+#[derive(serde::Serialize)]
+pub struct RootBox {
+    pub volume_m3: f64,
+    pub extents_m: [f64; 3],
+}
+
+impl RootBox {
+    fn of(b: Option<boxgrasp::geometry::OrientedBox>) -> Option<Self> {
+        b.map(|b| RootBox { volume_m3: b.volume(), extents_m: (b.half_extents * 2.0).to_array() })
+    }
+
+    fn text(b: &Option<Self>) -> String {
+        match b {
+            Some(b) => format!(
+                "{:.1} cm^3, {:.1} x {:.1} x {:.1} mm",
+                b.volume_m3 * 1e6,
+                b.extents_m[0] * 1e3,
+                b.extents_m[1] * 1e3,
+                b.extents_m[2] * 1e3
+            ),
+            None => "none (no points)".to_string(),
+        }
+    }
 }
 
 impl Info {
@@ -49,6 +78,8 @@ impl Info {
             up: object.up.to_array(),
             support_height_m: object.support_height_m,
             dropped_non_finite: object.dropped_non_finite,
+            root_box_pca: RootBox::of(boxgrasp::geometry::pca_box(&object.points)),
+            root_box_min_volume: RootBox::of(boxgrasp::geometry::min_volume_box(&object.points)),
             warnings: loaded.warnings.clone(),
         }
     }
@@ -64,7 +95,8 @@ impl Info {
         format!(
             "object      {}\npoints      {}\nmesh        {mesh}\nbounds min  {} m\nbounds max  {} m\n\
              size        {:.4} x {:.4} x {:.4} m\nunits       {}{}\nup          {}\n\
-             support     {:.4} m along up\ndropped     {} non-finite points\n",
+             support     {:.4} m along up\ndropped     {} non-finite points\n\
+             box pca     {}\nbox min-vol {}\n",
             self.source,
             self.points,
             v(self.bounds_min),
@@ -77,6 +109,8 @@ impl Info {
             v(self.up),
             self.support_height_m,
             self.dropped_non_finite,
+            RootBox::text(&self.root_box_pca),
+            RootBox::text(&self.root_box_min_volume),
         )
     }
 }
