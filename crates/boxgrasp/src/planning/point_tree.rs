@@ -70,37 +70,58 @@ pub struct PointTree {
 }
 
 impl PointTree {
-    /// Build the tree over `points` in O(n log n).
+    /// Build the tree over `points`: sort them along a Morton (z-order) curve, split ranges at
+    /// the highest differing code bit (an octree-like hierarchy, Karras 2012 "Maximizing
+    /// parallelism in the construction of BVHs"), then fit node boxes bottom-up. O(n log n)
+    /// for the sort, O(n) for the rest.
     pub fn new(points: &[Vec3]) -> Self {
-        let mut order: Vec<u32> = (0..points.len() as u32).collect();
-        let mut nodes = Vec::with_capacity(2 * points.len() / LEAF_SIZE + 1);
-        if !points.is_empty() {
-            nodes.push(node_of(points, &order, 0, points.len()));
-            let mut next = 0;
-            while next < nodes.len() {
-                let Node { start, end, half, .. } = nodes[next];
-                let (start, end) = (start as usize, end as usize);
-                if end - start > LEAF_SIZE {
-                    let axis = if half.x >= half.y && half.x >= half.z {
-                        0
-                    } else if half.y >= half.z {
-                        1
-                    } else {
-                        2
-                    };
-                    let mid = start + (end - start) / 2;
-                    order[start..end].select_nth_unstable_by(mid - start, |&a, &b| {
-                        points[a as usize][axis].total_cmp(&points[b as usize][axis])
-                    });
-                    nodes[next].first_child = nodes.len() as u32;
-                    nodes.push(node_of(points, &order, start, mid));
-                    nodes.push(node_of(points, &order, mid, end));
-                }
-                next += 1;
+        let Some(&first) = points.first() else {
+            return Self { nodes: Vec::new(), points: Vec::new(), original: Vec::new() };
+        };
+        let (lo, hi) = points.iter().fold((first, first), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+        let extent = (hi - lo).max_element();
+        let scale = if extent > 0.0 { MORTON_CELLS / extent } else { 0.0 };
+        let keys: Vec<u32> = points.iter().map(|p| morton_code((*p - lo) * scale)).collect();
+        let (codes, original) = radix_sort(&keys);
+        let points: Vec<Vec3> = original.iter().map(|&i| points[i as usize]).collect();
+
+        // Ranges breadth-first, so that the two children of a node are adjacent.
+        let mut nodes = Vec::with_capacity(points.len() / 2 + 1);
+        let empty = Node { center: Vec3::ZERO, half: Vec3::ZERO, start: 0, end: 0, first_child: 0 };
+        nodes.push(Node { end: points.len() as u32, ..empty });
+        let mut next = 0;
+        while next < nodes.len() {
+            let (start, end) = (nodes[next].start as usize, nodes[next].end as usize);
+            if end - start > LEAF_SIZE {
+                let (a, b) = (codes[start], codes[end - 1]);
+                let mid = if a == b {
+                    (start + end) / 2
+                } else {
+                    let bit = 31 - (a ^ b).leading_zeros();
+                    start + codes[start..end].partition_point(|c| (c >> bit) & 1 == 0)
+                };
+                nodes[next].first_child = nodes.len() as u32;
+                nodes.push(Node { start: start as u32, end: mid as u32, ..empty });
+                nodes.push(Node { start: mid as u32, end: end as u32, ..empty });
             }
+            next += 1;
         }
-        let sorted = order.iter().map(|&i| points[i as usize]).collect();
-        Self { nodes, points: sorted, original: order }
+        // Boxes bottom-up: children come after their parent.
+        let mut bounds = vec![(Vec3::ZERO, Vec3::ZERO); nodes.len()];
+        for id in (0..nodes.len()).rev() {
+            let node = nodes[id];
+            bounds[id] = if node.first_child == 0 {
+                let leaf = &points[node.start as usize..node.end as usize];
+                leaf.iter().fold((leaf[0], leaf[0]), |(lo, hi), p| (lo.min(*p), hi.max(*p)))
+            } else {
+                let (a, b) = (bounds[node.first_child as usize], bounds[node.first_child as usize + 1]);
+                (a.0.min(b.0), a.1.max(b.1))
+            };
+            let (lo, hi) = bounds[id];
+            nodes[id].center = (lo + hi) * 0.5;
+            nodes[id].half = (hi - lo) * 0.5;
+        }
+        Self { nodes, points, original }
     }
 
     pub fn len(&self) -> usize {
@@ -180,18 +201,44 @@ impl PointTree {
     }
 }
 
-fn node_of(points: &[Vec3], order: &[u32], start: usize, end: usize) -> Node {
-    let first = points[order[start] as usize];
-    let (lo, hi) = order[start..end].iter().fold((first, first), |(lo, hi), &i| {
-        (lo.min(points[i as usize]), hi.max(points[i as usize]))
-    });
-    Node {
-        center: (lo + hi) * 0.5,
-        half: (hi - lo) * 0.5,
-        start: start as u32,
-        end: end as u32,
-        first_child: 0,
+/// Cells per axis of the Morton grid (10 bits per coordinate: a 0.25 mm grid on a 25 cm
+/// object; points sharing a cell are split by count).
+const MORTON_CELLS: f64 = ((1u32 << 10) - 1) as f64;
+
+/// The 30-bit Morton code of a point already scaled into `[0, MORTON_CELLS]^3`.
+fn morton_code(scaled: Vec3) -> u32 {
+    let spread = |v: f64| -> u32 {
+        let mut x = (v.clamp(0.0, MORTON_CELLS) as u32) & 0x3ff;
+        x = (x | x << 16) & 0x030000ff;
+        x = (x | x << 8) & 0x0300f00f;
+        x = (x | x << 4) & 0x030c30c3;
+        x = (x | x << 2) & 0x09249249;
+        x
+    };
+    spread(scaled.x) << 2 | spread(scaled.y) << 1 | spread(scaled.z)
+}
+
+/// The keys sorted (least-significant-digit radix sort, three 10-bit digits: O(n)) and, for
+/// each, its index in `keys`. Stable, so equal codes keep input order.
+fn radix_sort(keys: &[u32]) -> (Vec<u32>, Vec<u32>) {
+    let mut order: Vec<u32> = (0..keys.len() as u32).collect();
+    let mut scratch = vec![0u32; keys.len()];
+    for shift in [0, 10, 20] {
+        let mut counts = [0usize; 1025];
+        for &i in &order {
+            counts[((keys[i as usize] >> shift) & 0x3ff) as usize + 1] += 1;
+        }
+        for d in 1..1025 {
+            counts[d] += counts[d - 1];
+        }
+        for &i in &order {
+            let digit = ((keys[i as usize] >> shift) & 0x3ff) as usize;
+            scratch[counts[digit]] = i;
+            counts[digit] += 1;
+        }
+        std::mem::swap(&mut order, &mut scratch);
     }
+    (order.iter().map(|&i| keys[i as usize]).collect(), order)
 }
 
 /// Separating-axis test of an axis-aligned node box against an oriented box, on the three world
@@ -283,6 +330,18 @@ mod tests {
             assert_eq!(dist, all[..10]);
         }
         assert_eq!(tree.k_nearest(Vec3::ZERO, 2000).len(), 520);
+    }
+
+    #[test]
+    fn morton_codes_interleave_bits() {
+        assert_eq!(morton_code(Vec3::new(1.0, 0.0, 0.0)), 0b100);
+        assert_eq!(morton_code(Vec3::new(0.0, 1.0, 1.0)), 0b011);
+        assert_eq!(morton_code(Vec3::new(2.0, 0.0, 0.0)), 0b100_000);
+        assert_eq!(morton_code(Vec3::splat(MORTON_CELLS)), (1u32 << 30) - 1);
+        let keys = [5u32, 1 << 25, 3, 5, 0, 1 << 12];
+        let (sorted, order) = radix_sort(&keys);
+        assert_eq!(sorted, [0, 3, 5, 5, 1 << 12, 1 << 25]);
+        assert_eq!(order, [4, 2, 0, 3, 5, 1]);
     }
 
     #[test]
