@@ -62,7 +62,10 @@ fn error_of(args: &[&str]) -> String {
 #[test]
 fn bad_input_is_a_clear_error() {
     let unknown = error_of(&["plan", "builtin:mug", "--hand", "robotiq"]);
-    assert!(unknown.contains("softhand-paper") && unknown.contains("parallel-gripper"), "{unknown}");
+    assert!(
+        unknown.contains("softhand-paper") && unknown.contains("parallel-gripper"),
+        "{unknown}"
+    );
     let missing = error_of(&["plan", "builtin:mug", "--order", "999"]);
     assert!(missing.contains("names box 999"), "{missing}");
     let order = error_of(&["plan", "builtin:mug", "--order", "biggest"]);

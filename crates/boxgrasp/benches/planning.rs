@@ -2,21 +2,26 @@
 //! poses checked per second against the PaCMan kettle (8041 points) and a 100,000-point surface
 //! sample of it, and `plan` on the 100,000 points (decomposition included, 200 poses).
 //!
-//! `cargo bench -p boxgrasp --bench planning`. Needs `../shared/data` beside the workspace.
+//! `cargo bench -p boxgrasp --bench planning`. Needs `../shared/data` beside the workspace
+//! (or `BOXGRASP_DATA=/path/to/shared/data`).
 
 use std::hint::black_box;
 use std::path::PathBuf;
 
+use boxgrasp::decomposition::{Decomposition, decompose, order_boxes};
 use boxgrasp::hand::{HandModel, load_hand};
-use boxgrasp::input::{self, LoadOptions, Object, UpAxis, Units};
+use boxgrasp::input::{self, LoadOptions, Object, Units, UpAxis};
 use boxgrasp::math::Pose;
 use boxgrasp::planning::{self, CollisionChecker, PlanParams, align_hand, varied_pose};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+/// `../shared/data` beside the workspace, or `$BOXGRASP_DATA`.
 fn data_dir() -> PathBuf {
-    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data"))
+    std::env::var_os("BOXGRASP_DATA").map(PathBuf::from).unwrap_or_else(|| {
+        PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data"))
+    })
 }
 
 fn kettle(sample_points: Option<usize>) -> Option<Object> {
@@ -25,27 +30,16 @@ fn kettle(sample_points: Option<usize>) -> Option<Object> {
         eprintln!("skipped: {} not found", path.display());
         return None;
     }
-    let options = LoadOptions {
-        units: Some(Units::Millimetres),
-        up: UpAxis::Auto,
-        sample_points,
-        seed: 0,
-    };
+    let options =
+        LoadOptions { units: Some(Units::Millimetres), up: UpAxis::Auto, sample_points, seed: 0 };
     Some(input::load(path.to_str()?, &options).expect("the kettle loads").object)
 }
 
-/// Candidate poses as the planner makes them: aligned to the decomposition's first boxes, x_t
-/// across the whole box, alpha_t in +-40 degrees. A mix of colliding and free poses.
-fn candidate_poses(object: &Object, count: usize) -> Vec<Pose> {
-    let mut d = boxgrasp::decomposition::decompose(&object.points, &Default::default()).unwrap();
-    boxgrasp::decomposition::order_boxes(
-        &mut d,
-        Default::default(),
-        object.center(),
-        object.up,
-    );
+/// Candidate poses as the planner makes them: aligned to the first boxes of `decomposition`,
+/// x_t across the whole box, alpha_t in +-40 degrees. A mix of colliding and free poses.
+fn candidate_poses(object: &Object, decomposition: &Decomposition, count: usize) -> Vec<Pose> {
     let mut rng = ChaCha8Rng::seed_from_u64(1);
-    let leaves = &d.leaves[..d.leaves.len().min(5)];
+    let leaves = &decomposition.leaves[..decomposition.leaves.len().min(5)];
     (0..count)
         .map(|i| {
             let leaf = &leaves[i % leaves.len()];
@@ -57,15 +51,19 @@ fn candidate_poses(object: &Object, count: usize) -> Vec<Pose> {
         .collect()
 }
 
-fn bench_checks(c: &mut Criterion, name: &str, object: &Object, hand: &HandModel) {
+fn bench_checks(c: &mut Criterion, name: &str, object: &Object, hand: &HandModel, poses: &[Pose]) {
     let checker = CollisionChecker::for_object(object, hand);
-    let mixed = candidate_poses(object, 1000);
-    let free: Vec<Pose> = mixed.iter().copied().filter(|p| checker.check(p).is_none()).collect();
-    eprintln!("{name}: {} points, {} of {} candidate poses free", object.points.len(), free.len(), mixed.len());
+    let free: Vec<Pose> = poses.iter().copied().filter(|p| checker.check(p).is_none()).collect();
+    eprintln!(
+        "{name}: {} points, {} of {} candidate poses free",
+        object.points.len(),
+        free.len(),
+        poses.len()
+    );
     let mut group = c.benchmark_group(format!("collision/{name}"));
-    group.throughput(Throughput::Elements(mixed.len() as u64));
+    group.throughput(Throughput::Elements(poses.len() as u64));
     group.bench_function("candidate poses", |b| {
-        b.iter(|| mixed.iter().filter(|p| checker.check(black_box(p)).is_none()).count())
+        b.iter(|| poses.iter().filter(|p| checker.check(black_box(p)).is_none()).count())
     });
     if !free.is_empty() {
         group.throughput(Throughput::Elements(free.len() as u64));
@@ -78,26 +76,39 @@ fn bench_checks(c: &mut Criterion, name: &str, object: &Object, hand: &HandModel
 
 fn benches(c: &mut Criterion) {
     let hand = load_hand("softhand-paper").unwrap();
-    let Some(small) = kettle(None) else { return };
-    bench_checks(c, "kettle-8041", &small, &hand);
-    let Some(large) = kettle(Some(100_000)) else { return };
-    bench_checks(c, "kettle-100k", &large, &hand);
-
     let params = PlanParams::default();
-    let plan = planning::plan(&large, &hand, &params).unwrap();
+    let Some(small) = kettle(None) else { return };
+    let Some(large) = kettle(Some(100_000)) else { return };
+    // The same kettle surface: poses from the 8041-point decomposition suit both clouds.
+    let mut boxes = decompose(&small.points, &params.decompose).unwrap();
+    order_boxes(&mut boxes, params.order, small.center(), small.up);
+    let poses = candidate_poses(&small, &boxes, 2000);
+    bench_checks(c, "kettle-8041", &small, &hand, &poses);
+    bench_checks(c, "kettle-100k", &large, &hand, &poses);
+
+    let large_boxes = decompose(&large.points, &params.decompose).unwrap();
+    let plan =
+        planning::plan_on_decomposition(&large, &hand, &params, large_boxes.clone()).unwrap();
+    let checks: usize = plan.box_reports.iter().map(|r| r.sweep_checks + r.tries).sum();
     eprintln!(
-        "plan on 100k points: {} boxes, {} poses, rejections {:?}",
+        "plan on 100k points: {} boxes, {} poses from {checks} checks, rejections {:?}",
         plan.decomposition.leaves.len(),
         plan.grasps.len(),
         plan.rejections
     );
-    let mut group = c.benchmark_group("plan");
-    group.sample_size(20);
-    group.bench_function("kettle-100k default", |b| {
-        b.iter(|| planning::plan(black_box(&large), &hand, &params).unwrap())
-    });
-    group.bench_function("kettle-100k index only", |b| {
+    let mut group = c.benchmark_group("plan/kettle-100k");
+    group.sample_size(10);
+    group.bench_function("index", |b| {
         b.iter(|| CollisionChecker::for_object(black_box(&large), &hand))
+    });
+    group.bench_function("after decomposition", |b| {
+        b.iter(|| {
+            planning::plan_on_decomposition(black_box(&large), &hand, &params, large_boxes.clone())
+                .unwrap()
+        })
+    });
+    group.bench_function("whole plan", |b| {
+        b.iter(|| planning::plan(black_box(&large), &hand, &params).unwrap())
     });
     group.finish();
 }

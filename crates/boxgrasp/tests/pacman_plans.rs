@@ -4,11 +4,15 @@
 use std::path::PathBuf;
 
 use boxgrasp::hand::load_hand;
-use boxgrasp::input::{self, LoadOptions, UpAxis, Units};
+use boxgrasp::input::{self, LoadOptions, Units, UpAxis};
 use boxgrasp::planning::{self, PlanParams, Rejection, brute_force_check};
 
+/// `../shared/data/pacman/laser` beside the workspace, or under `$BOXGRASP_DATA`.
 fn pacman() -> PathBuf {
-    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/pacman/laser"))
+    let root = std::env::var_os("BOXGRASP_DATA").map(PathBuf::from).unwrap_or_else(|| {
+        PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data"))
+    });
+    root.join("pacman/laser")
 }
 
 const OBJECTS: [&str; 4] = [
@@ -40,15 +44,16 @@ fn the_default_plan_gives_200_poses_or_says_why_fewer() {
             plan.rejections
         );
         assert_eq!(plan.poses_wanted, 200);
-        let missing: u64 = [
-            Rejection::NoCollisionFreeRange,
-            Rejection::TriesExhausted,
-            Rejection::TooFewBoxes,
-        ]
-        .iter()
-        .map(|r| plan.rejected(*r))
-        .sum();
-        assert_eq!(plan.grasps.len() as u64 + missing, 200, "{name}: every missing pose has a reason");
+        let missing: u64 =
+            [Rejection::NoCollisionFreeRange, Rejection::TriesExhausted, Rejection::TooFewBoxes]
+                .iter()
+                .map(|r| plan.rejected(*r))
+                .sum();
+        assert_eq!(
+            plan.grasps.len() as u64 + missing,
+            200,
+            "{name}: every missing pose has a reason"
+        );
         assert!(!plan.grasps.is_empty(), "{name}: {:?}", plan.rejections);
         for g in &plan.grasps {
             let verdict = brute_force_check(

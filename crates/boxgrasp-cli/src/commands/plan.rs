@@ -125,15 +125,21 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     match &args.out {
         Some(path) => {
             output::write_atomic(path, json.as_bytes())?;
-            print!("{summary}");
-            println!("wrote {}", path.display());
+            emit(&mut std::io::stdout(), &format!("{summary}wrote {}\n", path.display()))
         }
         None => {
-            eprint!("{summary}");
-            print!("{json}");
+            emit(&mut std::io::stderr(), &summary)?;
+            emit(&mut std::io::stdout(), &json)
         }
     }
-    Ok(())
+}
+
+/// Write `text`; a reader that went away (`| head`) is not an error.
+fn emit(to: &mut impl std::io::Write, text: &str) -> anyhow::Result<()> {
+    match to.write_all(text.as_bytes()).and_then(|()| to.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
+        _ => Ok(()),
+    }
 }
 
 /// What a person wants to know: how many poses, from which boxes, and why not more.

@@ -83,6 +83,16 @@ pub fn align_hand(
     }
 }
 
+impl Alignment {
+    /// The same alignment with the hand turned half a turn about its palm normal: hand x = -a1.
+    /// The box fit's axis signs are arbitrary (method.md section 2), so both are equally
+    /// "aligned"; they differ in which side of the box the thumb is on.
+    pub fn flipped(&self) -> Alignment {
+        let turn = Pose::from_rotation(crate::math::Quat::from_rotation_z(std::f64::consts::PI));
+        Alignment { object_from_hand: self.object_from_hand * turn, ..*self }
+    }
+}
+
 /// The pose varied from the aligned one: `T = T_hand * Trans(x_t along hand x) * Rot_x(alpha_t)`
 /// (method.md section 6).
 pub fn varied_pose(aligned: &Pose, x_t_m: f64, alpha_t_rad: f64) -> Pose {
@@ -131,6 +141,18 @@ mod tests {
         assert!((a.face_normal - Vec3::X).length() < 1e-12, "from outside: +x");
         assert!((a.object_from_hand.translation.x - (0.08 + 0.01 + 0.005)).abs() < 1e-12);
         assert!(r.x_axis.dot(Vec3::Z).abs() > 1.0 - 1e-12, "palm width along the height");
+    }
+
+    #[test]
+    fn flipping_turns_the_hand_about_its_palm_normal() {
+        let lying = box_at(Quat::IDENTITY, Vec3::new(0.0, 0.0, 0.025), Vec3::new(0.1, 0.05, 0.025));
+        let a = align_hand(&lying, Vec3::Z, Vec3::ZERO, 0.005);
+        let f = a.flipped();
+        let (r, q) = (a.object_from_hand.rotation_matrix(), f.object_from_hand.rotation_matrix());
+        assert!((q.x_axis + r.x_axis).length() < 1e-12);
+        assert!((q.y_axis + r.y_axis).length() < 1e-12);
+        assert!((q.z_axis - r.z_axis).length() < 1e-12);
+        assert_eq!(f.object_from_hand.translation, a.object_from_hand.translation);
     }
 
     #[test]

@@ -119,9 +119,11 @@ pub struct BoxReport {
     pub box_id: usize,
     pub node_id: usize,
     pub alignment: Alignment,
+    /// Whether the hand was turned half a turn (hand x = -a1) for a longer x_t range.
+    pub flipped: bool,
     /// The collision-free x_t range, `None` when the sweep found none.
     pub x_range_m: Option<(f64, f64)>,
-    /// Sweep positions checked.
+    /// Sweep positions checked (both hand x signs).
     pub sweep_checks: usize,
     /// Poses drawn and poses kept.
     pub tries: usize,
@@ -163,11 +165,34 @@ impl Plan {
 /// box the decomposition does not have, or a decomposition error.
 pub fn plan(object: &Object, hand: &HandModel, params: &PlanParams) -> Result<Plan> {
     validate(object, hand, params)?;
-    let standoff_m = params.standoff_m.unwrap_or(hand.standoff_m);
     match params.method {
-        Method::Mvbb => plan_on_boxes(object, hand, params, standoff_m),
-        Method::Surface => Ok(plan_on_surface(object, params, standoff_m)),
+        Method::Mvbb => {
+            let decomposition = decomposition::decompose(&object.points, &params.decompose)?;
+            let standoff_m = params.standoff_m.unwrap_or(hand.standoff_m);
+            plan_on_boxes(object, hand, params, standoff_m, decomposition)
+        }
+        Method::Surface => {
+            let standoff_m = params.standoff_m.unwrap_or(hand.standoff_m);
+            Ok(plan_on_surface(object, params, standoff_m))
+        }
     }
+}
+
+/// [`plan`]'s mvbb method on a decomposition of `object.points` made beforehand (so that
+/// `simulate`, `evaluate` and benchmarks can reuse one); `params.decompose` and `params.method`
+/// are not looked at. The leaves are reordered by `params.order`.
+///
+/// # Errors
+/// As [`plan`].
+pub fn plan_on_decomposition(
+    object: &Object,
+    hand: &HandModel,
+    params: &PlanParams,
+    decomposition: Decomposition,
+) -> Result<Plan> {
+    validate(object, hand, params)?;
+    let standoff_m = params.standoff_m.unwrap_or(hand.standoff_m);
+    plan_on_boxes(object, hand, params, standoff_m, decomposition)
 }
 
 fn validate(object: &Object, hand: &HandModel, params: &PlanParams) -> Result<()> {
@@ -224,8 +249,8 @@ fn plan_on_boxes(
     hand: &HandModel,
     params: &PlanParams,
     standoff_m: f64,
+    mut decomposition: Decomposition,
 ) -> Result<Plan> {
-    let mut decomposition = decomposition::decompose(&object.points, &params.decompose)?;
     let center = object.center();
     decomposition::order_boxes(&mut decomposition, params.order, center, object.up);
     let box_count = match &params.box_selection {
@@ -239,24 +264,37 @@ fn plan_on_boxes(
     let mut box_reports = Vec::new();
     let per_box = params.per_box;
     for (box_id, leaf) in decomposition.leaves.iter().enumerate().take(box_count) {
-        let alignment = align_hand(&leaf.oriented_box, object.up, center, standoff_m);
+        // Hand x = a1 or -a1 (the thumb on one side of the box or the other): the one with the
+        // longer collision-free x_t range, a1 on a tie.
+        let a1 = align_hand(&leaf.oriented_box, object.up, center, standoff_m);
+        let candidates = [a1, a1.flipped()].map(|alignment| {
+            let range =
+                collision_free_x_range(&checker, &alignment.object_from_hand, a1.half_length_m);
+            (alignment, range)
+        });
+        let length =
+            |r: &std::result::Result<XRange, usize>| r.as_ref().map_or(-1.0, |r| r.max_m - r.min_m);
+        let flipped = length(&candidates[1].1) > length(&candidates[0].1);
+        let [(alignment, range), _] =
+            if flipped { [candidates[1], candidates[0]] } else { candidates };
+        let sweep_checks = candidates.iter().map(|(_, r)| match r {
+            Ok(r) => r.checks,
+            Err(checks) => *checks,
+        });
         let aligned = alignment.object_from_hand;
         let mut report = BoxReport {
             box_id,
             node_id: leaf.node_id,
             alignment,
+            flipped,
             x_range_m: None,
-            sweep_checks: 0,
+            sweep_checks: sweep_checks.sum(),
             tries: 0,
             kept: 0,
         };
-        match collision_free_x_range(&checker, &aligned, alignment.half_length_m) {
-            Err(checks) => {
-                report.sweep_checks = checks;
-                count(Rejection::NoCollisionFreeRange, per_box as u64);
-            }
+        match range {
+            Err(_) => count(Rejection::NoCollisionFreeRange, per_box as u64),
             Ok(range) => {
-                report.sweep_checks = range.checks;
                 report.x_range_m = Some((range.min_m, range.max_m));
                 // One stream per box: a box's poses do not depend on how many tries others took.
                 let mut rng = ChaCha8Rng::seed_from_u64(params.seed);

@@ -114,7 +114,8 @@ impl PointTree {
                 let leaf = &points[node.start as usize..node.end as usize];
                 leaf.iter().fold((leaf[0], leaf[0]), |(lo, hi), p| (lo.min(*p), hi.max(*p)))
             } else {
-                let (a, b) = (bounds[node.first_child as usize], bounds[node.first_child as usize + 1]);
+                let (a, b) =
+                    (bounds[node.first_child as usize], bounds[node.first_child as usize + 1]);
                 (a.0.min(b.0), a.1.max(b.1))
             };
             let (lo, hi) = bounds[id];
