@@ -374,10 +374,8 @@ fn select_boxes(decomposition: &mut Decomposition, selection: &[usize]) -> Resul
 
 /// The baseline looks at no hand box: it does no collision filtering.
 fn plan_on_surface(object: &Object, params: &PlanParams, standoff_m: f64) -> Plan {
-    let tree = PointTree::new(&object.points);
     let poses = surface_poses(
         object,
-        &tree,
         params.surface_points,
         params.surface_rotations,
         standoff_m,

@@ -13,10 +13,10 @@ use crate::math::{Mat3, Pose, Vec3};
 const NORMAL_NEIGHBOURS: usize = 16;
 
 /// `object_from_hand` of every baseline pose: `points` seeded surface points, `rotations` turns
-/// about the palm normal in equal steps (8 gives the paper's 45 degrees) at each.
+/// about the palm normal in equal steps (8 gives the paper's 45 degrees) at each. A mesh gives
+/// its vertices and their normals; a point cloud gets normals from its nearest neighbours.
 pub fn surface_poses(
     object: &Object,
-    tree: &PointTree,
     points: usize,
     rotations: usize,
     standoff_m: f64,
@@ -34,11 +34,13 @@ pub fn surface_poses(
                 .collect()
         }
         None => {
-            rand::seq::index::sample(&mut rng, object.points.len(), points.min(object.points.len()))
+            let tree = PointTree::new(&object.points);
+            let count = points.min(object.points.len());
+            rand::seq::index::sample(&mut rng, object.points.len(), count)
                 .into_iter()
                 .map(|i| {
                     let p = object.points[i];
-                    (p, estimated_normal(&object.points, tree, p, center, object.up))
+                    (p, estimated_normal(&object.points, &tree, p, center, object.up))
                 })
                 .collect()
         }
@@ -141,8 +143,7 @@ mod tests {
             }
         }
         let obj = object(points.clone(), None);
-        let tree = PointTree::new(&points);
-        let poses = surface_poses(&obj, &tree, 100, 8, 0.005, 7);
+        let poses = surface_poses(&obj, 100, 8, 0.005, 7);
         assert_eq!(poses.len(), 800);
         for pose in &poses {
             let radial = (pose.translation - Vec3::new(0.0, 0.0, 0.05)).normalize();
@@ -154,8 +155,8 @@ mod tests {
         // Eight turns of 45 degrees about the same normal.
         let (a, b) = (poses[0].rotation_matrix(), poses[1].rotation_matrix());
         assert!((a.x_axis.dot(b.x_axis) - 45f64.to_radians().cos()).abs() < 1e-9);
-        assert_eq!(surface_poses(&obj, &tree, 100, 8, 0.005, 7), poses);
-        assert_ne!(surface_poses(&obj, &tree, 100, 8, 0.005, 8), poses);
+        assert_eq!(surface_poses(&obj, 100, 8, 0.005, 7), poses);
+        assert_ne!(surface_poses(&obj, 100, 8, 0.005, 8), poses);
     }
 
     #[test]
