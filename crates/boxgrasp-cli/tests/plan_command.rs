@@ -67,7 +67,7 @@ fn bad_input_is_a_clear_error() {
         "{unknown}"
     );
     let missing = error_of(&["plan", "builtin:mug", "--order", "999"]);
-    assert!(missing.contains("names box 999"), "{missing}");
+    assert!(missing.contains("box 999 is not a leaf"), "{missing}");
     let order = error_of(&["plan", "builtin:mug", "--order", "biggest"]);
     assert!(order.contains("outermost"), "{order}");
     let zero = error_of(&["plan", "builtin:mug", "--per-box", "0"]);

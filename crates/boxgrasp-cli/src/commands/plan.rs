@@ -6,11 +6,10 @@ use std::path::PathBuf;
 use anyhow::Context;
 use boxgrasp::decomposition::BoxOrder;
 use boxgrasp::hand::{self, HandModel};
-use boxgrasp::math::Vec3;
 use boxgrasp::output;
 use boxgrasp::planning::{self, Method, Plan, PlanParams, Rejection};
 
-use super::decomposition_args::DecompositionArgs;
+use super::decomposition_args::{BoxOrderArg, DecompositionArgs, parse_box_order};
 use super::object::ObjectArgs;
 
 /// Options of `boxgrasp plan`.
@@ -33,8 +32,8 @@ pub struct Args {
     pub per_box: usize,
     /// Which boxes first: outermost, largest, topmost, closest:X,Y,Z (metres, object frame), or
     /// a list of box node ids (as `boxgrasp decompose` prints them), e.g. `3,5`.
-    #[arg(long, default_value = "outermost", value_parser = parse_order)]
-    pub order: OrderArg,
+    #[arg(long, default_value = "outermost", value_parser = parse_box_order)]
+    pub order: BoxOrderArg,
     /// Seed of every random choice.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -54,46 +53,11 @@ pub enum MethodArg {
     Surface,
 }
 
-/// A box order criterion, or explicit box node ids.
-#[derive(Clone, Debug)]
-pub enum OrderArg {
-    Criterion(BoxOrder),
-    Nodes(Vec<usize>),
-}
-
-fn parse_order(text: &str) -> Result<OrderArg, String> {
-    let criterion = |order| Ok(OrderArg::Criterion(order));
-    match text {
-        "outermost" => return criterion(BoxOrder::Outermost),
-        "largest" => return criterion(BoxOrder::Largest),
-        "topmost" => return criterion(BoxOrder::Topmost),
-        _ => {}
-    }
-    if let Some(point) = text.strip_prefix("closest:") {
-        let values: Vec<f64> = point
-            .split(',')
-            .map(|v| v.trim().parse())
-            .collect::<Result<_, _>>()
-            .map_err(|_| format!("`{point}`: closest: needs three numbers X,Y,Z in metres"))?;
-        let [x, y, z] = values[..] else {
-            return Err(format!("`{point}`: closest: needs three numbers X,Y,Z in metres"));
-        };
-        return criterion(BoxOrder::ClosestTo(Vec3::new(x, y, z)));
-    }
-    let ids: Result<Vec<usize>, _> = text.split(',').map(|v| v.trim().parse()).collect();
-    match ids {
-        Ok(ids) if !ids.is_empty() => Ok(OrderArg::Nodes(ids)),
-        _ => Err(format!(
-            "`{text}`: give outermost, largest, topmost, closest:X,Y,Z or box node ids like 3,5"
-        )),
-    }
-}
-
 impl Args {
     fn params(&self) -> PlanParams {
         let (order, box_selection) = match &self.order {
-            OrderArg::Criterion(order) => (*order, None),
-            OrderArg::Nodes(ids) => (BoxOrder::Outermost, Some(ids.clone())),
+            BoxOrderArg::Criterion(order) => (*order, None),
+            BoxOrderArg::Nodes(ids) => (BoxOrder::Outermost, Some(ids.clone())),
         };
         PlanParams {
             method: match self.method {

@@ -254,7 +254,10 @@ fn plan_on_boxes(
     let center = object.center();
     decomposition::order_boxes(&mut decomposition, params.order, center, object.up);
     let box_count = match &params.box_selection {
-        Some(selection) => select_boxes(&mut decomposition, selection)?,
+        Some(node_ids) => {
+            decomposition::order_boxes_by_node_ids(&mut decomposition, node_ids)?;
+            node_ids.len()
+        }
         None => params.boxes,
     };
     let checker = CollisionChecker::for_object(object, hand);
@@ -338,38 +341,6 @@ fn plan_on_boxes(
         box_reports,
         rejections,
     })
-}
-
-/// Put the selected leaves (by `node_id`) first, in the given order; the rest keep their order
-/// after them. Returns how many were selected.
-fn select_boxes(decomposition: &mut Decomposition, selection: &[usize]) -> Result<usize> {
-    let leaves = &mut decomposition.leaves;
-    let mut chosen = Vec::with_capacity(selection.len());
-    for (i, &node_id) in selection.iter().enumerate() {
-        if selection[..i].contains(&node_id) {
-            return Err(Error::Parameter {
-                name: "order",
-                message: format!("box {node_id} is named twice: name each box once"),
-            });
-        }
-        let Some(at) = leaves.iter().position(|l| l.node_id == node_id) else {
-            let mut ids: Vec<usize> = leaves.iter().map(|l| l.node_id).collect();
-            ids.extend(chosen.iter().map(|l: &decomposition::BoxNode| l.node_id));
-            ids.sort_unstable();
-            return Err(Error::Parameter {
-                name: "order",
-                message: format!(
-                    "names box {node_id}, but the decomposition's boxes are {ids:?} (their \
-                     node_id, as `boxgrasp decompose` prints them)"
-                ),
-            });
-        };
-        chosen.push(leaves.remove(at));
-    }
-    let count = chosen.len();
-    chosen.append(leaves);
-    *leaves = chosen;
-    Ok(count)
 }
 
 /// The baseline looks at no hand box: it does no collision filtering.

@@ -199,7 +199,7 @@ fn a_box_selection_picks_boxes_by_node_id_and_refuses_missing_ones() {
     assert_eq!(plan.box_reports[0].node_id, node);
     let missing = PlanParams { box_selection: Some(vec![node + 1000]), ..PlanParams::default() };
     let message = super::plan(&object, &hand, &missing).unwrap_err().to_string();
-    assert!(message.contains(&format!("names box {}", node + 1000)), "{message}");
+    assert!(message.contains(&format!("box {} is not a leaf", node + 1000)), "{message}");
 }
 
 #[test]
