@@ -77,7 +77,8 @@ pub fn mug_scene(n_points: usize, poses: usize) -> Scene {
 
 /// Decode a PNG: (width, height, RGB bytes).
 pub fn decode_png(bytes: &[u8]) -> (u32, u32, Vec<u8>) {
-    let decoder = png::Decoder::new(bytes);
+    let mut decoder = png::Decoder::new(bytes);
+    decoder.set_transformations(png::Transformations::EXPAND); // palette to RGB
     let mut reader = decoder.read_info().expect("a valid PNG header");
     let mut rgb = vec![0; reader.output_buffer_size()];
     let info = reader.next_frame(&mut rgb).expect("valid PNG data");
