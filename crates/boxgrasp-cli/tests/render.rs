@@ -68,33 +68,68 @@ fn grasps_and_results_are_drawn_and_foreign_results_refused() {
         plan["grasps"].as_array().unwrap().iter().map(|g| g["id"].as_u64().unwrap()).collect();
     assert!(!ids.is_empty());
 
+    // The results file of `boxgrasp simulate`: one outcome per criterion per trial.
     let results = dir.join("results.json");
-    let entries: Vec<_> = ids
+    let trials: Vec<_> = ids
         .iter()
-        .map(|id| serde_json::json!({ "grasp_id": id, "success": id % 2 == 0 }))
+        .map(|id| {
+            let outcome = if id % 2 == 0 { "success" } else { "failure" };
+            serde_json::json!({
+                "grasp_id": id,
+                "criteria": [{ "criterion": "paper", "outcome": outcome }],
+            })
+        })
         .collect();
-    std::fs::write(
-        &results,
-        serde_json::to_string(&serde_json::json!({ "results": entries })).unwrap(),
-    )
-    .unwrap();
+    let results_json = serde_json::json!({ "object": plan["object"], "trials": trials });
+    std::fs::write(&results, serde_json::to_string(&results_json).unwrap()).unwrap();
+    let g = grasps.to_str().unwrap();
+    let r = results.to_str().unwrap();
     let out = dir.join("figure.png");
     let (ok, stderr) = boxgrasp(&[
         "render",
         "builtin:mug",
         "--grasps",
-        grasps.to_str().unwrap(),
+        g,
         "--results",
-        results.to_str().unwrap(),
+        r,
         "--out",
         out.to_str().unwrap(),
     ]);
     assert!(ok, "{stderr}");
     assert!(out.exists());
+    let map = dir.join("map.svg");
+    let (ok, stderr) = boxgrasp(&[
+        "render",
+        "builtin:mug",
+        "--grasps",
+        g,
+        "--results",
+        r,
+        "--success-map",
+        "--out",
+        map.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    let svg = std::fs::read_to_string(&map).unwrap();
+    assert!(svg.contains("x_t (mm)") && svg.contains("simulated poses held"), "not a success map");
+    // A criterion the results do not have is refused, naming it.
+    let refused = dir.join("refused.png");
+    let (ok, stderr) = boxgrasp(&[
+        "render",
+        "builtin:mug",
+        "--grasps",
+        g,
+        "--results",
+        r,
+        "--success-criterion",
+        "lift",
+        "--out",
+        refused.to_str().unwrap(),
+    ]);
+    assert!(!ok && stderr.contains("no `lift` criterion"), "{stderr}");
 
     let foreign = dir.join("foreign.json");
     std::fs::write(&foreign, r#"[{"grasp_id": 9999, "success": true}]"#).unwrap();
-    let refused = dir.join("refused.png");
     let (ok, stderr) = boxgrasp(&[
         "render",
         "builtin:mug",

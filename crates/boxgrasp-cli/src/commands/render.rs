@@ -4,11 +4,11 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use boxgrasp::decomposition::{BoxOrder, decompose, order_boxes};
+use boxgrasp::decomposition::decompose;
 use boxgrasp::output::PlanFile;
-use boxgrasp_render::{OutputFormat, Scene, View};
+use boxgrasp_render::{Outcome, OutputFormat, PoseOutcomes, Scene, SuccessSample, View};
 
-use super::decomposition_args::DecompositionArgs;
+use super::decomposition_args::{BoxOrderArg, DecompositionArgs, parse_box_order};
 use super::object::ObjectArgs;
 mod pose_outcomes;
 
@@ -26,6 +26,17 @@ pub struct Args {
     /// Results file written by `boxgrasp simulate`: poses drawn green (held) or red (failed).
     #[arg(long, value_name = "RESULTS.json", requires = "grasps")]
     pub results: Option<PathBuf>,
+    /// With --results: which success criterion colours the poses (`paper`, `lift`); default:
+    /// the first the results list.
+    #[arg(long, value_name = "NAME", requires = "results")]
+    pub success_criterion: Option<String>,
+    /// With --results: draw the success map (x_t against alpha_t per box, the paper's Fig. 8)
+    /// instead of the views.
+    #[arg(long, requires = "results")]
+    pub success_map: bool,
+    /// Without --grasps: which box comes first (as `decompose --order`).
+    #[arg(long, default_value = "outermost", value_parser = parse_box_order)]
+    pub order: BoxOrderArg,
     /// The hand drawn at each pose (preset name or TOML file); default: the grasps file's hand.
     #[arg(long)]
     pub hand: Option<String>,
@@ -66,26 +77,63 @@ impl ViewArg {
 pub fn run(args: Args) -> anyhow::Result<()> {
     // Refuse a bad output name before any work.
     let format = OutputFormat::from_path(&args.out)?;
+    if args.success_map && format == OutputFormat::Glb {
+        anyhow::bail!(
+            "{}: a success map is a figure: write it as .png or .svg",
+            args.out.display()
+        );
+    }
     let loaded = args.object.load()?;
     let object = &loaded.object;
+    let mut plan_file = None;
     let mut scene = match &args.grasps {
         Some(path) => {
             let plan = read_plan_file(path)?;
             let hand_name = args.hand.clone().unwrap_or_else(|| plan.hand.name.clone());
             let hand = boxgrasp::hand::load_hand(&hand_name)
                 .with_context(|| format!("cannot draw the hand poses of {}", path.display()))?;
-            Scene::from_plan_file(object, &plan, &hand)
-                .with_context(|| path.display().to_string())?
+            let scene = Scene::from_plan_file(object, &plan, &hand)
+                .with_context(|| path.display().to_string())?;
+            plan_file = Some(plan);
+            scene
         }
         None => {
             let mut decomposition = decompose(&object.points, &args.decomposition.params())?;
-            order_boxes(&mut decomposition, BoxOrder::Outermost, object.center(), object.up);
+            args.order.apply(&mut decomposition, object.center(), object.up)?;
             Scene::from_decomposition(object, &decomposition)
         }
     };
+    let mut outcomes = PoseOutcomes::new();
     if let Some(path) = &args.results {
-        let outcomes = read_pose_outcomes(path, object)?;
+        outcomes = read_pose_outcomes(path, object, args.success_criterion.as_deref())?;
         scene.apply_outcomes(&outcomes).with_context(|| path.display().to_string())?;
+    }
+    if let (true, Some(plan)) = (args.success_map, &plan_file) {
+        let samples: Vec<SuccessSample> = plan
+            .grasps
+            .iter()
+            .filter_map(|g| {
+                let success = match outcomes.get(g.id)? {
+                    Outcome::Success => true,
+                    Outcome::Failure => false,
+                    Outcome::Invalid => return None,
+                };
+                Some(SuccessSample {
+                    box_id: g.box_id?,
+                    x_t_m: g.x_t_m,
+                    alpha_t_rad: g.alpha_t_rad,
+                    success,
+                })
+            })
+            .collect();
+        let skipped = outcomes.len() - samples.len();
+        boxgrasp_render::write_success_map(&args.out, &object.source, &samples)?;
+        eprintln!(
+            "wrote {} ({} simulated poses; {skipped} invalid or without a box left out)",
+            args.out.display(),
+            samples.len()
+        );
+        return Ok(());
     }
     if let Some(max) = args.max_poses {
         scene.thin_poses(max);

@@ -1,10 +1,9 @@
-//! Reading a results file of `boxgrasp simulate` into the plain pose-id -> outcome map the
-//! figures colour poses with.
+//! Reading trial results into the plain pose-id -> outcome map the figures colour poses with.
 //!
-//! The reader takes the simulator's list of per-pose results: the list itself or an object
-//! holding it (under `results`, `trials` or `poses`); each entry names its pose by `grasp_id`,
-//! `pose_id` or `id` and its outcome by a `success` flag or an `outcome` string (`success`,
-//! `failure`, `invalid`). A top-level `object.fingerprint` is checked against the object.
+//! Two forms are read: the results file of `boxgrasp simulate` (`trials`, each with its
+//! `grasp_id` and one `outcome` per success criterion in `criteria`), and a plain list of
+//! `{"grasp_id": N, "success": true|false}` for results from another simulator or a real robot.
+//! When the file names its object (`object.fingerprint`), it must be the object drawn.
 
 use std::path::Path;
 
@@ -13,8 +12,13 @@ use boxgrasp::input::Object;
 use boxgrasp_render::{Outcome, PoseOutcomes};
 use serde_json::Value;
 
-/// Read `path` and check it belongs to `object`.
-pub fn read_pose_outcomes(path: &Path, object: &Object) -> anyhow::Result<PoseOutcomes> {
+/// Read `path`, taking the outcome of `criterion` (default: the first one each trial lists),
+/// and check it belongs to `object`.
+pub fn read_pose_outcomes(
+    path: &Path,
+    object: &Object,
+    criterion: Option<&str>,
+) -> anyhow::Result<PoseOutcomes> {
     let shown = path.display();
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("{shown}: cannot read the results file"))?;
@@ -30,21 +34,21 @@ pub fn read_pose_outcomes(path: &Path, object: &Object) -> anyhow::Result<PoseOu
     }
     let entries = match &json {
         Value::Array(entries) => entries,
-        Value::Object(fields) => ["results", "trials", "poses"]
-            .iter()
-            .find_map(|key| fields.get(*key).and_then(Value::as_array))
-            .with_context(|| format!("{shown}: no list of per-pose results (`results`) found"))?,
+        Value::Object(fields) => {
+            fields.get("trials").and_then(Value::as_array).with_context(|| {
+                format!("{shown}: no `trials` list: not a results file of `boxgrasp simulate`")
+            })?
+        }
         _ => bail!("{shown}: not a results file of `boxgrasp simulate`"),
     };
     let mut outcomes = PoseOutcomes::new();
     for (i, entry) in entries.iter().enumerate() {
-        let id = ["grasp_id", "pose_id", "id"]
-            .iter()
-            .find_map(|key| entry.get(*key).and_then(Value::as_u64))
-            .with_context(|| format!("{shown}: result {i} has no pose id (`grasp_id`)"))?;
-        let outcome = outcome_of(entry).with_context(|| {
-            format!("{shown}: result {i} (pose {id}) has no `success` flag or `outcome`")
-        })?;
+        let id = entry
+            .get("grasp_id")
+            .and_then(Value::as_u64)
+            .with_context(|| format!("{shown}: trial {i} has no `grasp_id`"))?;
+        let outcome = outcome_of(entry, criterion)
+            .map_err(|e| anyhow::anyhow!("{shown}: trial {i} (pose {id}): {e}"))?;
         if outcomes.insert(id as usize, outcome).is_some() {
             bail!("{shown}: pose {id} has two results; give one result per pose");
         }
@@ -52,23 +56,27 @@ pub fn read_pose_outcomes(path: &Path, object: &Object) -> anyhow::Result<PoseOu
     Ok(outcomes)
 }
 
-fn outcome_of(entry: &Value) -> Option<Outcome> {
-    let by_name = |name: &str| match name.to_ascii_lowercase().as_str() {
-        "success" | "succeeded" | "held" => Some(Outcome::Success),
-        "failure" | "failed" | "fail" | "dropped" => Some(Outcome::Failure),
-        "invalid" => Some(Outcome::Invalid),
-        _ => None,
-    };
-    if let Some(name) = entry.get("outcome").and_then(Value::as_str) {
-        return by_name(name);
+fn outcome_of(entry: &Value, criterion: Option<&str>) -> Result<Outcome, String> {
+    if let Some(criteria) = entry.get("criteria").and_then(Value::as_array) {
+        let chosen = match criterion {
+            Some(name) => criteria
+                .iter()
+                .find(|c| c.get("criterion").and_then(Value::as_str) == Some(name))
+                .ok_or_else(|| {
+                    format!("no `{name}` criterion (simulate with `--criterion {name}` or `both`)")
+                })?,
+            None => criteria.first().ok_or("no criterion results")?,
+        };
+        return match chosen.get("outcome").and_then(Value::as_str) {
+            Some("success") => Ok(Outcome::Success),
+            Some("failure") => Ok(Outcome::Failure),
+            Some("invalid") => Ok(Outcome::Invalid),
+            _ => Err("an outcome that is not success, failure or invalid".into()),
+        };
     }
-    if entry.get("valid").and_then(Value::as_bool) == Some(false) {
-        return Some(Outcome::Invalid);
-    }
-    match entry.get("success")? {
-        Value::Bool(true) => Some(Outcome::Success),
-        Value::Bool(false) => Some(Outcome::Failure),
-        Value::String(name) => by_name(name),
-        _ => None,
+    match entry.get("success").and_then(Value::as_bool) {
+        Some(true) => Ok(Outcome::Success),
+        Some(false) => Ok(Outcome::Failure),
+        None => Err("neither `criteria` outcomes nor a `success` flag".into()),
     }
 }
