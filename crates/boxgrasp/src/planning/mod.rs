@@ -157,8 +157,23 @@ impl Plan {
 /// Plan grasps of `object` with `hand`.
 ///
 /// mvbb (the paper's method): decompose, order the boxes, align the hand to each of the first
-/// `boxes`, sweep x_t for its collision-free range and draw `per_box` collision-free variations.
-/// surface (the baseline): unfiltered poses along the normals of random surface points.
+/// `boxes` (hand x along +a1 or -a1, whichever has the longer collision-free x_t range: the box
+/// fit's axis signs are arbitrary, the thumb's side is not), sweep x_t for that range and draw
+/// `per_box` collision-free variations, each box with its own seeded random stream.
+/// surface (the baseline): unfiltered poses along the normals of random surface points, with
+/// `x_t_m = alpha_t_rad = 0` and no box.
+///
+/// ```
+/// use boxgrasp::input::{LoadOptions, UpAxis, load};
+/// use boxgrasp::planning::{PlanParams, plan};
+/// let mug = load("builtin:mug", &LoadOptions { up: UpAxis::Auto, ..LoadOptions::default() })
+///     .unwrap()
+///     .object;
+/// let hand = boxgrasp::hand::load_hand("softhand-paper").unwrap();
+/// let plan = plan(&mug, &hand, &PlanParams::default()).unwrap();
+/// assert_eq!(plan.poses_wanted, 200);
+/// assert!(!plan.grasps.is_empty());
+/// ```
 ///
 /// # Errors
 /// Invalid parameters, an object smaller than the hand's finger width, a box selection naming a

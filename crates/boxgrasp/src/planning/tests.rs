@@ -93,6 +93,15 @@ fn a_flat_box_is_grasped_from_above_along_its_longest_side() {
 }
 
 #[test]
+fn the_standoff_can_be_overridden() {
+    let hand = load_hand("softhand-paper").unwrap();
+    let params = PlanParams { standoff_m: Some(0.02), ..one_box() };
+    let plan = plan(&lying_box(), &hand, &params).unwrap();
+    let aligned = plan.box_reports[0].alignment.object_from_hand.translation;
+    assert!((aligned.z - 0.07).abs() < 1e-9, "{aligned:?}");
+}
+
+#[test]
 fn an_upright_box_is_grasped_from_the_side() {
     let object = upright_box();
     let hand = load_hand("softhand-paper").unwrap();
