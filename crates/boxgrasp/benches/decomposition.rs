@@ -1,1 +1,49 @@
-fn main() {}
+//! Criterion benchmarks of issue 3: the whole decomposition of the PaCMan kettle (its 8041
+//! vertices), of 100k and 1M surface samples of its mesh, and the min-volume root box of 100k
+//! points. Run: `cargo bench -p boxgrasp --bench decomposition -- --warm-up-time 1
+//! --measurement-time 3`.
+
+#[path = "../tests/support/pacman.rs"]
+mod pacman;
+
+use std::hint::black_box;
+
+use boxgrasp::decomposition::{DecomposeParams, decompose};
+use boxgrasp::geometry::{min_volume_box, pca_box};
+use criterion::{Criterion, criterion_group, criterion_main};
+
+fn kettle() -> Option<pacman::Mesh> {
+    let (_, path) = pacman::laser_objects().into_iter().find(|(n, _)| n == "kettle")?;
+    Some(pacman::read_scan(&path))
+}
+
+fn benches(c: &mut Criterion) {
+    let Some(mesh) = kettle() else { return };
+    let settings =
+        [("min-volume", DecomposeParams::default()), ("paper", DecomposeParams::paper())];
+    let mut group = c.benchmark_group("decompose");
+    group.sample_size(10);
+    let clouds = [
+        ("kettle-8041", mesh.vertices.clone()),
+        ("kettle-100k", pacman::surface_sample(&mesh, 100_000, 1)),
+        ("kettle-1M", pacman::surface_sample(&mesh, 1_000_000, 1)),
+    ];
+    for (name, points) in &clouds {
+        for (label, params) in &settings {
+            group.bench_function(format!("{name}/{label}"), |b| {
+                b.iter(|| decompose(black_box(points), params).unwrap())
+            });
+        }
+    }
+    group.finish();
+    let mut group = c.benchmark_group("root-box");
+    group.sample_size(20);
+    let points = &clouds[1].1;
+    group
+        .bench_function("kettle-100k/min-volume", |b| b.iter(|| min_volume_box(black_box(points))));
+    group.bench_function("kettle-100k/pca", |b| b.iter(|| pca_box(black_box(points))));
+    group.finish();
+}
+
+criterion_group!(decomposition, benches);
+criterion_main!(decomposition);

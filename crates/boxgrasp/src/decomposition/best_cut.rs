@@ -4,6 +4,8 @@
 //! axis and sweeping prefix and suffix extremes makes every candidate O(1): O(n log n) per node
 //! instead of the authors' O(n^2).
 
+use rayon::slice::ParallelSliceMut;
+
 use super::CutCost;
 use crate::math::{Real, Vec3};
 
@@ -33,8 +35,9 @@ pub fn best_cut(local: &[Vec3], min_points: usize, cut_cost: CutCost) -> Option<
     if n < 2 * min_points {
         return None;
     }
-    let mut order: Vec<(u64, u32)> = Vec::with_capacity(n);
-    let mut sorted = vec![0.0; n];
+    // Rows sorted along the cut axis: (sort key, other coordinate b, other coordinate c), so the
+    // sweeps below read memory in order.
+    let mut rows: Vec<(u64, Real, Real)> = Vec::with_capacity(n);
     // Suffix extremes of the two other coordinates: [min b, max b, min c, max c].
     let mut suffix = vec![[0.0; 4]; n];
     let mut best: Option<(Real, Cut)> = None;
@@ -44,34 +47,38 @@ pub fn best_cut(local: &[Vec3], min_points: usize, cut_cost: CutCost) -> Option<
             1 => [0, 2],
             _ => [0, 1],
         };
-        order.clear();
-        order.extend(local.iter().enumerate().map(|(i, p)| (sortable_bits(p[axis]), i as u32)));
-        order.sort_unstable();
-        for (slot, &(_, i)) in sorted.iter_mut().zip(&order) {
-            *slot = local[i as usize][axis] + 0.0;
+        rows.clear();
+        rows.extend(local.iter().map(|p| (sortable_bits(p[axis]), p[others[0]], p[others[1]])));
+        // Rows with equal keys may end in any order: only cuts between distinct values count,
+        // and their sides do not depend on it.
+        if n > PARALLEL_SORT_ROWS {
+            rows.par_sort_unstable_by_key(|r| r.0);
+        } else {
+            rows.sort_unstable_by_key(|r| r.0);
         }
+        let value = |k: usize| from_sortable_bits(rows[k].0);
         let mut acc = [Real::INFINITY, Real::NEG_INFINITY, Real::INFINITY, Real::NEG_INFINITY];
-        for k in (0..n).rev() {
-            let p = local[order[k].1 as usize];
-            acc = extend(acc, p[others[0]], p[others[1]]);
-            suffix[k] = acc;
+        for (slot, row) in suffix.iter_mut().zip(&rows).rev() {
+            acc = extend(acc, row.1, row.2);
+            *slot = acc;
         }
         let whole = suffix[0];
-        let span = sorted[n - 1] - sorted[0];
+        let (lowest, highest) = (value(0), value(n - 1));
+        let span = highest - lowest;
         let face_areas = [span * (whole[1] - whole[0]), span * (whole[3] - whole[2])];
         let mut prefix = [Real::INFINITY, Real::NEG_INFINITY, Real::INFINITY, Real::NEG_INFINITY];
         for k in 0..n - 1 {
-            let p = local[order[k].1 as usize];
-            prefix = extend(prefix, p[others[0]], p[others[1]]);
+            prefix = extend(prefix, rows[k].1, rows[k].2);
             let first_count = k + 1;
             if first_count < min_points || n - first_count < min_points {
                 continue;
             }
-            if sorted[k] >= sorted[k + 1] {
+            if rows[k].0 == rows[k + 1].0 {
                 continue; // not between two distinct values
             }
-            let first_span = sorted[k] - sorted[0];
-            let second_span = sorted[n - 1] - sorted[k + 1];
+            let (here, next) = (value(k), value(k + 1));
+            let first_span = here - lowest;
+            let second_span = highest - next;
             let rest = suffix[k + 1];
             for (f, &face_axis) in others.iter().enumerate() {
                 let cost = first_span * (prefix[2 * f + 1] - prefix[2 * f])
@@ -83,7 +90,7 @@ pub fn best_cut(local: &[Vec3], min_points: usize, cut_cost: CutCost) -> Option<
                         Cut {
                             axis,
                             face_axis,
-                            value: sorted[k],
+                            value: here,
                             first_count,
                             cost,
                             face_area: face_areas[f],
@@ -115,6 +122,14 @@ fn sortable_bits(x: Real) -> u64 {
     let bits = (x + 0.0).to_bits();
     if bits >> 63 == 1 { !bits } else { bits | (1 << 63) }
 }
+
+/// The float back from [`sortable_bits`].
+fn from_sortable_bits(key: u64) -> Real {
+    Real::from_bits(if key >> 63 == 1 { key & !(1 << 63) } else { !key })
+}
+
+/// Nodes above this many points sort on every thread (same order either way).
+const PARALLEL_SORT_ROWS: usize = 50_000;
 
 /// The score (cost or share, by `cut_cost`) of the best cut by trying every axis, face and value against every point, O(n^2):
 /// the reference [`best_cut`] is tested against.
@@ -190,6 +205,16 @@ mod tests {
         assert_eq!((cut.axis, cut.face_axis, cut.first_count), (0, 1, 216));
         assert!((cut.value - 0.1).abs() < 1e-12);
         assert!((cut.face_area - 0.12).abs() < 1e-12);
+    }
+
+    #[test]
+    fn sortable_bits_keep_the_order_of_floats() {
+        let mut values: Vec<Real> = vec![-1e300, -2.5, -1e-300, -0.0, 0.0, 1e-300, 3.0, 1e300];
+        values.sort_by(|a, b| a.total_cmp(b));
+        let keys: Vec<u64> = values.iter().map(|v| sortable_bits(*v)).collect();
+        assert!(keys.windows(2).all(|w| w[0] <= w[1]));
+        assert_eq!(sortable_bits(-0.0), sortable_bits(0.0));
+        assert!(values.iter().all(|&v| from_sortable_bits(sortable_bits(v)) == v + 0.0));
     }
 
     #[test]

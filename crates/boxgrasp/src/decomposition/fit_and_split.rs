@@ -2,7 +2,7 @@
 //! the cheapest cut of its points over all faces and axes, fit a box to each side, and keep the
 //! split when it shrinks the volume enough; breadth-first, until no split is accepted.
 
-use std::collections::VecDeque;
+use rayon::prelude::*;
 
 use super::best_cut::best_cut;
 use super::{Criterion, DecomposeParams, Fit};
@@ -67,37 +67,44 @@ pub fn decompose(points: &[Vec3], params: &DecomposeParams) -> Result<Decomposit
         name: "points",
         message: "no points to decompose: the object is empty".into(),
     })?;
-    let mut queue = VecDeque::from([Pending {
+    // Breadth-first, one level at a time: the nodes of a level are split side by side, then
+    // numbered in level order, so ids and leaves come out the same whatever the threads.
+    let mut level = vec![Pending {
         node_id: 0,
         parent: None,
         depth: 0,
         oriented_box: root,
         indices: (0..points.len() as u32).collect(),
-    }]);
+    }];
     let mut next_id = 1;
     let mut leaves = Vec::new();
-    while let Some(node) = queue.pop_front() {
-        match split(points, &node, params) {
-            Some(children) => {
-                for (oriented_box, indices) in children {
-                    queue.push_back(Pending {
-                        node_id: next_id,
-                        parent: Some(node.node_id),
-                        depth: node.depth + 1,
-                        oriented_box,
-                        indices,
-                    });
-                    next_id += 1;
+    while !level.is_empty() {
+        let splits: Vec<_> = level.par_iter().map(|node| split(points, node, params)).collect();
+        let mut next_level = Vec::new();
+        for (node, children) in level.into_iter().zip(splits) {
+            match children {
+                Some(children) => {
+                    for (oriented_box, indices) in children {
+                        next_level.push(Pending {
+                            node_id: next_id,
+                            parent: Some(node.node_id),
+                            depth: node.depth + 1,
+                            oriented_box,
+                            indices,
+                        });
+                        next_id += 1;
+                    }
                 }
+                None => leaves.push(BoxNode {
+                    node_id: node.node_id,
+                    parent: node.parent,
+                    depth: node.depth,
+                    oriented_box: node.oriented_box,
+                    point_indices: node.indices,
+                }),
             }
-            None => leaves.push(BoxNode {
-                node_id: node.node_id,
-                parent: node.parent,
-                depth: node.depth,
-                oriented_box: node.oriented_box,
-                point_indices: node.indices,
-            }),
         }
+        level = next_level;
     }
     Ok(Decomposition { root, leaves })
 }
