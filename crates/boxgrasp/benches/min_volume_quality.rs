@@ -27,6 +27,7 @@ fn main() {
         coarse_grid_columns: setting("MV_COARSE_GRID", defaults.coarse_grid_columns),
         direction_bins: setting("MV_BINS", defaults.direction_bins),
         refined_bins: setting("MV_REFINED", defaults.refined_bins),
+        polish_starts: setting("MV_POLISH_STARTS", defaults.polish_starts),
         ..defaults
     };
     println!("settings: {search:?}");

@@ -53,6 +53,9 @@ pub struct MinVolumeSearch {
     /// below `final_step_rad`.
     pub initial_step_rad: Real,
     pub final_step_rad: Real,
+    /// The pattern search starts from this many of the box's axes (1 to 3; the first is the
+    /// direction the coarse search found).
+    pub polish_starts: usize,
 }
 
 impl Default for MinVolumeSearch {
@@ -65,6 +68,7 @@ impl Default for MinVolumeSearch {
             refined_bins: 0,
             initial_step_rad: 0.02,
             final_step_rad: 2e-4,
+            polish_starts: 3,
         }
     }
 }
@@ -330,7 +334,8 @@ impl<'a> HullShadow<'a> {
     fn polish(&self, axes: Mat3, search: &MinVolumeSearch) -> Mat3 {
         let mut scratch = Scratch::default();
         let mut best: Option<(Real, Mat3)> = None;
-        for start in [axes.x_axis, axes.y_axis, axes.z_axis] {
+        for start in [axes.x_axis, axes.y_axis, axes.z_axis].into_iter().take(search.polish_starts)
+        {
             let Some((mut volume, mut found)) = self.box_along(start, &mut scratch) else {
                 continue;
             };
