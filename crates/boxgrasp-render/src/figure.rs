@@ -79,10 +79,7 @@ impl canvas::Picture for SceneFigure<'_> {
         let (title_area, rest) = root.split_vertically(TITLE_PX);
         let (panels, legend_area) = rest.split_vertically(self.panel_px.1);
         title_area
-            .titled(
-                &figure_title(self.scene),
-                ("sans-serif", 20.0).into_font().style(FontStyle::Bold),
-            )
+            .titled(&figure_title(self.scene), ("sans-serif", 20.0, FontStyle::Bold).into_font())
             .map_err(draw_error)?;
         for (area, view) in panels.split_evenly((1, self.views.len())).iter().zip(self.views) {
             panel::draw(area, self.scene, *view, self.half_span_mm, format)?;

@@ -64,6 +64,8 @@ pub fn write_success_map(path: &Path, title: &str, samples: &[SuccessSample]) ->
 }
 
 const PANEL_PX: (u32, u32) = (500, 420);
+/// Wide enough for the figure title with one box.
+const MIN_WIDTH_PX: u32 = 800;
 const TITLE_PX: u32 = 40;
 const MAX_COLUMNS: usize = 3;
 const LABELS: usize = 7;
@@ -104,7 +106,7 @@ impl<'a> SuccessMap<'a> {
             LegendItem::new(Swatch::Dot(style::SUCCESS), "grasp held"),
             LegendItem::new(Swatch::Cross(style::FAILURE), "grasp failed"),
         ];
-        let legend_px = legend::height_px(&legend, PANEL_PX.0 * columns as u32);
+        let legend_px = legend::height_px(&legend, (PANEL_PX.0 * columns as u32).max(MIN_WIDTH_PX));
         Ok(Self { title, by_box, columns, rows, legend, legend_px })
     }
 }
@@ -112,7 +114,7 @@ impl<'a> SuccessMap<'a> {
 impl canvas::Picture for SuccessMap<'_> {
     fn size_px(&self) -> (u32, u32) {
         (
-            PANEL_PX.0 * self.columns as u32,
+            (PANEL_PX.0 * self.columns as u32).max(MIN_WIDTH_PX),
             TITLE_PX + PANEL_PX.1 * self.rows as u32 + self.legend_px,
         )
     }
@@ -132,7 +134,7 @@ impl canvas::Picture for SuccessMap<'_> {
             100.0 * held as f64 / total as f64
         );
         title_area
-            .titled(&title, ("sans-serif", 20.0).into_font().style(FontStyle::Bold))
+            .titled(&title, ("sans-serif", 20.0, FontStyle::Bold).into_font())
             .map_err(draw_error)?;
         for (area, (box_id, samples)) in
             panels.split_evenly((self.rows, self.columns)).iter().zip(&self.by_box)
