@@ -12,7 +12,8 @@ use boxgrasp::math::{Quat, Vec3};
 use plotters::style::RGBColor;
 use serde_json::{Value, json};
 
-use crate::error::Result;
+use crate::error::{Error, Result};
+use crate::format::OutputFormat;
 use crate::outcomes::Outcome;
 use crate::scene::Scene;
 use crate::style;
@@ -31,10 +32,26 @@ const CHUNK_BIN: u32 = 0x004E_4942; // "BIN\0"
 /// Write `scene` as a glTF binary file at `path`, whole or not at all.
 ///
 /// # Errors
-/// The path is not writable.
+/// The path does not end in `.glb`, or is not writable.
 pub fn write_scene_glb(path: &Path, scene: &Scene) -> Result<()> {
+    check_scene_path(path)?;
     boxgrasp::output::write_atomic(path, &scene_glb_bytes(scene))?;
     Ok(())
+}
+
+/// Refuse a scene path that does not end in `.glb`, so that a command can check its
+/// `--scene` before any work.
+///
+/// # Errors
+/// Any other extension.
+pub fn check_scene_path(path: &Path) -> Result<()> {
+    match OutputFormat::from_path(path) {
+        Ok(OutputFormat::Glb) => Ok(()),
+        _ => Err(Error::UnknownFormat {
+            path: path.to_path_buf(),
+            expected: "a 3D scene is written as .glb (glTF binary)",
+        }),
+    }
 }
 
 /// The bytes of `scene` as a glTF binary file.

@@ -42,7 +42,7 @@ pub mod wireframe;
 pub use error::{Error, Result};
 pub use figure::{render_figure, write_figure};
 pub use format::{ImageFormat, OutputFormat};
-pub use glb::{scene_glb_bytes, write_scene_glb};
+pub use glb::{check_scene_path, scene_glb_bytes, write_scene_glb};
 pub use outcomes::{Outcome, PoseOutcomes};
 pub use scene::{Scene, SceneBox, ScenePose};
 pub use success_map::{SuccessSample, render_success_map, write_success_map};

@@ -3,6 +3,9 @@
 
 use std::collections::BTreeMap;
 
+use boxgrasp::output::PlanFile;
+use boxgrasp::simulation::{self, Criterion, TrialResult};
+
 /// What a physics trial of one pose concluded.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Outcome {
@@ -40,6 +43,30 @@ impl PoseOutcomes {
 
     pub fn is_empty(&self) -> bool {
         self.by_pose_id.is_empty()
+    }
+}
+
+impl From<simulation::Outcome> for Outcome {
+    fn from(outcome: simulation::Outcome) -> Self {
+        match outcome {
+            simulation::Outcome::Success => Outcome::Success,
+            simulation::Outcome::Failure => Outcome::Failure,
+            simulation::Outcome::Invalid => Outcome::Invalid,
+        }
+    }
+}
+
+impl PoseOutcomes {
+    /// The outcomes of `criterion` of trials run on `plan.grasps` (in that order, as
+    /// `boxgrasp simulate` runs them); trials without that criterion are left out.
+    pub fn of_trials(plan: &PlanFile, results: &[TrialResult], criterion: Criterion) -> Self {
+        let by_pose_id = plan
+            .grasps
+            .iter()
+            .zip(results)
+            .filter_map(|(grasp, result)| Some((grasp.id, result.get(criterion)?.outcome.into())))
+            .collect();
+        Self { by_pose_id }
     }
 }
 

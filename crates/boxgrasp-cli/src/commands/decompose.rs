@@ -26,6 +26,9 @@ pub struct Args {
     /// Put each box's point indices in the JSON.
     #[arg(long)]
     pub indices: bool,
+    /// Also write a 3D scene of the points and boxes (glTF binary, opens in any glTF viewer).
+    #[arg(long, value_name = "PATH.glb")]
+    pub scene: Option<PathBuf>,
 }
 
 /// The JSON `decompose` writes.
@@ -45,6 +48,9 @@ struct DecomposeFile {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
+    if let Some(path) = &args.scene {
+        boxgrasp_render::check_scene_path(path)?;
+    }
     let loaded = args.object.load()?;
     let object = &loaded.object;
     let params = args.decomposition.params();
@@ -52,6 +58,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .with_context(|| format!("decomposing {}", object.source))?;
     args.order.apply(&mut decomposition, object.center(), object.up)?;
     let table = table(&decomposition, object.points.len());
+    if let Some(path) = &args.scene {
+        let scene = boxgrasp_render::Scene::from_decomposition(object, &decomposition);
+        boxgrasp_render::write_scene_glb(path, &scene)?;
+        eprintln!("wrote {}", path.display());
+    }
     let Some(path) = &args.json else {
         print!("{table}");
         return Ok(());

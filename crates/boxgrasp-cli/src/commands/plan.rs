@@ -43,6 +43,9 @@ pub struct Args {
     /// Write the JSON here (default: to stdout, with the summary on stderr).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Also write a 3D scene of the points, boxes and hand poses (glTF binary).
+    #[arg(long, value_name = "PATH.glb")]
+    pub scene: Option<PathBuf>,
     #[command(flatten)]
     pub decomposition: DecompositionArgs,
 }
@@ -77,6 +80,9 @@ impl Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
+    if let Some(path) = &args.scene {
+        boxgrasp_render::check_scene_path(path)?;
+    }
     let hand = hand::load_hand(&args.hand)?;
     let loaded = args.object.load()?;
     let object = &loaded.object;
@@ -84,6 +90,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let plan = planning::plan(object, &hand, &params)
         .with_context(|| format!("planning grasps of {}", object.source))?;
     let file = planning::plan_file(object, &hand, &params, &plan);
+    if let Some(path) = &args.scene {
+        let scene = boxgrasp_render::Scene::from_plan(object, &plan, &hand);
+        boxgrasp_render::write_scene_glb(path, &scene)?;
+        eprintln!("wrote {}", path.display());
+    }
     let json = serde_json::to_string_pretty(&file)? + "\n";
     let summary = summary(&plan, &hand);
     match &args.out {

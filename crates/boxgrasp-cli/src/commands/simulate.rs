@@ -36,6 +36,10 @@ pub struct Args {
     /// Write the results as JSON here (default: only the summary is printed).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Also write a 3D scene of the points, boxes and poses coloured by the first criterion's
+    /// outcome (glTF binary).
+    #[arg(long, value_name = "PATH.glb")]
+    pub scene: Option<PathBuf>,
 }
 
 /// One trial beside its pose.
@@ -109,6 +113,9 @@ pub fn check_same_object(plan: &PlanFile, object: &Object) -> anyhow::Result<()>
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
+    if let Some(path) = &args.scene {
+        boxgrasp_render::check_scene_path(path)?;
+    }
     let text = std::fs::read_to_string(&args.grasps)
         .with_context(|| format!("{}: cannot read the grasps file", args.grasps.display()))?;
     let plan: PlanFile = serde_json::from_str(&text).with_context(|| {
@@ -153,6 +160,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             100.0 * s.success_rate,
             s.tally.invalid
         );
+    }
+    if let (Some(path), Some(&criterion)) = (&args.scene, criteria.first()) {
+        let mut scene = boxgrasp_render::Scene::from_plan_file(object, &plan, &hand)?;
+        scene.apply_outcomes(&boxgrasp_render::PoseOutcomes::of_trials(
+            &plan, &results, criterion,
+        ))?;
+        boxgrasp_render::write_scene_glb(path, &scene)?;
+        println!("wrote {}", path.display());
     }
     if let Some(path) = &args.out {
         let file = ResultsFile {
