@@ -5,6 +5,17 @@
 //! [`decomposition`] splits the object into boxes and orders them, [`hand`] describes the hand,
 //! [`planning`] proposes collision-free hand poses, [`simulation`] defines the physics-trial
 //! interface that `boxgrasp-sim` implements, and [`output`] writes the results.
+//!
+//! ```
+//! use boxgrasp::{hand, input, planning};
+//! let mug = input::load("builtin:mug", &input::LoadOptions::default())?.object;
+//! let softhand = hand::load_hand("softhand-paper")?;
+//! let plan = planning::plan(&mug, &softhand, &planning::PlanParams::default())?;
+//! // The mug is a handle and a body: 40 collision-free poses on each.
+//! assert_eq!(plan.decomposition.leaves.len(), 2);
+//! assert_eq!(plan.grasps.len(), 80);
+//! # Ok::<(), boxgrasp::Error>(())
+//! ```
 
 pub mod decomposition;
 pub mod error;
