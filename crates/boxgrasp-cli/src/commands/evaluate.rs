@@ -13,7 +13,7 @@ use boxgrasp_sim::RapierEngine;
 use serde::Serialize;
 
 use super::decomposition_args::DecompositionArgs;
-use super::object::{ObjectArgs, UnitsArg};
+use super::object::{ObjectArgs, UnitsArg, parse_up};
 use super::trials::{self, CriterionArg};
 
 /// Options of `boxgrasp evaluate`.
@@ -55,10 +55,6 @@ pub struct Args {
     pub decomposition: DecompositionArgs,
 }
 
-fn parse_up(text: &str) -> Result<UpAxis, String> {
-    text.parse()
-}
-
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
 pub enum MethodArg {
     Mvbb,
@@ -73,13 +69,6 @@ impl MethodArg {
             MethodArg::Surface => vec![Method::Surface],
             MethodArg::Both => vec![Method::Mvbb, Method::Surface],
         }
-    }
-}
-
-fn method_name(method: Method) -> &'static str {
-    match method {
-        Method::Mvbb => "mvbb",
-        Method::Surface => "surface",
     }
 }
 
@@ -154,15 +143,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 ..PlanParams::default()
             };
             let plan = planning::plan(object, &hand, &params)
-                .with_context(|| format!("planning {} grasps of {source}", method_name(method)))?;
+                .with_context(|| format!("planning {} grasps of {source}", method.as_str()))?;
             let poses: Vec<_> = plan.grasps.iter().map(|g| g.object_from_hand).collect();
-            let bar = trials::progress(poses.len(), &format!("{name} {}", method_name(method)));
+            let bar = trials::progress(poses.len(), &format!("{name} {}", method.as_str()));
             let results = trials::run_all(&engine, &prepared.scene, &poses, &pool, &bar);
             for &criterion in &criteria {
                 let tally = Tally::of(&results, criterion);
                 rows.push(Row {
                     object: name.clone(),
-                    method: method_name(method),
+                    method: method.as_str(),
                     criterion,
                     poses: tally.poses,
                     successes: tally.successes,
@@ -172,7 +161,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             }
             eprintln!(
                 "{name} {}: {} poses simulated ({:.0} s so far)",
-                method_name(method),
+                method.as_str(),
                 poses.len(),
                 start.elapsed().as_secs_f64()
             );
@@ -221,13 +210,13 @@ pub fn averages(rows: &[Row], methods: &[Method], criteria: &[Criterion]) -> Vec
         for &criterion in criteria {
             let rates: Vec<f64> = rows
                 .iter()
-                .filter(|r| r.method == method_name(method) && r.criterion == criterion)
+                .filter(|r| r.method == method.as_str() && r.criterion == criterion)
                 .map(|r| r.success_rate)
                 .collect();
             let mean =
                 if rates.is_empty() { 0.0 } else { rates.iter().sum::<f64>() / rates.len() as f64 };
             out.push(Average {
-                method: method_name(method),
+                method: method.as_str(),
                 criterion,
                 objects: rates.len(),
                 success_rate: mean,
@@ -245,7 +234,7 @@ pub fn table_markdown(
     criteria: &[Criterion],
 ) -> String {
     let columns: Vec<(&str, Criterion)> =
-        methods.iter().flat_map(|&m| criteria.iter().map(move |&c| (method_name(m), c))).collect();
+        methods.iter().flat_map(|&m| criteria.iter().map(move |&c| (m.as_str(), c))).collect();
     let mut text = String::from("| object |");
     for (m, c) in &columns {
         text += &format!(" {m} ({c}) |");

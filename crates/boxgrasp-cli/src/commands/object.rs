@@ -29,7 +29,8 @@ pub enum UnitsArg {
     M,
 }
 
-fn parse_up(text: &str) -> Result<UpAxis, String> {
+/// `--up`: `x`, `-z`, ..., or `auto`.
+pub fn parse_up(text: &str) -> Result<UpAxis, String> {
     text.parse()
 }
 
