@@ -50,6 +50,9 @@ impl TrialWorld {
         // contacts (a finger moves millimetres per step: recycled contacts go stale and sink in).
         world.integration_parameters.length_unit = 0.1;
         world.integration_parameters.contact_recycling = false;
+        // Clustering merges the manifolds of the object's convex parts; unclustered, fewer
+        // trials meet the false deep contacts described at `deepest_overlap`.
+        world.integration_parameters.contact_clustering = false;
         let hand = build_hand(&mut world, config);
         let hand_from_object = object_from_hand.inverse();
         let object = world.insert_body(
@@ -170,15 +173,41 @@ impl TrialWorld {
                 ));
             }
         }
-        let (_, deepest) = self.contacts(f32::NEG_INFINITY);
-        if deepest > max_penetration_m {
-            return Some(format!(
-                "hand and object overlap by {:.1} mm (limit {:.1} mm)",
-                deepest * 1e3,
-                max_penetration_m * 1e3
-            ));
+        let (_, reported) = self.contacts(f32::NEG_INFINITY);
+        // A deep contact point is confirmed by an exact query before the trial is invalid.
+        if reported > max_penetration_m {
+            let deepest = self.deepest_overlap();
+            if deepest > max_penetration_m {
+                return Some(format!(
+                    "hand and object overlap by {:.1} mm (limit {:.1} mm)",
+                    deepest * 1e3,
+                    max_penetration_m * 1e3
+                ));
+            }
         }
         None
+    }
+
+    /// The deepest overlap of a hand link and the object (m), by an exact query on the shapes.
+    /// Not the contact points: when a phalanx face meets a convex part's face at an angle,
+    /// parry's face clipping (0.31) can report points tens of millimetres deep while the two
+    /// shapes are millimetres apart; the solver pushes on them, but the bodies do not overlap.
+    fn deepest_overlap(&self) -> f32 {
+        let object = &self.world.colliders[self.object_collider];
+        let mut deepest = 0.0_f32;
+        for (handle, _) in &self.hand.link_colliders {
+            let link = &self.world.colliders[*handle];
+            if let Ok(Some(contact)) = rapier3d::parry::query::contact(
+                link.position(),
+                link.shape(),
+                object.position(),
+                object.shape(),
+                0.0,
+            ) {
+                deepest = deepest.max(-contact.dist);
+            }
+        }
+        deepest
     }
 
     fn object_pose(&self) -> Pose {
