@@ -53,6 +53,10 @@ impl TrialWorld {
         // Clustering merges the manifolds of the object's convex parts; unclustered, fewer
         // trials meet the false deep contacts described at `deepest_overlap`.
         world.integration_parameters.contact_clustering = false;
+        world.integration_parameters.contact_softness.natural_frequency =
+            config.contact_natural_frequency_hz as f32;
+        world.integration_parameters.static_contact_softness.natural_frequency =
+            config.fixed_contact_natural_frequency_hz as f32;
         let hand = build_hand(&mut world, config);
         let hand_from_object = object_from_hand.inverse();
         let object = world.insert_body(
@@ -191,7 +195,8 @@ impl TrialWorld {
     /// The deepest overlap of a hand link and the object (m), by an exact query on the shapes.
     /// Not the contact points: when a phalanx face meets a convex part's face at an angle,
     /// parry's face clipping (0.31) can report points tens of millimetres deep while the two
-    /// shapes are millimetres apart; the solver pushes on them, but the bodies do not overlap.
+    /// shapes are millimetres apart (62 of 160 trials on the PaCMan pot were called invalid
+    /// that way).
     fn deepest_overlap(&self) -> f32 {
         let object = &self.world.colliders[self.object_collider];
         let mut deepest = 0.0_f32;
@@ -254,7 +259,8 @@ pub fn run(scene: &Scene, object_from_hand: &PoseF64) -> TrialResult {
     let closing_steps = (config.closing_s / dt).round() as usize;
     for _ in 0..closing_steps {
         w.step();
-        if w.t_s <= config.early_contact_s + 1e-9 && w.contacts(touch).0 > 0 {
+        let early_touch = config.early_contact_distance_m as f32;
+        if w.t_s <= config.early_contact_s + 1e-9 && w.contacts(early_touch).0 > 0 {
             result.early_contact = true;
             result.simulated_s = w.t_s;
             result.criteria = scene

@@ -42,12 +42,29 @@ fn cylinder() -> boxgrasp::input::Object {
     object_from_mesh("cylinder", closed_cylinder(RADIUS, HEIGHT, 24))
 }
 
+/// The cylinder lying on the table (its axis along x), its bottom at z = 0.
+fn lying_cylinder() -> boxgrasp::input::Object {
+    let mut mesh = closed_cylinder(RADIUS, HEIGHT, 24);
+    for v in &mut mesh.vertices {
+        *v = Vec3::new(v.z - HEIGHT / 2.0, v.y, v.x + RADIUS);
+    }
+    object_from_mesh("lying cylinder", mesh)
+}
+
+/// The hand above the lying cylinder, palm down, `gap_m` over its top, its axis across the palm
+/// at `y_m` along the fingers: the fingers close around it and gravity pulls it into them.
+fn pose_from_above(y_m: f64, gap_m: f64) -> Pose {
+    let rotation = Mat3::from_cols(Vec3::X, -Vec3::Y, -Vec3::Z);
+    Pose::from_axes(rotation, Vec3::new(0.0, y_m, 2.0 * RADIUS + gap_m))
+}
+
 #[test]
 fn the_hand_holds_a_cylinder_it_wraps_and_not_one_it_misses() {
     let engine = RapierEngine;
-    let prepared = engine.prepare(&cylinder(), &hand(None), &TrialSettings::default()).unwrap();
+    let prepared =
+        engine.prepare(&lying_cylinder(), &hand(None), &TrialSettings::default()).unwrap();
     assert!(prepared.warnings.is_empty(), "{:?}", prepared.warnings);
-    let held = engine.run(&prepared.scene, &pose_along_fingers(-0.02, 0.01));
+    let held = engine.run(&prepared.scene, &pose_from_above(0.045, 0.005));
     assert!(!held.early_contact);
     assert!(held.links_in_contact_after_closing >= 3, "{held:#?}");
     let lift = held.get(Criterion::Lift).unwrap();
@@ -55,7 +72,7 @@ fn the_hand_holds_a_cylinder_it_wraps_and_not_one_it_misses() {
     assert!(lift.displacement_m < 0.02 && lift.links_in_contact >= 2, "{held:#?}");
     assert_eq!(held.get(Criterion::Paper).unwrap().outcome, Outcome::Success, "{held:#?}");
 
-    let missed = engine.run(&prepared.scene, &pose_along_fingers(-0.02, 0.30));
+    let missed = engine.run(&prepared.scene, &pose_from_above(0.045, 0.30));
     assert_eq!(missed.links_in_contact_after_closing, 0, "{missed:#?}");
     for criterion in Criterion::ALL {
         assert_eq!(missed.get(criterion).unwrap().outcome, Outcome::Failure, "{missed:#?}");
