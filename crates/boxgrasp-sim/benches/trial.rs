@@ -1,19 +1,16 @@
 //! CPU time of one trial of the full hand: 3 s closing + 2 s of one criterion (5 s simulated),
-//! on a closed cylinder the hand holds (every contact active to the end).
+//! on a closed cylinder the hand wraps and holds (every contact active to the end).
 
-use boxgrasp::math::{Mat3, Pose, Vec3};
 use boxgrasp::simulation::{Criterion, PhysicsEngine, TrialSettings};
 use boxgrasp_sim::RapierEngine;
-use boxgrasp_sim::fixtures::{closed_cylinder, object_from_mesh};
+use boxgrasp_sim::fixtures::{lying_cylinder, pose_above_lying_cylinder};
 use criterion::{Criterion as Bench, criterion_group, criterion_main};
 
 fn trial(c: &mut Bench) {
-    let (radius, height) = (0.02, 0.10);
-    let object = object_from_mesh("cylinder", closed_cylinder(radius, height, 24));
+    let radius = 0.02;
+    let object = lying_cylinder(radius, 0.10, 24);
     let hand = boxgrasp::hand::load_hand("softhand-paper").expect("preset");
-    let rotation = Mat3::from_cols(-Vec3::Z, -Vec3::X, Vec3::Y);
-    let pose =
-        Pose::from_axes(rotation, Vec3::new(0.0, -0.02 - height / 2.0, radius + 0.01)).inverse();
+    let pose = pose_above_lying_cylinder(radius, 0.045, 0.005);
     let mut group = c.benchmark_group("trial");
     group.sample_size(10);
     for criterion in Criterion::ALL {

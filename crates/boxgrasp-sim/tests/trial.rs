@@ -42,20 +42,12 @@ fn cylinder() -> boxgrasp::input::Object {
     object_from_mesh("cylinder", closed_cylinder(RADIUS, HEIGHT, 24))
 }
 
-/// The cylinder lying on the table (its axis along x), its bottom at z = 0.
 fn lying_cylinder() -> boxgrasp::input::Object {
-    let mut mesh = closed_cylinder(RADIUS, HEIGHT, 24);
-    for v in &mut mesh.vertices {
-        *v = Vec3::new(v.z - HEIGHT / 2.0, v.y, v.x + RADIUS);
-    }
-    object_from_mesh("lying cylinder", mesh)
+    boxgrasp_sim::fixtures::lying_cylinder(RADIUS, HEIGHT, 24)
 }
 
-/// The hand above the lying cylinder, palm down, `gap_m` over its top, its axis across the palm
-/// at `y_m` along the fingers: the fingers close around it and gravity pulls it into them.
 fn pose_from_above(y_m: f64, gap_m: f64) -> Pose {
-    let rotation = Mat3::from_cols(Vec3::X, -Vec3::Y, -Vec3::Z);
-    Pose::from_axes(rotation, Vec3::new(0.0, y_m, 2.0 * RADIUS + gap_m))
+    boxgrasp_sim::fixtures::pose_above_lying_cylinder(RADIUS, y_m, gap_m)
 }
 
 #[test]
