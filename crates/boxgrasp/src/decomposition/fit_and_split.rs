@@ -2,7 +2,8 @@
 //! the cheapest cut of its points over all faces and axes, fit a box to each side, and keep the
 //! split when it shrinks the volume enough; breadth-first, until no split is accepted.
 
-use rayon::prelude::*;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::best_cut::best_cut;
 use super::{Criterion, DecomposeParams, Fit};
@@ -67,55 +68,81 @@ pub fn decompose(points: &[Vec3], params: &DecomposeParams) -> Result<Decomposit
         name: "points",
         message: "no points to decompose: the object is empty".into(),
     })?;
-    // Breadth-first, one level at a time: the nodes of a level are split side by side, then
-    // numbered in level order, so ids and leaves come out the same whatever the threads.
-    let mut level = vec![Pending {
-        node_id: 0,
-        parent: None,
-        depth: 0,
-        oriented_box: root,
-        indices: (0..points.len() as u32).collect(),
-    }];
+    // Every node is split as its own task, as soon as its box is known (a level does not wait
+    // for its slowest node); the tree is numbered breadth-first afterwards, so ids and leaves
+    // come out the same whatever the threads.
+    let grown = Mutex::new(Vec::new());
+    let next_task = AtomicUsize::new(1);
+    let first =
+        Pending { depth: 0, oriented_box: root, indices: (0..points.len() as u32).collect() };
+    rayon::scope(|scope| {
+        grow(scope, Task { points, params, grown: &grown, next_task: &next_task }, 0, first)
+    });
+    let mut grown = grown.into_inner().unwrap_or_else(|e| e.into_inner());
+    grown.sort_unstable_by_key(|(task, _)| *task);
+    debug_assert!(grown.iter().enumerate().all(|(i, (task, _))| i == *task));
+    let mut outcomes: Vec<Option<Outcome>> = grown.into_iter().map(|(_, o)| Some(o)).collect();
+    // Breadth-first from the root: (task, node id, parent id).
+    let mut queue = std::collections::VecDeque::from([(0, 0, None)]);
     let mut next_id = 1;
     let mut leaves = Vec::new();
-    while !level.is_empty() {
-        let splits: Vec<_> = level.par_iter().map(|node| split(points, node, params)).collect();
-        let mut next_level = Vec::new();
-        for (node, children) in level.into_iter().zip(splits) {
-            match children {
-                Some(children) => {
-                    for (oriented_box, indices) in children {
-                        next_level.push(Pending {
-                            node_id: next_id,
-                            parent: Some(node.node_id),
-                            depth: node.depth + 1,
-                            oriented_box,
-                            indices,
-                        });
-                        next_id += 1;
-                    }
+    while let Some((task, node_id, parent)) = queue.pop_front() {
+        match outcomes[task].take().expect("every task is reached once") {
+            Outcome::Split { children } => {
+                for child in children {
+                    queue.push_back((child, next_id, Some(node_id)));
+                    next_id += 1;
                 }
-                None => leaves.push(BoxNode {
-                    node_id: node.node_id,
-                    parent: node.parent,
-                    depth: node.depth,
-                    oriented_box: node.oriented_box,
-                    point_indices: node.indices,
-                }),
             }
+            Outcome::Leaf(node) => leaves.push(BoxNode {
+                node_id,
+                parent,
+                depth: node.depth,
+                oriented_box: node.oriented_box,
+                point_indices: node.indices,
+            }),
         }
-        level = next_level;
     }
     Ok(Decomposition { root, leaves })
 }
 
 /// A node waiting for its split decision.
 struct Pending {
-    node_id: usize,
-    parent: Option<usize>,
     depth: u32,
     oriented_box: OrientedBox,
     indices: Vec<u32>,
+}
+
+/// What became of the node of one task: a leaf, or split into the nodes of two other tasks.
+enum Outcome {
+    Leaf(Pending),
+    Split { children: [usize; 2] },
+}
+
+/// What every task of one decomposition shares.
+#[derive(Clone, Copy)]
+struct Task<'a> {
+    points: &'a [Vec3],
+    params: &'a DecomposeParams,
+    /// The outcome of every task, by task number (in the order they finish).
+    grown: &'a Mutex<Vec<(usize, Outcome)>>,
+    next_task: &'a AtomicUsize,
+}
+
+/// Split the node of task `task` and start a task for each child.
+fn grow<'s>(scope: &rayon::Scope<'s>, shared: Task<'s>, task: usize, node: Pending) {
+    let outcome = match split(shared.points, &node, shared.params) {
+        Some(children) => {
+            let ids = [0, 1].map(|_| shared.next_task.fetch_add(1, Ordering::Relaxed));
+            for (&id, (oriented_box, indices)) in ids.iter().zip(children) {
+                let child = Pending { depth: node.depth + 1, oriented_box, indices };
+                scope.spawn(move |scope| grow(scope, shared, id, child));
+            }
+            Outcome::Split { children: ids }
+        }
+        None => Outcome::Leaf(node),
+    };
+    shared.grown.lock().unwrap_or_else(|e| e.into_inner()).push((task, outcome));
 }
 
 /// The two children of `node` when its best cut is accepted, `None` when it stays a leaf.

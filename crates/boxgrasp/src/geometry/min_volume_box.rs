@@ -5,7 +5,7 @@
 //! algorithm; the facet-normal search came within 0.4% of a heavy global search on every
 //! kitchenware scan measured (method.md).
 
-use std::collections::HashMap;
+use rayon::prelude::*;
 
 use super::oriented_box::bounds;
 use super::pca_box::principal_axes_about;
@@ -232,6 +232,24 @@ struct HullShadow<'a> {
     /// The two facets of every edge; an edge with only one facet (never on a closed hull) gets
     /// the extra facet index `normals.len()`, which always counts as parallel, so it is kept.
     edge_facets: Vec<[u32; 2]>,
+    /// The largest distance of a vertex from the origin (bounds how fast a vertex's height
+    /// changes as the direction turns).
+    vertex_radius: Real,
+}
+
+/// The edges, facets and vertices of a hull that can matter for the directions within a chord
+/// `radius` of `anchor`: the polish turns its direction in small steps, and testing only these
+/// gives exactly the box that testing the whole hull gives.
+struct Neighbourhood {
+    anchor: Vec3,
+    radius: Real,
+    /// Edges (ascending) whose two facets do not both face, or both face away from, every
+    /// direction within the radius: the only edges that can lie on the shadow's outline.
+    edges: Vec<u32>,
+    /// The facets of those edges.
+    facets: Vec<u32>,
+    /// Vertices that can be the lowest or the highest along a direction within the radius.
+    extreme_vertices: Vec<u32>,
 }
 
 #[derive(Default)]
@@ -252,27 +270,11 @@ impl<'a> HullShadow<'a> {
                 (n.normalize_or_zero(), n.length())
             })
             .unzip();
-        let mut directed: HashMap<(u32, u32), u32> = HashMap::with_capacity(triangles.len() * 3);
-        for (f, t) in triangles.iter().enumerate() {
-            for k in 0..3 {
-                directed.insert((t[k], t[(k + 1) % 3]), f as u32);
-            }
-        }
         let open = triangles.len() as u32;
-        let mut edges = Vec::with_capacity(triangles.len() * 3 / 2 + 1);
-        for (f, t) in triangles.iter().enumerate() {
-            for k in 0..3 {
-                let (a, b) = (t[k], t[(k + 1) % 3]);
-                match directed.get(&(b, a)) {
-                    Some(&g) if (f as u32) < g => edges.push(([a, b], [f as u32, g])),
-                    Some(_) => {}
-                    None => edges.push(([a, b], [f as u32, open])),
-                }
-            }
-        }
-        edges.sort_unstable();
+        let edges = pair_edges(triangles, open);
         let (edge_vertices, edge_facets) = edges.into_iter().unzip();
-        Self { vertices, normals, areas, edge_vertices, edge_facets }
+        let vertex_radius = vertices.iter().fold(0.0, |r: Real, v| r.max(v.length()));
+        Self { vertices, normals, areas, edge_vertices, edge_facets, vertex_radius }
     }
 
     /// The coarse search: the largest facet of every direction bin (and the principal and world
@@ -280,7 +282,6 @@ impl<'a> HullShadow<'a> {
     /// best rectangle. [`Self::polish`] refines the result.
     fn search(&self, search: &MinVolumeSearch, pca_axes: Mat3) -> Mat3 {
         let bins = search.direction_bins.max(1);
-        let mut scratch = Scratch::default();
         let mut representative: Vec<Option<(Real, usize)>> = vec![None; 3 * bins * bins];
         let canonical_normals: Vec<Vec3> = self.normals.iter().map(|n| canonical(*n)).collect();
         for (f, n) in canonical_normals.iter().enumerate() {
@@ -292,19 +293,13 @@ impl<'a> HullShadow<'a> {
                 *slot = Some((self.areas[f], f));
             }
         }
-        let mut tried: Vec<(Real, Vec3, Mat3)> = Vec::new();
-        let try_direction =
-            |d: Vec3, tried: &mut Vec<(Real, Vec3, Mat3)>, scratch: &mut Scratch| {
-                if let Some((volume, axes)) = self.box_along(d, scratch) {
-                    tried.push((volume, d, axes));
-                }
-            };
-        for d in [pca_axes.x_axis, pca_axes.y_axis, pca_axes.z_axis, Vec3::X, Vec3::Y, Vec3::Z] {
-            try_direction(canonical(d), &mut tried, &mut scratch);
-        }
-        for &(_, f) in representative.iter().flatten() {
-            try_direction(canonical_normals[f], &mut tried, &mut scratch);
-        }
+        let mut directions: Vec<Vec3> =
+            [pca_axes.x_axis, pca_axes.y_axis, pca_axes.z_axis, Vec3::X, Vec3::Y, Vec3::Z]
+                .into_iter()
+                .map(canonical)
+                .collect();
+        directions.extend(representative.iter().flatten().map(|&(_, f)| canonical_normals[f]));
+        let mut tried = self.boxes_along(&directions);
         tried.sort_by(|a, b| a.0.total_cmp(&b.0));
         // Refine: every facet normal within about a bin of the best few directions.
         let cos_radius = (1.0 / bins as Real).min(1.0).cos();
@@ -318,9 +313,7 @@ impl<'a> HullShadow<'a> {
             a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)).then(a.z.total_cmp(&b.z))
         });
         near.dedup_by(|a, b| (*a - *b).abs().max_element() < 1e-9);
-        for n in near {
-            try_direction(n, &mut tried, &mut scratch);
-        }
+        tried.extend(self.boxes_along(&near));
         let (_, _, axes) = tried
             .iter()
             .copied()
@@ -332,35 +325,18 @@ impl<'a> HullShadow<'a> {
     /// Pattern search from the box with `axes`: tilt each of its axes, as the direction of the
     /// exact best box, about two perpendicular axes while that helps, halving the step.
     fn polish(&self, axes: Mat3, search: &MinVolumeSearch) -> Mat3 {
-        let mut scratch = Scratch::default();
+        let starts: Vec<Vec3> = [axes.x_axis, axes.y_axis, axes.z_axis]
+            .into_iter()
+            .take(search.polish_starts)
+            .collect();
+        // The starts are independent: run them side by side, keep the first of the best.
+        let polished: Vec<Option<(Real, Mat3)>> = starts
+            .par_iter()
+            .with_min_len(if self.vertices.len() < PARALLEL_VERTICES { starts.len() } else { 1 })
+            .map(|&start| self.polish_from(start, search))
+            .collect();
         let mut best: Option<(Real, Mat3)> = None;
-        for start in [axes.x_axis, axes.y_axis, axes.z_axis].into_iter().take(search.polish_starts)
-        {
-            let Some((mut volume, mut found)) = self.box_along(start, &mut scratch) else {
-                continue;
-            };
-            let mut d = start;
-            let mut step = search.initial_step_rad;
-            let mut evaluations = 0;
-            while step >= search.final_step_rad && evaluations < 200 {
-                let mut improved = false;
-                let (u, w) = d.any_orthonormal_pair();
-                for (axis, sign) in [(u, 1.0), (u, -1.0), (w, 1.0), (w, -1.0)] {
-                    let candidate =
-                        (crate::math::Quat::from_axis_angle(axis, sign * step) * d).normalize();
-                    evaluations += 1;
-                    if let Some((v, a)) = self.box_along(candidate, &mut scratch)
-                        && v < volume
-                    {
-                        (volume, d, found) = (v, candidate, a);
-                        improved = true;
-                        break;
-                    }
-                }
-                if !improved {
-                    step *= 0.5;
-                }
-            }
+        for (volume, found) in polished.into_iter().flatten() {
             if best.is_none_or(|(v, _)| volume < v) {
                 best = Some((volume, found));
             }
@@ -368,17 +344,134 @@ impl<'a> HullShadow<'a> {
         best.map_or(axes, |(_, a)| a)
     }
 
+    /// The pattern search from the direction `start`: the volume and axes it ends on.
+    fn polish_from(&self, start: Vec3, search: &MinVolumeSearch) -> Option<(Real, Mat3)> {
+        let mut scratch = Scratch::default();
+        // Every direction tried lies within a few steps of the last improvement: test only the
+        // part of the hull that can matter there, rebuilt when the search walks out of it.
+        let radius = (4.0 * search.initial_step_rad).clamp(1e-6, 2.5);
+        let mut near = self.neighbourhood(start, radius);
+        let (mut volume, mut found) = self.box_along_near(start, &near, &mut scratch)?;
+        let mut d = start;
+        let mut step = search.initial_step_rad;
+        let mut evaluations = 0;
+        while step >= search.final_step_rad && evaluations < 200 {
+            let mut improved = false;
+            let (u, w) = d.any_orthonormal_pair();
+            for (axis, sign) in [(u, 1.0), (u, -1.0), (w, 1.0), (w, -1.0)] {
+                let candidate =
+                    (crate::math::Quat::from_axis_angle(axis, sign * step) * d).normalize();
+                evaluations += 1;
+                if (candidate - near.anchor).length() > near.radius {
+                    near = self.neighbourhood(d, radius.max(2.0 * step));
+                }
+                if let Some((v, a)) = self.box_along_near(candidate, &near, &mut scratch)
+                    && v < volume
+                {
+                    (volume, d, found) = (v, candidate, a);
+                    improved = true;
+                    break;
+                }
+            }
+            if !improved {
+                step *= 0.5;
+            }
+        }
+        Some((volume, found))
+    }
+
+    /// [`Self::box_along`] for every direction of `directions`, side by side on large hulls,
+    /// in the order given (directions that give no box are left out).
+    fn boxes_along(&self, directions: &[Vec3]) -> Vec<(Real, Vec3, Mat3)> {
+        let min_len =
+            if self.vertices.len() < PARALLEL_VERTICES { directions.len().max(1) } else { 8 };
+        let found: Vec<Option<(Real, Vec3, Mat3)>> = directions
+            .par_iter()
+            .with_min_len(min_len)
+            .map_init(Scratch::default, |scratch, &d| {
+                self.box_along(d, scratch).map(|(volume, axes)| (volume, d, axes))
+            })
+            .collect();
+        found.into_iter().flatten().collect()
+    }
+
+    /// The edges, facets and vertices that matter for directions within the chord `radius` of
+    /// the unit direction `anchor` (see [`Neighbourhood`]).
+    fn neighbourhood(&self, anchor: Vec3, radius: Real) -> Neighbourhood {
+        // A unit normal's height changes by at most the chord; the margins cover rounding.
+        let facet_margin = radius * (1.0 + 1e-6) + 1e-9;
+        let side = |f: u32| -> u8 {
+            let Some(n) = self.normals.get(f as usize) else { return 0 };
+            let s = n.dot(anchor);
+            u8::from(s > facet_margin) | (u8::from(s < -facet_margin) << 1)
+        };
+        let sides: Vec<u8> = (0..=self.normals.len() as u32).map(side).collect();
+        let mut edges = Vec::new();
+        let mut facet_used = vec![false; self.normals.len() + 1];
+        for (e, &[f, g]) in self.edge_facets.iter().enumerate() {
+            let (a, b) = (sides[f as usize], sides[g as usize]);
+            // Both surely facing, or both surely facing away: never on the outline.
+            if a != 0 && a == b {
+                continue;
+            }
+            edges.push(e as u32);
+            facet_used[f as usize] = true;
+            facet_used[g as usize] = true;
+        }
+        let facets = (0..self.normals.len() as u32).filter(|&f| facet_used[f as usize]).collect();
+        let heights: Vec<Real> = self.vertices.iter().map(|p| p.dot(anchor)).collect();
+        let (lo, hi) = heights
+            .iter()
+            .fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), &h| (lo.min(h), hi.max(h)));
+        // A vertex's height changes by at most its distance from the origin times the chord.
+        let slack = 2.0 * self.vertex_radius * radius * (1.0 + 1e-6) + 1e-9;
+        let extreme_vertices = (0..self.vertices.len() as u32)
+            .filter(|&v| {
+                let h = heights[v as usize];
+                h >= hi - slack || h <= lo + slack
+            })
+            .collect();
+        Neighbourhood { anchor, radius, edges, facets, extreme_vertices }
+    }
+
     /// The best box with one axis along the unit direction `d`: its volume and axes
     /// `(d, rectangle side, rectangle other side)`.
     fn box_along(&self, d: Vec3, scratch: &mut Scratch) -> Option<(Real, Mat3)> {
-        const FACING_TOLERANCE: Real = 1e-12;
-        // Facet classes: 1 facing d, 2 facing away, 0 parallel (within the tolerance).
         scratch.facet_class.clear();
-        scratch.facet_class.extend(self.normals.iter().map(|n| {
-            let s = n.dot(d);
-            u8::from(s > FACING_TOLERANCE) | (u8::from(s < -FACING_TOLERANCE) << 1)
-        }));
+        scratch.facet_class.extend(self.normals.iter().map(|n| facet_class(n.dot(d))));
         scratch.facet_class.push(0);
+        self.box_along_edges(d, 0..self.edge_facets.len(), self.vertices.iter(), scratch)
+    }
+
+    /// [`Self::box_along`] testing only the part of the hull in `near`, which must hold `d`:
+    /// the same result.
+    fn box_along_near(
+        &self,
+        d: Vec3,
+        near: &Neighbourhood,
+        scratch: &mut Scratch,
+    ) -> Option<(Real, Mat3)> {
+        debug_assert!((d - near.anchor).length() <= near.radius);
+        // Only the facets of the edges tested are read; the extra open facet is parallel.
+        scratch.facet_class.resize(self.normals.len() + 1, 0);
+        for &f in &near.facets {
+            scratch.facet_class[f as usize] = facet_class(self.normals[f as usize].dot(d));
+        }
+        scratch.facet_class[self.normals.len()] = 0;
+        let edges = near.edges.iter().map(|&e| e as usize);
+        let vertices = near.extreme_vertices.iter().map(|&v| &self.vertices[v as usize]);
+        self.box_along_edges(d, edges, vertices, scratch)
+    }
+
+    /// The best box along `d` from the outline on `edges` (ascending; `scratch.facet_class`
+    /// filled for their facets) and the extent over `vertices`.
+    fn box_along_edges<'v>(
+        &self,
+        d: Vec3,
+        edges: impl Iterator<Item = usize>,
+        vertices: impl Iterator<Item = &'v Vec3>,
+        scratch: &mut Scratch,
+    ) -> Option<(Real, Mat3)> {
         if scratch.stamp.len() != self.vertices.len() {
             scratch.stamp = vec![0; self.vertices.len()];
             scratch.generation = 0;
@@ -392,7 +485,8 @@ impl<'a> HullShadow<'a> {
         scratch.projected.clear();
         // Outline vertices lie on edges between a facet facing d and one facing away (or on a
         // facet parallel to d): a superset of the shadow's hull, never missing one of its vertices.
-        for (e, &[f, g]) in self.edge_facets.iter().enumerate() {
+        for e in edges {
+            let [f, g] = self.edge_facets[e];
             if scratch.facet_class[f as usize] & scratch.facet_class[g as usize] == 0 {
                 for v in self.edge_vertices[e] {
                     if scratch.stamp[v as usize] != scratch.generation {
@@ -403,13 +497,52 @@ impl<'a> HullShadow<'a> {
                 }
             }
         }
-        let (lo, hi) =
-            self.vertices.iter().fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| {
-                let s = p.dot(d);
-                (lo.min(s), hi.max(s))
-            });
+        let (lo, hi) = vertices.fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| {
+            let s = p.dot(d);
+            (lo.min(s), hi.max(s))
+        });
         let rect = min_area_rectangle(&convex_hull_2d(&scratch.projected))?;
         let a = (u * rect.axis.x + w * rect.axis.y).normalize();
         Some((rect.area() * (hi - lo), Mat3::from_cols(d, a, d.cross(a))))
     }
+}
+
+/// Hulls with fewer vertices than this are searched on one thread (too little work to share).
+const PARALLEL_VERTICES: usize = 128;
+
+/// How a facet with height `s = normal . d` sees the direction `d`: 1 facing it, 2 facing
+/// away, 0 parallel (within a tolerance).
+fn facet_class(s: Real) -> u8 {
+    const FACING_TOLERANCE: Real = 1e-12;
+    u8::from(s > FACING_TOLERANCE) | (u8::from(s < -FACING_TOLERANCE) << 1)
+}
+
+/// The edges of a triangle mesh with their two facets, sorted: each edge once, its vertices in
+/// the order of the lower-numbered facet, which comes first; an edge with no facet on its other
+/// side (never on a closed hull) gets the facet `open`. Found by sorting the directed edges
+/// (`(a, b)` of a facet meets `(b, a)` of its neighbour), O(facets log facets).
+fn pair_edges(triangles: &[[u32; 3]], open: u32) -> Vec<([u32; 2], [u32; 2])> {
+    // (undirected key, facet, a, b) for every directed edge a -> b.
+    let mut directed: Vec<(u64, u32, u32, u32)> = Vec::with_capacity(triangles.len() * 3);
+    for (f, t) in triangles.iter().enumerate() {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            let key = (u64::from(a.min(b)) << 32) | u64::from(a.max(b));
+            directed.push((key, f as u32, a, b));
+        }
+    }
+    directed.sort_unstable();
+    let mut edges = Vec::with_capacity(directed.len() / 2 + 1);
+    for group in directed.chunk_by(|x, y| x.0 == y.0) {
+        for &(_, f, a, b) in group {
+            // The neighbour across a -> b: the last facet (in facet order) with b -> a.
+            match group.iter().rev().find(|&&(_, _, c, d)| (c, d) == (b, a)) {
+                Some(&(_, g, _, _)) if f < g => edges.push(([a, b], [f, g])),
+                Some(_) => {}
+                None => edges.push(([a, b], [f, open])),
+            }
+        }
+    }
+    edges.sort_unstable();
+    edges
 }
