@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use super::best_cut::best_cut;
 use super::{Criterion, DecomposeParams, Fit};
 use crate::error::{Error, Result};
-use crate::geometry::{OrientedBox, min_volume_box, pca_box};
+use crate::geometry::{OrientedBox, min_volume_box, min_volume_box_bound, pca_box};
 use crate::math::{Real, Vec3};
 
 /// One leaf box of a decomposition.
@@ -106,6 +106,11 @@ pub fn decompose(points: &[Vec3], params: &DecomposeParams) -> Result<Decomposit
     Ok(Decomposition { root, leaves })
 }
 
+/// A side is checked against the minimum volume before its fit when its box in the parent's
+/// frame is smaller than this many minimum volumes (the check is exact either way; this only
+/// skips it where it cannot help).
+const NEAR_MINIMUM_VOLUME: Real = 4.0;
+
 /// A node waiting for its split decision.
 struct Pending {
     depth: u32,
@@ -162,16 +167,42 @@ fn split(
         return None;
     }
     let (mut first, mut second) = (Vec::with_capacity(cut.first_count), Vec::new());
+    // Each side's box in the parent's frame, as (min, max) corners.
+    let mut frame_bounds = [(Vec3::INFINITY, Vec3::NEG_INFINITY); 2];
     for (&i, p) in node.indices.iter().zip(&local) {
-        if p[cut.axis] <= cut.value { first.push(i) } else { second.push(i) }
+        let side = usize::from(p[cut.axis] > cut.value);
+        if side == 0 {
+            first.push(i)
+        } else {
+            second.push(i)
+        }
+        let (lo, hi) = &mut frame_bounds[side];
+        (*lo, *hi) = (lo.min(*p), hi.max(*p));
     }
     drop(local);
-    let fit = |indices: &[u32]| {
-        let side: Vec<Vec3> = indices.iter().map(|&i| points[i as usize]).collect();
-        fit_box(&side, params.fit)
-    };
+    let gather =
+        |indices: &[u32]| -> Vec<Vec3> { indices.iter().map(|&i| points[i as usize]).collect() };
+    let (first_points, second_points) = (gather(&first), gather(&second));
+    if params.fit == Fit::MinVolume && params.min_volume_m3 > 0.0 {
+        // A min-volume fit never exceeds its bound, so a side whose bound is below the minimum
+        // volume would be refused after its fit: refuse it now. The bound costs a PCA, so it is
+        // only tried on sides whose box in the parent's frame is already near the minimum.
+        let near_minimum = |(lo, hi): (Vec3, Vec3)| {
+            (hi - lo).element_product() < NEAR_MINIMUM_VOLUME * params.min_volume_m3
+        };
+        let below_minimum = |side: &[Vec3]| {
+            min_volume_box_bound(side).is_some_and(|bound| bound < params.min_volume_m3)
+        };
+        if (near_minimum(frame_bounds[0]) && below_minimum(&first_points))
+            || (near_minimum(frame_bounds[1]) && below_minimum(&second_points))
+        {
+            return None;
+        }
+    }
     // The two fits are independent: run them side by side (same result whatever the threads).
-    let (first_box, second_box) = rayon::join(|| fit(&first), || fit(&second));
+    let (first_box, second_box) =
+        rayon::join(|| fit_box(&first_points, params.fit), || fit_box(&second_points, params.fit));
+    drop((first_points, second_points));
     let (first_box, second_box) = (first_box?, second_box?);
     let (v1, v2): (Real, Real) = (first_box.volume(), second_box.volume());
     if v1 < params.min_volume_m3 || v2 < params.min_volume_m3 {

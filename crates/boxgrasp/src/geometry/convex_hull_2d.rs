@@ -22,29 +22,40 @@ pub fn orient2d(a: Vec2, b: Vec2, c: Vec2) -> f64 {
 /// ```
 pub fn convex_hull_2d(points: &[Vec2]) -> Vec<Vec2> {
     let mut sorted: Vec<Vec2> = points.to_vec();
-    sorted.sort_unstable_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
-    sorted.dedup();
-    if sorted.len() <= 2 {
-        return sorted;
-    }
-    let mut hull: Vec<Vec2> = Vec::with_capacity(sorted.len() + 1);
-    // Lower chain left to right, then upper chain right to left; pop every non-left turn.
-    for pass in 0..2 {
-        let start = hull.len();
-        let chain: Box<dyn Iterator<Item = &Vec2>> =
-            if pass == 0 { Box::new(sorted.iter()) } else { Box::new(sorted.iter().rev()) };
-        for &p in chain {
-            while hull.len() >= start + 2
-                && orient2d(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
-            {
-                hull.pop();
-            }
-            hull.push(p);
-        }
-        // The chain's last point starts the other chain.
-        hull.pop();
-    }
+    let mut hull = Vec::with_capacity(sorted.len() + 1);
+    convex_hull_2d_in_place(&mut sorted, &mut hull);
     hull
+}
+
+/// [`convex_hull_2d`] of `points` into `hull`, sorting `points` in place: no allocation once the
+/// buffers have grown, for callers that build many hulls.
+pub(crate) fn convex_hull_2d_in_place(points: &mut Vec<Vec2>, hull: &mut Vec<Vec2>) {
+    points.sort_unstable_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    points.dedup();
+    hull.clear();
+    if points.len() <= 2 {
+        hull.extend_from_slice(points);
+        return;
+    }
+    // Lower chain left to right, then upper chain right to left; pop every non-left turn.
+    let chain = |hull: &mut Vec<Vec2>, p: Vec2, start: usize| {
+        while hull.len() >= start + 2
+            && orient2d(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
+        {
+            hull.pop();
+        }
+        hull.push(p);
+    };
+    for &p in points.iter() {
+        chain(hull, p, 0);
+    }
+    // The chain's last point starts the other chain.
+    hull.pop();
+    let start = hull.len();
+    for &p in points.iter().rev() {
+        chain(hull, p, start);
+    }
+    hull.pop();
 }
 
 /// Whether `polygon` is a strictly convex counter-clockwise polygon (no collinear or repeated

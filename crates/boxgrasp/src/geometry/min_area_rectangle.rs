@@ -58,19 +58,29 @@ pub fn min_area_rectangle(hull: &[Vec2]) -> Option<Rectangle> {
     }
     // Work relative to the first vertex so that far-off polygons keep their precision.
     let origin = hull[0];
-    let p: Vec<Vec2> = hull.iter().map(|v| *v - origin).collect();
+    let p = |i: usize| hull[i] - origin;
     let next = |i: usize| if i + 1 == n { 0 } else { i + 1 };
-    let edge = |i: usize| (p[next(i)] - p[i]).normalize_or_zero();
+    let edge = |i: usize| (p(next(i)) - p(i)).normalize_or_zero();
 
     // Caliper indices for edge 0: farthest along the edge (right), farthest from it (top),
-    // farthest against it (left).
+    // farthest against it (left); the first of equal ones.
     let e0 = edge(0);
-    let argmax = |f: &dyn Fn(Vec2) -> Real| {
-        (0..n).fold(0, |best, i| if f(p[i]) > f(p[best]) { i } else { best })
-    };
-    let mut right = argmax(&|v| v.dot(e0));
-    let mut top = argmax(&|v| v.dot(e0.perp()));
-    let mut left = argmax(&|v| -v.dot(e0));
+    let (mut right, mut top, mut left) = (0, 0, 0);
+    let (mut best_right, mut best_top, mut best_left) =
+        (p(0).dot(e0), p(0).dot(e0.perp()), -p(0).dot(e0));
+    for i in 1..n {
+        let v = p(i);
+        let (r, t, l) = (v.dot(e0), v.dot(e0.perp()), -v.dot(e0));
+        if r > best_right {
+            (right, best_right) = (i, r);
+        }
+        if t > best_top {
+            (top, best_top) = (i, t);
+        }
+        if l > best_left {
+            (left, best_left) = (i, l);
+        }
+    }
 
     let mut best: Option<(Real, Rectangle)> = None;
     for i in 0..n {
@@ -81,16 +91,16 @@ pub fn min_area_rectangle(hull: &[Vec2]) -> Option<Rectangle> {
         let normal = e.perp();
         // Advance each caliper while the next vertex is farther (unimodal on a convex polygon).
         for _ in 0..n {
-            if p[next(right)].dot(e) > p[right].dot(e) { right = next(right) } else { break }
+            if p(next(right)).dot(e) > p(right).dot(e) { right = next(right) } else { break }
         }
         for _ in 0..n {
-            if p[next(top)].dot(normal) > p[top].dot(normal) { top = next(top) } else { break }
+            if p(next(top)).dot(normal) > p(top).dot(normal) { top = next(top) } else { break }
         }
         for _ in 0..n {
-            if p[next(left)].dot(e) < p[left].dot(e) { left = next(left) } else { break }
+            if p(next(left)).dot(e) < p(left).dot(e) { left = next(left) } else { break }
         }
-        let (lo_u, hi_u) = (p[left].dot(e), p[right].dot(e));
-        let (lo_v, hi_v) = (p[i].dot(normal), p[top].dot(normal));
+        let (lo_u, hi_u) = (p(left).dot(e), p(right).dot(e));
+        let (lo_v, hi_v) = (p(i).dot(normal), p(top).dot(normal));
         let area = (hi_u - lo_u) * (hi_v - lo_v);
         if best.as_ref().is_none_or(|(a, _)| area < *a) {
             let center_local = e * (lo_u + hi_u) * 0.5 + normal * (lo_v + hi_v) * 0.5;

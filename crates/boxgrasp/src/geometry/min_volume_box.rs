@@ -7,6 +7,7 @@
 
 use rayon::prelude::*;
 
+use super::convex_hull_2d::convex_hull_2d_in_place;
 use super::oriented_box::bounds;
 use super::pca_box::principal_axes_about;
 use super::{OrientedBox, convex_hull, convex_hull_2d, min_area_rectangle, principal_axes};
@@ -75,13 +76,7 @@ impl Default for MinVolumeSearch {
 
 /// [`min_volume_box`] with explicit search settings.
 pub fn min_volume_box_with(points: &[Vec3], search: &MinVolumeSearch) -> Option<OrientedBox> {
-    let (lo, hi) = bounds(points)?;
-    let reference = (lo + hi) * 0.5;
-    let scale = (hi - lo).max_element();
-    let pca_axes = principal_axes_about(points, reference, scale);
-    let pca = OrientedBox::enclosing_with_axes_about(points, pca_axes, reference);
-    let aabb = OrientedBox::from_bounds(lo, hi);
-    let mut best = if pca.volume() <= aabb.volume() { pca } else { aabb };
+    let Start { mut best, pca, reference, scale } = Start::of(points)?;
     if !(scale > 0.0 && scale.is_finite()) {
         return Some(best);
     }
@@ -111,6 +106,43 @@ pub fn min_volume_box_with(points: &[Vec3], search: &MinVolumeSearch) -> Option<
         best = found;
     }
     Some(best)
+}
+
+/// A volume [`min_volume_box`] (with any search settings) never exceeds: that of the smaller of
+/// the PCA box and the axis-aligned box, where the search starts. It tells, without the search,
+/// that a fit would come out smaller than some size. `None` for no points.
+///
+/// ```
+/// use boxgrasp::geometry::{min_volume_box, min_volume_box_bound};
+/// use boxgrasp::math::Vec3;
+/// let points: Vec<Vec3> = (0..50).map(|i| Vec3::new(i as f64, (i % 7) as f64, (i % 3) as f64)).collect();
+/// assert!(min_volume_box(&points).unwrap().volume() <= min_volume_box_bound(&points).unwrap());
+/// ```
+pub fn min_volume_box_bound(points: &[Vec3]) -> Option<Real> {
+    Some(Start::of(points)?.best.volume())
+}
+
+/// Where the search starts: the smaller of the PCA and the axis-aligned box, and the frame the
+/// search measures in.
+struct Start {
+    best: OrientedBox,
+    pca: OrientedBox,
+    /// The centre of the points' bounds and their largest extent.
+    reference: Vec3,
+    scale: Real,
+}
+
+impl Start {
+    fn of(points: &[Vec3]) -> Option<Self> {
+        let (lo, hi) = bounds(points)?;
+        let reference = (lo + hi) * 0.5;
+        let scale = (hi - lo).max_element();
+        let pca_axes = principal_axes_about(points, reference, scale);
+        let pca = OrientedBox::enclosing_with_axes_about(points, pca_axes, reference);
+        let aabb = OrientedBox::from_bounds(lo, hi);
+        let best = if pca.volume() <= aabb.volume() { pca } else { aabb };
+        Some(Self { best, pca, reference, scale })
+    }
 }
 
 /// The axes (columns) of the best box of the normalised `sample` the facet-normal search finds.
@@ -159,38 +191,75 @@ fn hull_candidates(
     let g = grid_columns.clamp(1, 1 << 12);
     let to_frame = frame.transpose();
     let local = |p: &Vec3| to_frame * (*p - reference);
-    let (lo, hi) = points.iter().fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| {
-        let q = local(p);
-        (lo.min(q), hi.max(q))
-    });
+    let chunk = points.len().div_ceil(rayon::current_num_threads().max(1)).max(PARALLEL_POINTS);
+    let (lo, hi) = points
+        .par_chunks(chunk)
+        .map(|part| {
+            part.iter().fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| {
+                let q = local(p);
+                (lo.min(q), hi.max(q))
+            })
+        })
+        .reduce(|| (Vec3::INFINITY, Vec3::NEG_INFINITY), |a, b| (a.0.min(b.0), a.1.max(b.1)));
     let extent = hi - lo;
     let to_cell =
         Vec3::select(extent.cmpgt(Vec3::ZERO), Vec3::splat(g as Real) / extent, Vec3::ZERO);
-    // Per grid (columns over an axis pair, height along the third axis): lowest and highest.
-    let mut lowest = vec![(Real::INFINITY, u32::MAX); 3 * g * g];
-    let mut highest = vec![(Real::NEG_INFINITY, u32::MAX); 3 * g * g];
-    for (i, p) in points.iter().enumerate() {
-        let q = local(p);
-        let t = (q - lo) * to_cell;
-        let c = [t.x, t.y, t.z].map(|t| (t as usize).min(g - 1));
-        for (grid, (a, b, height)) in
-            [(c[0], c[1], q.z), (c[0], c[2], q.y), (c[1], c[2], q.x)].into_iter().enumerate()
-        {
-            let slot = (grid * g + a) * g + b;
-            if height < lowest[slot].0 {
-                lowest[slot] = (height, i as u32);
-            }
-            if height > highest[slot].0 {
-                highest[slot] = (height, i as u32);
+    // Per grid (columns over an axis pair, height along the third axis): lowest and highest,
+    // the first point of equal heights. Chunks of points side by side, merged in order.
+    let column_extremes = |(part, part_points): (usize, &[Vec3])| {
+        let mut lowest = vec![(Real::INFINITY, u32::MAX); 3 * g * g];
+        let mut highest = vec![(Real::NEG_INFINITY, u32::MAX); 3 * g * g];
+        for (k, p) in part_points.iter().enumerate() {
+            let i = (part * chunk + k) as u32;
+            let q = local(p);
+            let t = (q - lo) * to_cell;
+            let c = [t.x, t.y, t.z].map(|t| (t as usize).min(g - 1));
+            for (grid, (a, b, height)) in
+                [(c[0], c[1], q.z), (c[0], c[2], q.y), (c[1], c[2], q.x)].into_iter().enumerate()
+            {
+                let slot = (grid * g + a) * g + b;
+                if height < lowest[slot].0 {
+                    lowest[slot] = (height, i);
+                }
+                if height > highest[slot].0 {
+                    highest[slot] = (height, i);
+                }
             }
         }
+        (lowest, highest)
+    };
+    let merge =
+        |(mut lowest, mut highest): (Vec<(Real, u32)>, Vec<(Real, u32)>),
+         (later_lowest, later_highest): (Vec<(Real, u32)>, Vec<(Real, u32)>)| {
+            for (slot, later) in lowest.iter_mut().zip(later_lowest) {
+                if later.0 < slot.0 {
+                    *slot = later;
+                }
+            }
+            for (slot, later) in highest.iter_mut().zip(later_highest) {
+                if later.0 > slot.0 {
+                    *slot = later;
+                }
+            }
+            (lowest, highest)
+        };
+    let (lowest, highest) = points
+        .par_chunks(chunk)
+        .enumerate()
+        .map(column_extremes)
+        .reduce_with(merge)
+        .expect("a large cloud has points");
+    let mut kept = vec![false; points.len()];
+    for &(_, i) in lowest.iter().chain(&highest) {
+        if i != u32::MAX {
+            kept[i as usize] = true;
+        }
     }
-    let mut chosen: Vec<u32> =
-        lowest.iter().chain(&highest).filter(|(_, i)| *i != u32::MAX).map(|(_, i)| *i).collect();
-    chosen.sort_unstable();
-    chosen.dedup();
-    chosen
+    (0..points.len() as u32).filter(|&i| kept[i as usize]).collect()
 }
+
+/// Clouds are reduced in chunks of at least this many points, side by side.
+const PARALLEL_POINTS: usize = 32_768;
 
 /// `d` or `-d`, whichever has its largest component positive (a box does not tell them apart).
 fn canonical(d: Vec3) -> Vec3 {
@@ -258,6 +327,7 @@ struct Scratch {
     generation: u32,
     facet_class: Vec<u8>,
     projected: Vec<Vec2>,
+    outline: Vec<Vec2>,
 }
 
 impl<'a> HullShadow<'a> {
@@ -501,7 +571,8 @@ impl<'a> HullShadow<'a> {
             let s = p.dot(d);
             (lo.min(s), hi.max(s))
         });
-        let rect = min_area_rectangle(&convex_hull_2d(&scratch.projected))?;
+        convex_hull_2d_in_place(&mut scratch.projected, &mut scratch.outline);
+        let rect = min_area_rectangle(&scratch.outline)?;
         let a = (u * rect.axis.x + w * rect.axis.y).normalize();
         Some((rect.area() * (hi - lo), Mat3::from_cols(d, a, d.cross(a))))
     }
