@@ -228,21 +228,20 @@ fn hull_candidates(
         }
         (lowest, highest)
     };
-    let merge =
-        |(mut lowest, mut highest): (Vec<(Real, u32)>, Vec<(Real, u32)>),
-         (later_lowest, later_highest): (Vec<(Real, u32)>, Vec<(Real, u32)>)| {
-            for (slot, later) in lowest.iter_mut().zip(later_lowest) {
-                if later.0 < slot.0 {
-                    *slot = later;
-                }
+    let merge = |(mut lowest, mut highest): ColumnExtremes,
+                 (later_lowest, later_highest): ColumnExtremes| {
+        for (slot, later) in lowest.iter_mut().zip(later_lowest) {
+            if later.0 < slot.0 {
+                *slot = later;
             }
-            for (slot, later) in highest.iter_mut().zip(later_highest) {
-                if later.0 > slot.0 {
-                    *slot = later;
-                }
+        }
+        for (slot, later) in highest.iter_mut().zip(later_highest) {
+            if later.0 > slot.0 {
+                *slot = later;
             }
-            (lowest, highest)
-        };
+        }
+        (lowest, highest)
+    };
     let (lowest, highest) = points
         .par_chunks(chunk)
         .enumerate()
@@ -257,6 +256,9 @@ fn hull_candidates(
     }
     (0..points.len() as u32).filter(|&i| kept[i as usize]).collect()
 }
+
+/// The lowest and the highest point (height, index) of every column of the three grids.
+type ColumnExtremes = (Vec<(Real, u32)>, Vec<(Real, u32)>);
 
 /// Clouds are reduced in chunks of at least this many points, side by side.
 const PARALLEL_POINTS: usize = 32_768;
