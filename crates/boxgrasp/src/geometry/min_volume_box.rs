@@ -261,7 +261,7 @@ fn hull_candidates(
 type ColumnExtremes = (Vec<(Real, u32)>, Vec<(Real, u32)>);
 
 /// Clouds are reduced in chunks of at least this many points, side by side.
-const PARALLEL_POINTS: usize = 32_768;
+const PARALLEL_POINTS: usize = 4096;
 
 /// `d` or `-d`, whichever has its largest component positive (a box does not tell them apart).
 fn canonical(d: Vec3) -> Vec3 {
@@ -592,30 +592,46 @@ fn facet_class(s: Real) -> u8 {
 
 /// The edges of a triangle mesh with their two facets, sorted: each edge once, its vertices in
 /// the order of the lower-numbered facet, which comes first; an edge with no facet on its other
-/// side (never on a closed hull) gets the facet `open`. Found by sorting the directed edges
-/// (`(a, b)` of a facet meets `(b, a)` of its neighbour), O(facets log facets).
+/// side (never on a closed hull) gets the facet `open`. The directed edges `a -> b` are listed
+/// by their start vertex (a counting sort), so the neighbour across one (the last facet with
+/// `b -> a`) is found among the few edges leaving `b`: O(facets).
 fn pair_edges(triangles: &[[u32; 3]], open: u32) -> Vec<([u32; 2], [u32; 2])> {
-    // (undirected key, facet, a, b) for every directed edge a -> b.
-    let mut directed: Vec<(u64, u32, u32, u32)> = Vec::with_capacity(triangles.len() * 3);
+    let vertex_count = triangles.iter().flatten().max().map_or(0, |&v| v as usize + 1);
+    // Directed edges grouped by start vertex: (end, facet), sorted.
+    let mut starts = vec![0usize; vertex_count + 1];
+    for t in triangles {
+        for &a in t {
+            starts[a as usize + 1] += 1;
+        }
+    }
+    for v in 0..vertex_count {
+        starts[v + 1] += starts[v];
+    }
+    let mut fill = starts.clone();
+    let mut leaving = vec![(0u32, 0u32); triangles.len() * 3];
     for (f, t) in triangles.iter().enumerate() {
         for k in 0..3 {
             let (a, b) = (t[k], t[(k + 1) % 3]);
-            let key = (u64::from(a.min(b)) << 32) | u64::from(a.max(b));
-            directed.push((key, f as u32, a, b));
+            leaving[fill[a as usize]] = (b, f as u32);
+            fill[a as usize] += 1;
         }
     }
-    directed.sort_unstable();
-    let mut edges = Vec::with_capacity(directed.len() / 2 + 1);
-    for group in directed.chunk_by(|x, y| x.0 == y.0) {
-        for &(_, f, a, b) in group {
-            // The neighbour across a -> b: the last facet (in facet order) with b -> a.
-            match group.iter().rev().find(|&&(_, _, c, d)| (c, d) == (b, a)) {
-                Some(&(_, g, _, _)) if f < g => edges.push(([a, b], [f, g])),
+    for a in 0..vertex_count {
+        leaving[starts[a]..starts[a + 1]].sort_unstable();
+    }
+    let mut edges = Vec::with_capacity(triangles.len() * 3 / 2 + 1);
+    for a in 0..vertex_count {
+        for &(b, f) in &leaving[starts[a]..starts[a + 1]] {
+            let back = &leaving[starts[b as usize]..starts[b as usize + 1]];
+            match back.iter().rev().find(|&&(c, _)| c as usize == a) {
+                Some(&(_, g)) if f < g => edges.push(([a as u32, b], [f, g])),
                 Some(_) => {}
-                None => edges.push(([a, b], [f, open])),
+                None => edges.push(([a as u32, b], [f, open])),
             }
         }
     }
-    edges.sort_unstable();
+    if !edges.is_sorted() {
+        edges.sort_unstable();
+    }
     edges
 }
