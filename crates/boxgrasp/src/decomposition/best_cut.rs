@@ -4,8 +4,6 @@
 //! axis and sweeping prefix and suffix extremes makes every candidate O(1): O(n log n) per node
 //! instead of the authors' O(n^2).
 
-use rayon::slice::ParallelSliceMut;
-
 use super::CutCost;
 use crate::math::{Real, Vec3};
 
@@ -38,6 +36,7 @@ pub fn best_cut(local: &[Vec3], min_points: usize, cut_cost: CutCost) -> Option<
     // Rows sorted along the cut axis: (sort key, other coordinate b, other coordinate c), so the
     // sweeps below read memory in order.
     let mut rows: Vec<(u64, Real, Real)> = Vec::with_capacity(n);
+    let mut bucket_ends: Vec<usize> = Vec::new();
     // Suffix extremes of the two other coordinates: [min b, max b, min c, max c].
     let mut suffix = vec![[0.0; 4]; n];
     let mut best: Option<(Real, Cut)> = None;
@@ -47,15 +46,9 @@ pub fn best_cut(local: &[Vec3], min_points: usize, cut_cost: CutCost) -> Option<
             1 => [0, 2],
             _ => [0, 1],
         };
-        rows.clear();
-        rows.extend(local.iter().map(|p| (sortable_bits(p[axis]), p[others[0]], p[others[1]])));
         // Rows with equal keys may end in any order: only cuts between distinct values count,
         // and their sides do not depend on it.
-        if n > PARALLEL_SORT_ROWS {
-            rows.par_sort_unstable_by_key(|r| r.0);
-        } else {
-            rows.sort_unstable_by_key(|r| r.0);
-        }
+        sort_rows(local, axis, others, &mut rows, &mut bucket_ends);
         let value = |k: usize| from_sortable_bits(rows[k].0);
         let mut acc = [Real::INFINITY, Real::NEG_INFINITY, Real::INFINITY, Real::NEG_INFINITY];
         for (slot, row) in suffix.iter_mut().zip(&rows).rev() {
@@ -128,8 +121,63 @@ fn from_sortable_bits(key: u64) -> Real {
     Real::from_bits(if key >> 63 == 1 { key & !(1 << 63) } else { !key })
 }
 
-/// Nodes above this many points sort on every thread (same order either way).
-const PARALLEL_SORT_ROWS: usize = 50_000;
+/// Fill `rows` with `(key of the axis coordinate, other coordinate, other coordinate)` of every
+/// point of `local`, sorted by key. A bucket sort: the bucket `(x - lo) * buckets / (hi - lo)`
+/// never decreases as `x` grows (every step rounds monotonically), so rows go straight to
+/// their bucket and only the few rows of each bucket need sorting: O(n) for spread values, a
+/// plain sort when they all fall in one bucket.
+fn sort_rows(
+    local: &[Vec3],
+    axis: usize,
+    others: [usize; 2],
+    rows: &mut Vec<(u64, Real, Real)>,
+    bucket_ends: &mut Vec<usize>,
+) {
+    let row = |p: &Vec3| (sortable_bits(p[axis]), p[others[0]], p[others[1]]);
+    let n = local.len();
+    if n < BUCKET_SORT_ROWS {
+        rows.clear();
+        rows.extend(local.iter().map(row));
+        rows.sort_unstable_by_key(|r| r.0);
+        return;
+    }
+    let (lo, hi) = local.iter().fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| {
+        (lo.min(p[axis]), hi.max(p[axis]))
+    });
+    let buckets = n / ROWS_PER_BUCKET;
+    let scale = if hi > lo { buckets as Real / (hi - lo) } else { 0.0 };
+    let bucket = |x: Real| (((x - lo) * scale) as usize).min(buckets - 1);
+    // Bucket starts, then (while filling) the next free slot of each bucket: its end at last.
+    bucket_ends.clear();
+    bucket_ends.resize(buckets, 0);
+    for p in local {
+        bucket_ends[bucket(p[axis])] += 1;
+    }
+    let mut start = 0;
+    for slot in bucket_ends.iter_mut() {
+        (*slot, start) = (start, start + *slot);
+    }
+    rows.clear();
+    rows.resize(n, (0, 0.0, 0.0));
+    for p in local {
+        let slot = &mut bucket_ends[bucket(p[axis])];
+        rows[*slot] = row(p);
+        *slot += 1;
+    }
+    let mut begin = 0;
+    for &end in bucket_ends.iter() {
+        if end - begin > 1 {
+            rows[begin..end].sort_unstable_by_key(|r| r.0);
+        }
+        begin = end;
+    }
+}
+
+/// Nodes of fewer points than this sort their rows directly (faster while they fit in cache).
+const BUCKET_SORT_ROWS: usize = 50_000;
+
+/// About this many rows a bucket.
+const ROWS_PER_BUCKET: usize = 4;
 
 /// The score (cost or share, by `cut_cost`) of the best cut by trying every axis, face and value against every point, O(n^2):
 /// the reference [`best_cut`] is tested against.
