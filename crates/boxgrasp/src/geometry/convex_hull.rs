@@ -13,6 +13,16 @@ pub struct ConvexHull {
 /// The convex hull of `points`, or `None` when the points do not span 3D (fewer than 4 points,
 /// collinear or coplanar) or quickhull fails on them.
 pub fn convex_hull(points: &[Vec3]) -> Option<ConvexHull> {
+    hull_with(points, false)
+}
+
+/// [`convex_hull`] by [`quickhull`](super::quickhull) first (several times faster on scans),
+/// falling back to parry's hull where it doubts: for the min-volume fit, which builds many.
+pub(crate) fn convex_hull_fast(points: &[Vec3]) -> Option<ConvexHull> {
+    hull_with(points, true)
+}
+
+fn hull_with(points: &[Vec3], fast: bool) -> Option<ConvexHull> {
     if points.len() < 4 {
         return None;
     }
@@ -24,7 +34,13 @@ pub fn convex_hull(points: &[Vec3]) -> Option<ConvexHull> {
         return None;
     }
     let normalised: Vec<Vec3> = points.iter().map(|p| (*p - center) / scale).collect();
-    let (vertices, triangles) = parry3d_f64::transformation::try_convex_hull(&normalised).ok()?;
+    let quick = if fast { super::quickhull::quickhull(&normalised) } else { None };
+    let (vertices, triangles) = match quick {
+        Some((indices, triangles)) => {
+            (indices.iter().map(|&i| normalised[i as usize]).collect::<Vec<Vec3>>(), triangles)
+        }
+        None => parry3d_f64::transformation::try_convex_hull(&normalised).ok()?,
+    };
     // Coplanar input gives a flat, zero-volume "hull": not a hull.
     let volume: f64 = triangles
         .iter()

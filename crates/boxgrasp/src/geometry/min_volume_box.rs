@@ -7,10 +7,11 @@
 
 use rayon::prelude::*;
 
+use super::convex_hull::convex_hull_fast;
 use super::convex_hull_2d::convex_hull_2d_in_place;
 use super::oriented_box::bounds;
 use super::pca_box::principal_axes_about;
-use super::{OrientedBox, convex_hull, convex_hull_2d, min_area_rectangle, principal_axes};
+use super::{OrientedBox, convex_hull_2d, min_area_rectangle, principal_axes};
 use crate::math::{Mat3, Real, Vec2, Vec3};
 
 /// The tightest box of `points` found by the facet-normal search; contains every point. Flat,
@@ -97,7 +98,7 @@ pub fn min_volume_box_with(points: &[Vec3], search: &MinVolumeSearch) -> Option<
         // and polish the box on that reduction.
         let sample =
             normalise(&hull_candidates(points, reference, axes, search.grid_columns, search));
-        if let Some(hull) = convex_hull(&sample) {
+        if let Some(hull) = convex_hull_fast(&sample) {
             axes = HullShadow::new(&hull.vertices, &hull.triangles).polish(axes, search);
         }
     }
@@ -152,7 +153,7 @@ fn search_axes(
     pca_axes: Mat3,
     polish: bool,
 ) -> Option<Mat3> {
-    match convex_hull(sample) {
+    match convex_hull_fast(sample) {
         Some(hull) => {
             let shadow = HullShadow::new(&hull.vertices, &hull.triangles);
             let coarse = shadow.search(search, pca_axes);

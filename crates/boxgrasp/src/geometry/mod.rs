@@ -7,6 +7,7 @@ mod min_area_rectangle;
 mod min_volume_box;
 mod oriented_box;
 mod pca_box;
+mod quickhull;
 mod symmetric_eigen;
 
 pub use convex_hull::{ConvexHull, convex_hull};
