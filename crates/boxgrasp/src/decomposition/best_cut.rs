@@ -33,6 +33,31 @@ pub fn best_cut(local: &[Vec3], min_points: usize, cut_cost: CutCost) -> Option<
     if n < 2 * min_points {
         return None;
     }
+    let best = if n >= PARALLEL_AXES_ROWS {
+        // Axis 0 beside axes 1 and 2 (two buffers instead of one); the first of equal cuts still
+        // wins, so the cut is the same whatever the threads.
+        let (first, rest) = rayon::join(
+            || best_cut_on_axes(local, &[0], min_points, cut_cost),
+            || best_cut_on_axes(local, &[1, 2], min_points, cut_cost),
+        );
+        match (first, rest) {
+            (Some(a), Some(b)) => Some(if b.0 < a.0 { b } else { a }),
+            (a, b) => a.or(b),
+        }
+    } else {
+        best_cut_on_axes(local, &[0, 1, 2], min_points, cut_cost)
+    };
+    best.map(|(_, cut)| cut)
+}
+
+/// [`best_cut`] over the cut axes `axes` (ascending) only, with its score.
+fn best_cut_on_axes(
+    local: &[Vec3],
+    axes: &[usize],
+    min_points: usize,
+    cut_cost: CutCost,
+) -> Option<(Real, Cut)> {
+    let n = local.len();
     // Rows sorted along the cut axis: (sort key, other coordinate b, other coordinate c), so the
     // sweeps below read memory in order.
     let mut rows: Vec<(u64, Real, Real)> = Vec::with_capacity(n);
@@ -40,7 +65,7 @@ pub fn best_cut(local: &[Vec3], min_points: usize, cut_cost: CutCost) -> Option<
     // Suffix extremes of the two other coordinates: [min b, max b, min c, max c].
     let mut suffix = vec![[0.0; 4]; n];
     let mut best: Option<(Real, Cut)> = None;
-    for axis in 0..3 {
+    for &axis in axes {
         let others = match axis {
             0 => [1, 2],
             1 => [0, 2],
@@ -93,8 +118,11 @@ pub fn best_cut(local: &[Vec3], min_points: usize, cut_cost: CutCost) -> Option<
             }
         }
     }
-    best.map(|(_, cut)| cut)
+    best
 }
+
+/// Nodes from this many points search axis 0 beside axes 1 and 2.
+const PARALLEL_AXES_ROWS: usize = 20_000;
 
 /// What the search minimises: the cost itself, or the cost as a share of its face's area
 /// (a face of zero area offers nothing: share 1).
@@ -157,8 +185,11 @@ fn sort_rows(
     for slot in bucket_ends.iter_mut() {
         (*slot, start) = (start, start + *slot);
     }
-    rows.clear();
-    rows.resize(n, (0, 0.0, 0.0));
+    // Every slot is written below: fill the buffer once, not once per axis.
+    if rows.len() != n {
+        rows.clear();
+        rows.resize(n, (0, 0.0, 0.0));
+    }
     for p in local {
         let slot = &mut bucket_ends[bucket(p[axis])];
         rows[*slot] = row(p);
