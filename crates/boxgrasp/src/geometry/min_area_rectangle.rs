@@ -58,18 +58,17 @@ pub fn min_area_rectangle(hull: &[Vec2]) -> Option<Rectangle> {
     }
     // Work relative to the first vertex so that far-off polygons keep their precision.
     let origin = hull[0];
-    let p = |i: usize| hull[i] - origin;
+    let p: Vec<Vec2> = hull.iter().map(|v| *v - origin).collect();
     let next = |i: usize| if i + 1 == n { 0 } else { i + 1 };
-    let edge = |i: usize| (p(next(i)) - p(i)).normalize_or_zero();
+    let edge = |i: usize| (p[next(i)] - p[i]).normalize_or_zero();
 
     // Caliper indices for edge 0: farthest along the edge (right), farthest from it (top),
     // farthest against it (left); the first of equal ones.
     let e0 = edge(0);
     let (mut right, mut top, mut left) = (0, 0, 0);
     let (mut best_right, mut best_top, mut best_left) =
-        (p(0).dot(e0), p(0).dot(e0.perp()), -p(0).dot(e0));
-    for i in 1..n {
-        let v = p(i);
+        (p[0].dot(e0), p[0].dot(e0.perp()), -p[0].dot(e0));
+    for (i, v) in p.iter().enumerate().skip(1) {
         let (r, t, l) = (v.dot(e0), v.dot(e0.perp()), -v.dot(e0));
         if r > best_right {
             (right, best_right) = (i, r);
@@ -82,7 +81,8 @@ pub fn min_area_rectangle(hull: &[Vec2]) -> Option<Rectangle> {
         }
     }
 
-    let mut best: Option<(Real, Rectangle)> = None;
+    // The best edge so far: (area, edge direction, u range, v range).
+    let mut best: Option<(Real, Vec2, (Real, Real), (Real, Real))> = None;
     for i in 0..n {
         let e = edge(i);
         if e == Vec2::ZERO {
@@ -90,31 +90,48 @@ pub fn min_area_rectangle(hull: &[Vec2]) -> Option<Rectangle> {
         }
         let normal = e.perp();
         // Advance each caliper while the next vertex is farther (unimodal on a convex polygon).
+        let mut hi_u = p[right].dot(e);
         for _ in 0..n {
-            if p(next(right)).dot(e) > p(right).dot(e) { right = next(right) } else { break }
+            let ahead = p[next(right)].dot(e);
+            if ahead > hi_u {
+                (right, hi_u) = (next(right), ahead);
+            } else {
+                break;
+            }
         }
+        let mut hi_v = p[top].dot(normal);
         for _ in 0..n {
-            if p(next(top)).dot(normal) > p(top).dot(normal) { top = next(top) } else { break }
+            let ahead = p[next(top)].dot(normal);
+            if ahead > hi_v {
+                (top, hi_v) = (next(top), ahead);
+            } else {
+                break;
+            }
         }
+        let mut lo_u = p[left].dot(e);
         for _ in 0..n {
-            if p(next(left)).dot(e) < p(left).dot(e) { left = next(left) } else { break }
+            let ahead = p[next(left)].dot(e);
+            if ahead < lo_u {
+                (left, lo_u) = (next(left), ahead);
+            } else {
+                break;
+            }
         }
-        let (lo_u, hi_u) = (p(left).dot(e), p(right).dot(e));
-        let (lo_v, hi_v) = (p(i).dot(normal), p(top).dot(normal));
+        let lo_v = p[i].dot(normal);
         let area = (hi_u - lo_u) * (hi_v - lo_v);
-        if best.as_ref().is_none_or(|(a, _)| area < *a) {
-            let center_local = e * (lo_u + hi_u) * 0.5 + normal * (lo_v + hi_v) * 0.5;
-            best = Some((
-                area,
-                Rectangle {
-                    center: origin + center_local,
-                    axis: e,
-                    half_extents: Vec2::new((hi_u - lo_u) * 0.5, (hi_v - lo_v) * 0.5),
-                },
-            ));
+        if best.is_none_or(|(a, ..)| area < a) {
+            best = Some((area, e, (lo_u, hi_u), (lo_v, hi_v)));
         }
     }
-    best.map(|(_, r)| r)
+    best.map(|(_, e, (lo_u, hi_u), (lo_v, hi_v))| {
+        let normal = e.perp();
+        let center_local = e * (lo_u + hi_u) * 0.5 + normal * (lo_v + hi_v) * 0.5;
+        Rectangle {
+            center: origin + center_local,
+            axis: e,
+            half_extents: Vec2::new((hi_u - lo_u) * 0.5, (hi_v - lo_v) * 0.5),
+        }
+    })
 }
 
 /// The minimum-area rectangle by trying every edge direction against every vertex, O(n^2): the
