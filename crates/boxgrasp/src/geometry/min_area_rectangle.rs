@@ -81,8 +81,8 @@ pub fn min_area_rectangle(hull: &[Vec2]) -> Option<Rectangle> {
         }
     }
 
-    // The best edge so far: (area, edge direction, u range, v range).
-    let mut best: Option<(Real, Vec2, (Real, Real), (Real, Real))> = None;
+    // The best edge so far: (area, edge direction, [lo u, hi u, lo v, hi v]).
+    let mut best: Option<(Real, Vec2, [Real; 4])> = None;
     for i in 0..n {
         let e = edge(i);
         if e == Vec2::ZERO {
@@ -120,10 +120,10 @@ pub fn min_area_rectangle(hull: &[Vec2]) -> Option<Rectangle> {
         let lo_v = p[i].dot(normal);
         let area = (hi_u - lo_u) * (hi_v - lo_v);
         if best.is_none_or(|(a, ..)| area < a) {
-            best = Some((area, e, (lo_u, hi_u), (lo_v, hi_v)));
+            best = Some((area, e, [lo_u, hi_u, lo_v, hi_v]));
         }
     }
-    best.map(|(_, e, (lo_u, hi_u), (lo_v, hi_v))| {
+    best.map(|(_, e, [lo_u, hi_u, lo_v, hi_v])| {
         let normal = e.perp();
         let center_local = e * (lo_u + hi_u) * 0.5 + normal * (lo_v + hi_v) * 0.5;
         Rectangle {
