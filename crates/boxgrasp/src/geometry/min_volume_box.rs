@@ -5,11 +5,13 @@
 //! algorithm; the facet-normal search came within 0.4% of a heavy global search on every
 //! kitchenware scan measured (method.md).
 
-use std::collections::HashMap;
+use rayon::prelude::*;
 
+use super::convex_hull::convex_hull_fast;
+use super::convex_hull_2d::convex_hull_2d_in_place;
 use super::oriented_box::bounds;
 use super::pca_box::principal_axes_about;
-use super::{OrientedBox, convex_hull, convex_hull_2d, min_area_rectangle, principal_axes};
+use super::{OrientedBox, convex_hull_2d, min_area_rectangle, principal_axes};
 use crate::math::{Mat3, Real, Vec2, Vec3};
 
 /// The tightest box of `points` found by the facet-normal search; contains every point. Flat,
@@ -75,13 +77,7 @@ impl Default for MinVolumeSearch {
 
 /// [`min_volume_box`] with explicit search settings.
 pub fn min_volume_box_with(points: &[Vec3], search: &MinVolumeSearch) -> Option<OrientedBox> {
-    let (lo, hi) = bounds(points)?;
-    let reference = (lo + hi) * 0.5;
-    let scale = (hi - lo).max_element();
-    let pca_axes = principal_axes_about(points, reference, scale);
-    let pca = OrientedBox::enclosing_with_axes_about(points, pca_axes, reference);
-    let aabb = OrientedBox::from_bounds(lo, hi);
-    let mut best = if pca.volume() <= aabb.volume() { pca } else { aabb };
+    let Start { mut best, pca, reference, scale } = Start::of(points)?;
     if !(scale > 0.0 && scale.is_finite()) {
         return Some(best);
     }
@@ -102,7 +98,7 @@ pub fn min_volume_box_with(points: &[Vec3], search: &MinVolumeSearch) -> Option<
         // and polish the box on that reduction.
         let sample =
             normalise(&hull_candidates(points, reference, axes, search.grid_columns, search));
-        if let Some(hull) = convex_hull(&sample) {
+        if let Some(hull) = convex_hull_fast(&sample) {
             axes = HullShadow::new(&hull.vertices, &hull.triangles).polish(axes, search);
         }
     }
@@ -113,6 +109,43 @@ pub fn min_volume_box_with(points: &[Vec3], search: &MinVolumeSearch) -> Option<
     Some(best)
 }
 
+/// A volume [`min_volume_box`] (with any search settings) never exceeds: that of the smaller of
+/// the PCA box and the axis-aligned box, where the search starts. It tells, without the search,
+/// that a fit would come out smaller than some size. `None` for no points.
+///
+/// ```
+/// use boxgrasp::geometry::{min_volume_box, min_volume_box_bound};
+/// use boxgrasp::math::Vec3;
+/// let points: Vec<Vec3> = (0..50).map(|i| Vec3::new(i as f64, (i % 7) as f64, (i % 3) as f64)).collect();
+/// assert!(min_volume_box(&points).unwrap().volume() <= min_volume_box_bound(&points).unwrap());
+/// ```
+pub fn min_volume_box_bound(points: &[Vec3]) -> Option<Real> {
+    Some(Start::of(points)?.best.volume())
+}
+
+/// Where the search starts: the smaller of the PCA and the axis-aligned box, and the frame the
+/// search measures in.
+struct Start {
+    best: OrientedBox,
+    pca: OrientedBox,
+    /// The centre of the points' bounds and their largest extent.
+    reference: Vec3,
+    scale: Real,
+}
+
+impl Start {
+    fn of(points: &[Vec3]) -> Option<Self> {
+        let (lo, hi) = bounds(points)?;
+        let reference = (lo + hi) * 0.5;
+        let scale = (hi - lo).max_element();
+        let pca_axes = principal_axes_about(points, reference, scale);
+        let pca = OrientedBox::enclosing_with_axes_about(points, pca_axes, reference);
+        let aabb = OrientedBox::from_bounds(lo, hi);
+        let best = if pca.volume() <= aabb.volume() { pca } else { aabb };
+        Some(Self { best, pca, reference, scale })
+    }
+}
+
 /// The axes (columns) of the best box of the normalised `sample` the facet-normal search finds.
 fn search_axes(
     sample: &[Vec3],
@@ -120,7 +153,7 @@ fn search_axes(
     pca_axes: Mat3,
     polish: bool,
 ) -> Option<Mat3> {
-    match convex_hull(sample) {
+    match convex_hull_fast(sample) {
         Some(hull) => {
             let shadow = HullShadow::new(&hull.vertices, &hull.triangles);
             let coarse = shadow.search(search, pca_axes);
@@ -159,38 +192,77 @@ fn hull_candidates(
     let g = grid_columns.clamp(1, 1 << 12);
     let to_frame = frame.transpose();
     let local = |p: &Vec3| to_frame * (*p - reference);
-    let (lo, hi) = points.iter().fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| {
-        let q = local(p);
-        (lo.min(q), hi.max(q))
-    });
+    let chunk = points.len().div_ceil(rayon::current_num_threads().max(1)).max(PARALLEL_POINTS);
+    let (lo, hi) = points
+        .par_chunks(chunk)
+        .map(|part| {
+            part.iter().fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| {
+                let q = local(p);
+                (lo.min(q), hi.max(q))
+            })
+        })
+        .reduce(|| (Vec3::INFINITY, Vec3::NEG_INFINITY), |a, b| (a.0.min(b.0), a.1.max(b.1)));
     let extent = hi - lo;
     let to_cell =
         Vec3::select(extent.cmpgt(Vec3::ZERO), Vec3::splat(g as Real) / extent, Vec3::ZERO);
-    // Per grid (columns over an axis pair, height along the third axis): lowest and highest.
-    let mut lowest = vec![(Real::INFINITY, u32::MAX); 3 * g * g];
-    let mut highest = vec![(Real::NEG_INFINITY, u32::MAX); 3 * g * g];
-    for (i, p) in points.iter().enumerate() {
-        let q = local(p);
-        let t = (q - lo) * to_cell;
-        let c = [t.x, t.y, t.z].map(|t| (t as usize).min(g - 1));
-        for (grid, (a, b, height)) in
-            [(c[0], c[1], q.z), (c[0], c[2], q.y), (c[1], c[2], q.x)].into_iter().enumerate()
-        {
-            let slot = (grid * g + a) * g + b;
-            if height < lowest[slot].0 {
-                lowest[slot] = (height, i as u32);
-            }
-            if height > highest[slot].0 {
-                highest[slot] = (height, i as u32);
+    // Per grid (columns over an axis pair, height along the third axis): lowest and highest,
+    // the first point of equal heights. Chunks of points side by side, merged in order.
+    let column_extremes = |(part, part_points): (usize, &[Vec3])| {
+        let mut lowest = vec![(Real::INFINITY, u32::MAX); 3 * g * g];
+        let mut highest = vec![(Real::NEG_INFINITY, u32::MAX); 3 * g * g];
+        for (k, p) in part_points.iter().enumerate() {
+            let i = (part * chunk + k) as u32;
+            let q = local(p);
+            let t = (q - lo) * to_cell;
+            let c = [t.x, t.y, t.z].map(|t| (t as usize).min(g - 1));
+            for (grid, (a, b, height)) in
+                [(c[0], c[1], q.z), (c[0], c[2], q.y), (c[1], c[2], q.x)].into_iter().enumerate()
+            {
+                let slot = (grid * g + a) * g + b;
+                if height < lowest[slot].0 {
+                    lowest[slot] = (height, i);
+                }
+                if height > highest[slot].0 {
+                    highest[slot] = (height, i);
+                }
             }
         }
+        (lowest, highest)
+    };
+    let merge = |(mut lowest, mut highest): ColumnExtremes,
+                 (later_lowest, later_highest): ColumnExtremes| {
+        for (slot, later) in lowest.iter_mut().zip(later_lowest) {
+            if later.0 < slot.0 {
+                *slot = later;
+            }
+        }
+        for (slot, later) in highest.iter_mut().zip(later_highest) {
+            if later.0 > slot.0 {
+                *slot = later;
+            }
+        }
+        (lowest, highest)
+    };
+    let (lowest, highest) = points
+        .par_chunks(chunk)
+        .enumerate()
+        .map(column_extremes)
+        .reduce_with(merge)
+        .expect("a large cloud has points");
+    let mut kept = vec![false; points.len()];
+    for &(_, i) in lowest.iter().chain(&highest) {
+        if i != u32::MAX {
+            kept[i as usize] = true;
+        }
     }
-    let mut chosen: Vec<u32> =
-        lowest.iter().chain(&highest).filter(|(_, i)| *i != u32::MAX).map(|(_, i)| *i).collect();
-    chosen.sort_unstable();
-    chosen.dedup();
-    chosen
+    (0..points.len() as u32).filter(|&i| kept[i as usize]).collect()
 }
+
+/// The lowest and the highest point (height, index) of every column of the three grids.
+type ColumnExtremes = (Vec<(Real, u32)>, Vec<(Real, u32)>);
+
+/// Clouds are reduced in chunks of at least this many points, side by side.
+const PARALLEL_POINTS: usize = 4096;
 
 /// `d` or `-d`, whichever has its largest component positive (a box does not tell them apart).
 fn canonical(d: Vec3) -> Vec3 {
@@ -232,6 +304,24 @@ struct HullShadow<'a> {
     /// The two facets of every edge; an edge with only one facet (never on a closed hull) gets
     /// the extra facet index `normals.len()`, which always counts as parallel, so it is kept.
     edge_facets: Vec<[u32; 2]>,
+    /// The largest distance of a vertex from the origin (bounds how fast a vertex's height
+    /// changes as the direction turns).
+    vertex_radius: Real,
+}
+
+/// The edges, facets and vertices of a hull that can matter for the directions within a chord
+/// `radius` of `anchor`: the polish turns its direction in small steps, and testing only these
+/// gives exactly the box that testing the whole hull gives.
+struct Neighbourhood {
+    anchor: Vec3,
+    radius: Real,
+    /// Edges (ascending) whose two facets do not both face, or both face away from, every
+    /// direction within the radius: the only edges that can lie on the shadow's outline.
+    edges: Vec<u32>,
+    /// The facets of those edges.
+    facets: Vec<u32>,
+    /// Vertices that can be the lowest or the highest along a direction within the radius.
+    extreme_vertices: Vec<u32>,
 }
 
 #[derive(Default)]
@@ -240,6 +330,7 @@ struct Scratch {
     generation: u32,
     facet_class: Vec<u8>,
     projected: Vec<Vec2>,
+    outline: Vec<Vec2>,
 }
 
 impl<'a> HullShadow<'a> {
@@ -252,27 +343,11 @@ impl<'a> HullShadow<'a> {
                 (n.normalize_or_zero(), n.length())
             })
             .unzip();
-        let mut directed: HashMap<(u32, u32), u32> = HashMap::with_capacity(triangles.len() * 3);
-        for (f, t) in triangles.iter().enumerate() {
-            for k in 0..3 {
-                directed.insert((t[k], t[(k + 1) % 3]), f as u32);
-            }
-        }
         let open = triangles.len() as u32;
-        let mut edges = Vec::with_capacity(triangles.len() * 3 / 2 + 1);
-        for (f, t) in triangles.iter().enumerate() {
-            for k in 0..3 {
-                let (a, b) = (t[k], t[(k + 1) % 3]);
-                match directed.get(&(b, a)) {
-                    Some(&g) if (f as u32) < g => edges.push(([a, b], [f as u32, g])),
-                    Some(_) => {}
-                    None => edges.push(([a, b], [f as u32, open])),
-                }
-            }
-        }
-        edges.sort_unstable();
+        let edges = pair_edges(triangles, open);
         let (edge_vertices, edge_facets) = edges.into_iter().unzip();
-        Self { vertices, normals, areas, edge_vertices, edge_facets }
+        let vertex_radius = vertices.iter().fold(0.0, |r: Real, v| r.max(v.length()));
+        Self { vertices, normals, areas, edge_vertices, edge_facets, vertex_radius }
     }
 
     /// The coarse search: the largest facet of every direction bin (and the principal and world
@@ -280,7 +355,6 @@ impl<'a> HullShadow<'a> {
     /// best rectangle. [`Self::polish`] refines the result.
     fn search(&self, search: &MinVolumeSearch, pca_axes: Mat3) -> Mat3 {
         let bins = search.direction_bins.max(1);
-        let mut scratch = Scratch::default();
         let mut representative: Vec<Option<(Real, usize)>> = vec![None; 3 * bins * bins];
         let canonical_normals: Vec<Vec3> = self.normals.iter().map(|n| canonical(*n)).collect();
         for (f, n) in canonical_normals.iter().enumerate() {
@@ -292,19 +366,13 @@ impl<'a> HullShadow<'a> {
                 *slot = Some((self.areas[f], f));
             }
         }
-        let mut tried: Vec<(Real, Vec3, Mat3)> = Vec::new();
-        let try_direction =
-            |d: Vec3, tried: &mut Vec<(Real, Vec3, Mat3)>, scratch: &mut Scratch| {
-                if let Some((volume, axes)) = self.box_along(d, scratch) {
-                    tried.push((volume, d, axes));
-                }
-            };
-        for d in [pca_axes.x_axis, pca_axes.y_axis, pca_axes.z_axis, Vec3::X, Vec3::Y, Vec3::Z] {
-            try_direction(canonical(d), &mut tried, &mut scratch);
-        }
-        for &(_, f) in representative.iter().flatten() {
-            try_direction(canonical_normals[f], &mut tried, &mut scratch);
-        }
+        let mut directions: Vec<Vec3> =
+            [pca_axes.x_axis, pca_axes.y_axis, pca_axes.z_axis, Vec3::X, Vec3::Y, Vec3::Z]
+                .into_iter()
+                .map(canonical)
+                .collect();
+        directions.extend(representative.iter().flatten().map(|&(_, f)| canonical_normals[f]));
+        let mut tried = self.boxes_along(&directions);
         tried.sort_by(|a, b| a.0.total_cmp(&b.0));
         // Refine: every facet normal within about a bin of the best few directions.
         let cos_radius = (1.0 / bins as Real).min(1.0).cos();
@@ -318,9 +386,7 @@ impl<'a> HullShadow<'a> {
             a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)).then(a.z.total_cmp(&b.z))
         });
         near.dedup_by(|a, b| (*a - *b).abs().max_element() < 1e-9);
-        for n in near {
-            try_direction(n, &mut tried, &mut scratch);
-        }
+        tried.extend(self.boxes_along(&near));
         let (_, _, axes) = tried
             .iter()
             .copied()
@@ -332,35 +398,18 @@ impl<'a> HullShadow<'a> {
     /// Pattern search from the box with `axes`: tilt each of its axes, as the direction of the
     /// exact best box, about two perpendicular axes while that helps, halving the step.
     fn polish(&self, axes: Mat3, search: &MinVolumeSearch) -> Mat3 {
-        let mut scratch = Scratch::default();
+        let starts: Vec<Vec3> = [axes.x_axis, axes.y_axis, axes.z_axis]
+            .into_iter()
+            .take(search.polish_starts)
+            .collect();
+        // The starts are independent: run them side by side, keep the first of the best.
+        let polished: Vec<Option<(Real, Mat3)>> = starts
+            .par_iter()
+            .with_min_len(if self.vertices.len() < PARALLEL_VERTICES { starts.len() } else { 1 })
+            .map(|&start| self.polish_from(start, search))
+            .collect();
         let mut best: Option<(Real, Mat3)> = None;
-        for start in [axes.x_axis, axes.y_axis, axes.z_axis].into_iter().take(search.polish_starts)
-        {
-            let Some((mut volume, mut found)) = self.box_along(start, &mut scratch) else {
-                continue;
-            };
-            let mut d = start;
-            let mut step = search.initial_step_rad;
-            let mut evaluations = 0;
-            while step >= search.final_step_rad && evaluations < 200 {
-                let mut improved = false;
-                let (u, w) = d.any_orthonormal_pair();
-                for (axis, sign) in [(u, 1.0), (u, -1.0), (w, 1.0), (w, -1.0)] {
-                    let candidate =
-                        (crate::math::Quat::from_axis_angle(axis, sign * step) * d).normalize();
-                    evaluations += 1;
-                    if let Some((v, a)) = self.box_along(candidate, &mut scratch)
-                        && v < volume
-                    {
-                        (volume, d, found) = (v, candidate, a);
-                        improved = true;
-                        break;
-                    }
-                }
-                if !improved {
-                    step *= 0.5;
-                }
-            }
+        for (volume, found) in polished.into_iter().flatten() {
             if best.is_none_or(|(v, _)| volume < v) {
                 best = Some((volume, found));
             }
@@ -368,17 +417,134 @@ impl<'a> HullShadow<'a> {
         best.map_or(axes, |(_, a)| a)
     }
 
+    /// The pattern search from the direction `start`: the volume and axes it ends on.
+    fn polish_from(&self, start: Vec3, search: &MinVolumeSearch) -> Option<(Real, Mat3)> {
+        let mut scratch = Scratch::default();
+        // Every direction tried lies within a few steps of the last improvement: test only the
+        // part of the hull that can matter there, rebuilt when the search walks out of it.
+        let radius = (4.0 * search.initial_step_rad).clamp(1e-6, 2.5);
+        let mut near = self.neighbourhood(start, radius);
+        let (mut volume, mut found) = self.box_along_near(start, &near, &mut scratch)?;
+        let mut d = start;
+        let mut step = search.initial_step_rad;
+        let mut evaluations = 0;
+        while step >= search.final_step_rad && evaluations < 200 {
+            let mut improved = false;
+            let (u, w) = d.any_orthonormal_pair();
+            for (axis, sign) in [(u, 1.0), (u, -1.0), (w, 1.0), (w, -1.0)] {
+                let candidate =
+                    (crate::math::Quat::from_axis_angle(axis, sign * step) * d).normalize();
+                evaluations += 1;
+                if (candidate - near.anchor).length() > near.radius {
+                    near = self.neighbourhood(d, radius.max(2.0 * step));
+                }
+                if let Some((v, a)) = self.box_along_near(candidate, &near, &mut scratch)
+                    && v < volume
+                {
+                    (volume, d, found) = (v, candidate, a);
+                    improved = true;
+                    break;
+                }
+            }
+            if !improved {
+                step *= 0.5;
+            }
+        }
+        Some((volume, found))
+    }
+
+    /// [`Self::box_along`] for every direction of `directions`, side by side on large hulls,
+    /// in the order given (directions that give no box are left out).
+    fn boxes_along(&self, directions: &[Vec3]) -> Vec<(Real, Vec3, Mat3)> {
+        let min_len =
+            if self.vertices.len() < PARALLEL_VERTICES { directions.len().max(1) } else { 8 };
+        let found: Vec<Option<(Real, Vec3, Mat3)>> = directions
+            .par_iter()
+            .with_min_len(min_len)
+            .map_init(Scratch::default, |scratch, &d| {
+                self.box_along(d, scratch).map(|(volume, axes)| (volume, d, axes))
+            })
+            .collect();
+        found.into_iter().flatten().collect()
+    }
+
+    /// The edges, facets and vertices that matter for directions within the chord `radius` of
+    /// the unit direction `anchor` (see [`Neighbourhood`]).
+    fn neighbourhood(&self, anchor: Vec3, radius: Real) -> Neighbourhood {
+        // A unit normal's height changes by at most the chord; the margins cover rounding.
+        let facet_margin = radius * (1.0 + 1e-6) + 1e-9;
+        let side = |f: u32| -> u8 {
+            let Some(n) = self.normals.get(f as usize) else { return 0 };
+            let s = n.dot(anchor);
+            u8::from(s > facet_margin) | (u8::from(s < -facet_margin) << 1)
+        };
+        let sides: Vec<u8> = (0..=self.normals.len() as u32).map(side).collect();
+        let mut edges = Vec::new();
+        let mut facet_used = vec![false; self.normals.len() + 1];
+        for (e, &[f, g]) in self.edge_facets.iter().enumerate() {
+            let (a, b) = (sides[f as usize], sides[g as usize]);
+            // Both surely facing, or both surely facing away: never on the outline.
+            if a != 0 && a == b {
+                continue;
+            }
+            edges.push(e as u32);
+            facet_used[f as usize] = true;
+            facet_used[g as usize] = true;
+        }
+        let facets = (0..self.normals.len() as u32).filter(|&f| facet_used[f as usize]).collect();
+        let heights: Vec<Real> = self.vertices.iter().map(|p| p.dot(anchor)).collect();
+        let (lo, hi) = heights
+            .iter()
+            .fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), &h| (lo.min(h), hi.max(h)));
+        // A vertex's height changes by at most its distance from the origin times the chord.
+        let slack = 2.0 * self.vertex_radius * radius * (1.0 + 1e-6) + 1e-9;
+        let extreme_vertices = (0..self.vertices.len() as u32)
+            .filter(|&v| {
+                let h = heights[v as usize];
+                h >= hi - slack || h <= lo + slack
+            })
+            .collect();
+        Neighbourhood { anchor, radius, edges, facets, extreme_vertices }
+    }
+
     /// The best box with one axis along the unit direction `d`: its volume and axes
     /// `(d, rectangle side, rectangle other side)`.
     fn box_along(&self, d: Vec3, scratch: &mut Scratch) -> Option<(Real, Mat3)> {
-        const FACING_TOLERANCE: Real = 1e-12;
-        // Facet classes: 1 facing d, 2 facing away, 0 parallel (within the tolerance).
         scratch.facet_class.clear();
-        scratch.facet_class.extend(self.normals.iter().map(|n| {
-            let s = n.dot(d);
-            u8::from(s > FACING_TOLERANCE) | (u8::from(s < -FACING_TOLERANCE) << 1)
-        }));
+        scratch.facet_class.extend(self.normals.iter().map(|n| facet_class(n.dot(d))));
         scratch.facet_class.push(0);
+        self.box_along_edges(d, 0..self.edge_facets.len(), self.vertices.iter(), scratch)
+    }
+
+    /// [`Self::box_along`] testing only the part of the hull in `near`, which must hold `d`:
+    /// the same result.
+    fn box_along_near(
+        &self,
+        d: Vec3,
+        near: &Neighbourhood,
+        scratch: &mut Scratch,
+    ) -> Option<(Real, Mat3)> {
+        debug_assert!((d - near.anchor).length() <= near.radius);
+        // Only the facets of the edges tested are read; the extra open facet is parallel.
+        scratch.facet_class.resize(self.normals.len() + 1, 0);
+        for &f in &near.facets {
+            scratch.facet_class[f as usize] = facet_class(self.normals[f as usize].dot(d));
+        }
+        scratch.facet_class[self.normals.len()] = 0;
+        let edges = near.edges.iter().map(|&e| e as usize);
+        let vertices = near.extreme_vertices.iter().map(|&v| &self.vertices[v as usize]);
+        self.box_along_edges(d, edges, vertices, scratch)
+    }
+
+    /// The best box along `d` from the outline on `edges` (ascending; `scratch.facet_class`
+    /// filled for their facets) and the extent over `vertices`.
+    fn box_along_edges<'v>(
+        &self,
+        d: Vec3,
+        edges: impl Iterator<Item = usize>,
+        vertices: impl Iterator<Item = &'v Vec3>,
+        scratch: &mut Scratch,
+    ) -> Option<(Real, Mat3)> {
         if scratch.stamp.len() != self.vertices.len() {
             scratch.stamp = vec![0; self.vertices.len()];
             scratch.generation = 0;
@@ -392,7 +558,8 @@ impl<'a> HullShadow<'a> {
         scratch.projected.clear();
         // Outline vertices lie on edges between a facet facing d and one facing away (or on a
         // facet parallel to d): a superset of the shadow's hull, never missing one of its vertices.
-        for (e, &[f, g]) in self.edge_facets.iter().enumerate() {
+        for e in edges {
+            let [f, g] = self.edge_facets[e];
             if scratch.facet_class[f as usize] & scratch.facet_class[g as usize] == 0 {
                 for v in self.edge_vertices[e] {
                     if scratch.stamp[v as usize] != scratch.generation {
@@ -403,13 +570,69 @@ impl<'a> HullShadow<'a> {
                 }
             }
         }
-        let (lo, hi) =
-            self.vertices.iter().fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| {
-                let s = p.dot(d);
-                (lo.min(s), hi.max(s))
-            });
-        let rect = min_area_rectangle(&convex_hull_2d(&scratch.projected))?;
+        let (lo, hi) = vertices.fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| {
+            let s = p.dot(d);
+            (lo.min(s), hi.max(s))
+        });
+        convex_hull_2d_in_place(&mut scratch.projected, &mut scratch.outline);
+        let rect = min_area_rectangle(&scratch.outline)?;
         let a = (u * rect.axis.x + w * rect.axis.y).normalize();
         Some((rect.area() * (hi - lo), Mat3::from_cols(d, a, d.cross(a))))
     }
+}
+
+/// Hulls with fewer vertices than this are searched on one thread (too little work to share).
+const PARALLEL_VERTICES: usize = 128;
+
+/// How a facet with height `s = normal . d` sees the direction `d`: 1 facing it, 2 facing
+/// away, 0 parallel (within a tolerance).
+fn facet_class(s: Real) -> u8 {
+    const FACING_TOLERANCE: Real = 1e-12;
+    u8::from(s > FACING_TOLERANCE) | (u8::from(s < -FACING_TOLERANCE) << 1)
+}
+
+/// The edges of a triangle mesh with their two facets, sorted: each edge once, its vertices in
+/// the order of the lower-numbered facet, which comes first; an edge with no facet on its other
+/// side (never on a closed hull) gets the facet `open`. The directed edges `a -> b` are listed
+/// by their start vertex (a counting sort), so the neighbour across one (the last facet with
+/// `b -> a`) is found among the few edges leaving `b`: O(facets).
+fn pair_edges(triangles: &[[u32; 3]], open: u32) -> Vec<([u32; 2], [u32; 2])> {
+    let vertex_count = triangles.iter().flatten().max().map_or(0, |&v| v as usize + 1);
+    // Directed edges grouped by start vertex: (end, facet), sorted.
+    let mut starts = vec![0usize; vertex_count + 1];
+    for t in triangles {
+        for &a in t {
+            starts[a as usize + 1] += 1;
+        }
+    }
+    for v in 0..vertex_count {
+        starts[v + 1] += starts[v];
+    }
+    let mut fill = starts.clone();
+    let mut leaving = vec![(0u32, 0u32); triangles.len() * 3];
+    for (f, t) in triangles.iter().enumerate() {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            leaving[fill[a as usize]] = (b, f as u32);
+            fill[a as usize] += 1;
+        }
+    }
+    for a in 0..vertex_count {
+        leaving[starts[a]..starts[a + 1]].sort_unstable();
+    }
+    let mut edges = Vec::with_capacity(triangles.len() * 3 / 2 + 1);
+    for a in 0..vertex_count {
+        for &(b, f) in &leaving[starts[a]..starts[a + 1]] {
+            let back = &leaving[starts[b as usize]..starts[b as usize + 1]];
+            match back.iter().rev().find(|&&(c, _)| c as usize == a) {
+                Some(&(_, g)) if f < g => edges.push(([a as u32, b], [f, g])),
+                Some(_) => {}
+                None => edges.push(([a as u32, b], [f, open])),
+            }
+        }
+    }
+    if !edges.is_sorted() {
+        edges.sort_unstable();
+    }
+    edges
 }
