@@ -224,8 +224,22 @@ impl TrialWorld {
     }
 }
 
-/// Run one trial of `scene` with the hand at `object_from_hand`.
+/// Run one trial of `scene` with the hand at `object_from_hand`. An invalid trial is a numerical
+/// failure (a fingertip pushed through a thin wall, a body flung), so when the hand file asks
+/// for it the trial runs once more at half the time step, and that run is the result.
 pub fn run(scene: &Scene, object_from_hand: &PoseF64) -> TrialResult {
+    let result = run_at_step(scene, object_from_hand);
+    let invalid = result.criteria.iter().any(|c| c.outcome == Outcome::Invalid);
+    if !(invalid && scene.config.rerun_invalid_at_half_step) {
+        return result;
+    }
+    let mut finer = scene.clone();
+    finer.config.time_step_s *= 0.5;
+    run_at_step(&finer, object_from_hand)
+}
+
+/// One trial at the scene's time step.
+fn run_at_step(scene: &Scene, object_from_hand: &PoseF64) -> TrialResult {
     let config = &scene.config;
     let dt = config.time_step_s;
     let max_speed = config.max_speed_m_s as f32;
@@ -238,6 +252,7 @@ pub fn run(scene: &Scene, object_from_hand: &PoseF64) -> TrialResult {
         invalid_reason: None,
         criteria: Vec::new(),
         simulated_s: 0.0,
+        time_step_s: dt,
     };
     let all_invalid = |result: &mut TrialResult, reason: String, t_s: f64| {
         result.criteria = scene

@@ -58,6 +58,7 @@ fn the_hand_holds_a_cylinder_it_wraps_and_not_one_it_misses() {
     assert!(prepared.warnings.is_empty(), "{:?}", prepared.warnings);
     let held = engine.run(&prepared.scene, &pose_from_above(0.045, 0.005));
     assert!(!held.early_contact);
+    assert_eq!(held.time_step_s, 0.005, "a valid trial is not run again");
     assert!(held.links_in_contact_after_closing >= 3, "{held:#?}");
     let lift = held.get(Criterion::Lift).unwrap();
     assert_eq!(lift.outcome, Outcome::Success, "{held:#?}");
@@ -111,6 +112,8 @@ fn an_exploding_trial_is_invalid_not_a_failure() {
     let r = engine.run(&prepared.scene, &pose_along_fingers(-0.02, 0.01));
     assert!(r.invalid_reason.as_deref().unwrap_or("").contains("m/s"), "{r:#?}");
     assert!(r.criteria.iter().all(|c| c.outcome == Outcome::Invalid));
+    // Run again at half the step before it was called invalid.
+    assert_eq!(r.time_step_s, 0.0025);
 }
 
 #[test]

@@ -110,6 +110,8 @@ pub struct TrialResult {
     pub criteria: Vec<CriterionResult>,
     /// Simulated time, s (all phases and criteria).
     pub simulated_s: f64,
+    /// The time step of the run reported, s (an engine may rerun an invalid trial finer).
+    pub time_step_s: f64,
 }
 
 impl TrialResult {
@@ -193,6 +195,7 @@ mod tests {
         TrialResult {
             early_contact: false,
             links_in_contact_after_closing: 0,
+            time_step_s: 0.005,
             invalid_reason: None,
             criteria: vec![CriterionResult {
                 criterion: Criterion::Lift,
