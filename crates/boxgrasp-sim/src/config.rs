@@ -14,7 +14,7 @@ pub const SOFTHAND_TOML: &str = include_str!("../hands/softhand-simulation.toml"
 #[serde(deny_unknown_fields)]
 pub struct SimulationConfig {
     pub time_step_s: f64,
-    pub rerun_invalid_at_half_step: bool,
+    pub invalid_reruns: u32,
     pub solver_iterations: usize,
     pub closing_s: f64,
     pub hold_s: f64,

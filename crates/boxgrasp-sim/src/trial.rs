@@ -225,17 +225,19 @@ impl TrialWorld {
 }
 
 /// Run one trial of `scene` with the hand at `object_from_hand`. An invalid trial is a numerical
-/// failure (a fingertip pushed through a thin wall, a body flung), so when the hand file asks
-/// for it the trial runs once more at half the time step, and that run is the result.
+/// failure (a fingertip pushed through a thin wall, a body flung), so it runs again at half the
+/// time step, up to `invalid_reruns` times; the last run is the result.
 pub fn run(scene: &Scene, object_from_hand: &PoseF64) -> TrialResult {
-    let result = run_at_step(scene, object_from_hand);
-    let invalid = result.criteria.iter().any(|c| c.outcome == Outcome::Invalid);
-    if !(invalid && scene.config.rerun_invalid_at_half_step) {
-        return result;
-    }
+    let mut result = run_at_step(scene, object_from_hand);
     let mut finer = scene.clone();
-    finer.config.time_step_s *= 0.5;
-    run_at_step(&finer, object_from_hand)
+    for _ in 0..scene.config.invalid_reruns {
+        if !result.criteria.iter().any(|c| c.outcome == Outcome::Invalid) {
+            break;
+        }
+        finer.config.time_step_s *= 0.5;
+        result = run_at_step(&finer, object_from_hand);
+    }
+    result
 }
 
 /// One trial at the scene's time step.
@@ -272,9 +274,9 @@ fn run_at_step(scene: &Scene, object_from_hand: &PoseF64) -> TrialResult {
         result.simulated_s = t_s;
     };
     let closing_steps = (config.closing_s / dt).round() as usize;
+    let early_touch = config.early_contact_distance_m as f32;
     for _ in 0..closing_steps {
         w.step();
-        let early_touch = config.early_contact_distance_m as f32;
         if w.t_s <= config.early_contact_s + 1e-9 && w.contacts(early_touch).0 > 0 {
             result.early_contact = true;
             result.simulated_s = w.t_s;

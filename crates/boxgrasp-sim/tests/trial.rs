@@ -112,8 +112,8 @@ fn an_exploding_trial_is_invalid_not_a_failure() {
     let r = engine.run(&prepared.scene, &pose_along_fingers(-0.02, 0.01));
     assert!(r.invalid_reason.as_deref().unwrap_or("").contains("m/s"), "{r:#?}");
     assert!(r.criteria.iter().all(|c| c.outcome == Outcome::Invalid));
-    // Run again at half the step before it was called invalid.
-    assert_eq!(r.time_step_s, 0.0025);
+    // Run again at half and a quarter of the step before it was called invalid.
+    assert_eq!(r.time_step_s, 0.00125);
 }
 
 #[test]
