@@ -39,11 +39,11 @@ struct TrialWorld {
 }
 
 impl TrialWorld {
-    fn new(scene: &Scene, object_from_hand: &PoseF64) -> Self {
+    fn new(scene: &Scene, object_from_hand: &PoseF64, time_step_s: f64) -> Self {
         let config = &scene.config;
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::ZERO;
-        world.integration_parameters.dt = config.time_step_s as f32;
+        world.integration_parameters.dt = time_step_s as f32;
         world.integration_parameters.num_solver_iterations = config.solver_iterations;
         // Hand-sized scene: rapier's tolerances are tuned for metre-sized bodies (5 mm slop, 2 cm
         // prediction, 5 cm contact recycling); scale them to a decimetre, and never recycle
@@ -228,26 +228,49 @@ impl TrialWorld {
 /// failure (a fingertip pushed through a thin wall, a body flung), so it runs again at half the
 /// time step, up to `invalid_reruns` times; the last run is the result.
 pub fn run(scene: &Scene, object_from_hand: &PoseF64) -> TrialResult {
-    let mut result = run_at_step(scene, object_from_hand);
-    let mut finer = scene.clone();
+    let mut dt = scene.config.time_step_s;
+    let mut result = run_at_step(scene, object_from_hand, dt);
     for _ in 0..scene.config.invalid_reruns {
         if !result.criteria.iter().any(|c| c.outcome == Outcome::Invalid) {
             break;
         }
-        finer.config.time_step_s *= 0.5;
-        result = run_at_step(&finer, object_from_hand);
+        dt *= 0.5;
+        result = run_at_step(scene, object_from_hand, dt);
     }
     result
 }
 
-/// One trial at the scene's time step.
-fn run_at_step(scene: &Scene, object_from_hand: &PoseF64) -> TrialResult {
+/// The same result for every criterion of `scene`: the trial ended before they could differ.
+fn for_every_criterion(
+    scene: &Scene,
+    outcome: Outcome,
+    motion: (f64, f64, f64),
+    links_in_contact: usize,
+    reason: &str,
+) -> Vec<CriterionResult> {
+    let (displacement_m, rotation_rad, speed_m_s) = motion;
+    scene
+        .criteria
+        .iter()
+        .map(|&criterion| CriterionResult {
+            criterion,
+            outcome,
+            displacement_m,
+            rotation_rad,
+            speed_m_s,
+            links_in_contact,
+            reason: Some(reason.to_string()),
+        })
+        .collect()
+}
+
+/// One trial at time step `dt` (s).
+fn run_at_step(scene: &Scene, object_from_hand: &PoseF64, dt: f64) -> TrialResult {
     let config = &scene.config;
-    let dt = config.time_step_s;
     let max_speed = config.max_speed_m_s as f32;
     let max_depth = config.max_penetration_m as f32;
     let touch = config.contact_distance_m as f32;
-    let mut w = TrialWorld::new(scene, object_from_hand);
+    let mut w = TrialWorld::new(scene, object_from_hand, dt);
     let mut result = TrialResult {
         early_contact: false,
         links_in_contact_after_closing: 0,
@@ -257,19 +280,8 @@ fn run_at_step(scene: &Scene, object_from_hand: &PoseF64) -> TrialResult {
         time_step_s: dt,
     };
     let all_invalid = |result: &mut TrialResult, reason: String, t_s: f64| {
-        result.criteria = scene
-            .criteria
-            .iter()
-            .map(|&criterion| CriterionResult {
-                criterion,
-                outcome: Outcome::Invalid,
-                displacement_m: f64::NAN,
-                rotation_rad: f64::NAN,
-                speed_m_s: f64::NAN,
-                links_in_contact: 0,
-                reason: Some(reason.clone()),
-            })
-            .collect();
+        let nan = (f64::NAN, f64::NAN, f64::NAN);
+        result.criteria = for_every_criterion(scene, Outcome::Invalid, nan, 0, &reason);
         result.invalid_reason = Some(reason);
         result.simulated_s = t_s;
     };
@@ -280,22 +292,13 @@ fn run_at_step(scene: &Scene, object_from_hand: &PoseF64) -> TrialResult {
         if w.t_s <= config.early_contact_s + 1e-9 && w.contacts(early_touch).0 > 0 {
             result.early_contact = true;
             result.simulated_s = w.t_s;
-            result.criteria = scene
-                .criteria
-                .iter()
-                .map(|&criterion| CriterionResult {
-                    criterion,
-                    outcome: Outcome::Failure,
-                    displacement_m: 0.0,
-                    rotation_rad: 0.0,
-                    speed_m_s: f64::from(w.object_speed()),
-                    links_in_contact: w.contacts(touch).0,
-                    reason: Some(format!(
-                        "the open hand touches the object within the first {:.0} ms",
-                        config.early_contact_s * 1e3
-                    )),
-                })
-                .collect();
+            let reason = format!(
+                "the open hand touches the object within the first {:.0} ms",
+                config.early_contact_s * 1e3
+            );
+            let motion = (0.0, 0.0, f64::from(w.object_speed()));
+            let links = w.contacts(touch).0;
+            result.criteria = for_every_criterion(scene, Outcome::Failure, motion, links, &reason);
             return result;
         }
         if let Some(reason) = w.invalid_reason(max_speed, max_depth) {
