@@ -9,6 +9,9 @@ use boxgrasp::hand::HandModel;
 /// The softhand's table, used when a softhand preset comes without one.
 pub const SOFTHAND_TOML: &str = include_str!("../hands/softhand-simulation.toml");
 
+/// Most reruns of an invalid trial, each at half the previous step.
+const MAX_INVALID_RERUNS: u32 = 4;
+
 /// The whole `[simulation]` table.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -166,6 +169,8 @@ impl SimulationConfig {
             ("flexion.time_constant_s", self.flexion.time_constant_s),
             ("flexion.spring_n_m_rad", self.flexion.spring_n_m_rad),
             ("flexion.limit_deg", self.flexion.limit_deg),
+            ("contact_natural_frequency_hz", self.contact_natural_frequency_hz),
+            ("fixed_contact_natural_frequency_hz", self.fixed_contact_natural_frequency_hz),
         ];
         for (name, v) in positive {
             if !(v.is_finite() && v > 0.0) {
@@ -174,6 +179,19 @@ impl SimulationConfig {
         }
         if self.time_step_s > 0.05 {
             return Err(format!("time_step_s {} is too coarse (at most 0.05 s)", self.time_step_s));
+        }
+        if !(self.early_contact_distance_m.is_finite() && self.early_contact_distance_m >= 0.0) {
+            return Err(format!(
+                "early_contact_distance_m must be zero or more, got {}",
+                self.early_contact_distance_m
+            ));
+        }
+        // Each rerun doubles the steps: beyond a few, one invalid trial would run for hours.
+        if self.invalid_reruns > MAX_INVALID_RERUNS {
+            return Err(format!(
+                "invalid_reruns {} is too many (at most {MAX_INVALID_RERUNS})",
+                self.invalid_reruns
+            ));
         }
         if self.solver_iterations == 0 {
             return Err("solver_iterations must be at least 1".into());
@@ -239,6 +257,23 @@ mod tests {
         assert_eq!(phalanges, 19, "the ADAMS model has 19 phalanges");
         // 0.40 N m at 3 s (method.md section 8).
         assert!((c.flexion_torque_n_m(3.0) - 0.398).abs() < 0.002);
+    }
+
+    #[test]
+    fn contact_and_rerun_settings_are_checked() {
+        let doc: toml::Table = toml::from_str(SOFTHAND_TOML).unwrap();
+        let base = doc["simulation"].as_table().unwrap().clone();
+        for (field, value) in [
+            ("contact_natural_frequency_hz", toml::Value::Float(0.0)),
+            ("fixed_contact_natural_frequency_hz", toml::Value::Float(-240.0)),
+            ("early_contact_distance_m", toml::Value::Float(-0.001)),
+            ("invalid_reruns", toml::Value::Integer(40)),
+        ] {
+            let mut table = base.clone();
+            table.insert(field.into(), value);
+            let e = SimulationConfig::from_table("h", table).unwrap_err().to_string();
+            assert!(e.contains(field), "{e}");
+        }
     }
 
     #[test]
