@@ -51,6 +51,11 @@ pub fn best_cut(local: &[Vec3], min_points: usize, cut_cost: CutCost) -> Option<
 }
 
 /// [`best_cut`] over the cut axes `axes` (ascending) only, with its score.
+///
+/// Along each axis the points go to buckets of increasing coordinate (O(n)); a bucket's
+/// extremes bound from below the cost of every cut inside it, so only the buckets whose bound
+/// is not above the best cut found are sorted and swept. The bound is exact in floating point
+/// (every term only grows from it), so the cut is the one a sweep over every point finds.
 fn best_cut_on_axes(
     local: &[Vec3],
     axes: &[usize],
@@ -58,67 +63,288 @@ fn best_cut_on_axes(
     cut_cost: CutCost,
 ) -> Option<(Real, Cut)> {
     let n = local.len();
-    // Rows sorted along the cut axis: (sort key, other coordinate b, other coordinate c), so the
-    // sweeps below read memory in order.
-    let mut rows: Vec<(u64, Real, Real)> = Vec::with_capacity(n);
-    let mut bucket_ends: Vec<usize> = Vec::new();
-    // Suffix extremes of the two other coordinates: [min b, max b, min c, max c].
-    let mut suffix = vec![[0.0; 4]; n];
     let mut best: Option<(Real, Cut)> = None;
+    let mut buckets = Buckets::default();
+    let mut rows: Vec<(u64, Real, Real)> = Vec::new();
+    let mut suffix: Vec<[Real; 4]> = Vec::new();
     for &axis in axes {
         let others = match axis {
             0 => [1, 2],
             1 => [0, 2],
             _ => [0, 1],
         };
-        // Rows with equal keys may end in any order: only cuts between distinct values count,
-        // and their sides do not depend on it.
-        sort_rows(local, axis, others, &mut rows, &mut bucket_ends);
-        let value = |k: usize| from_sortable_bits(rows[k].0);
-        let mut acc = [Real::INFINITY, Real::NEG_INFINITY, Real::INFINITY, Real::NEG_INFINITY];
-        for (slot, row) in suffix.iter_mut().zip(&rows).rev() {
-            acc = extend(acc, row.1, row.2);
-            *slot = acc;
-        }
-        let whole = suffix[0];
-        let (lowest, highest) = (value(0), value(n - 1));
+        buckets.fill(local, axis, others);
+        let whole = buckets.whole;
+        let (lowest, highest) = (whole.axis_lo, whole.axis_hi);
         let span = highest - lowest;
-        let face_areas = [span * (whole[1] - whole[0]), span * (whole[3] - whole[2])];
-        let mut prefix = [Real::INFINITY, Real::NEG_INFINITY, Real::INFINITY, Real::NEG_INFINITY];
-        for k in 0..n - 1 {
-            prefix = extend(prefix, rows[k].1, rows[k].2);
-            let first_count = k + 1;
-            if first_count < min_points || n - first_count < min_points {
+        let face_areas = [span * whole.range(0), span * whole.range(1)];
+        let sweep = Sweep { n, axis, others, lowest, highest, face_areas, min_points, cut_cost };
+        // The bucket of least bound first, then every bucket whose bound does not exceed the
+        // best cut found.
+        let bounds: Vec<Real> =
+            (0..buckets.count.len()).map(|j| buckets.score_bound(j, &sweep)).collect();
+        let first = (0..bounds.len()).min_by(|&a, &b| bounds[a].total_cmp(&bounds[b]));
+        let Some(first) = first else { continue };
+        let live = |j: usize, best: &Option<(Real, Cut)>| best.is_none_or(|(b, _)| bounds[j] <= b);
+        let mut done = vec![false; bounds.len()];
+        if live(first, &best) {
+            buckets.gather(local, axis, others, |j| j == first, &mut rows);
+            sweep.bucket(&buckets, first, &rows, &mut suffix, &mut best);
+            done[first] = true;
+        }
+        let searched: Vec<bool> = (0..bounds.len()).map(|j| !done[j] && live(j, &best)).collect();
+        let starts = buckets.gather(local, axis, others, |j| searched[j], &mut rows);
+        for (j, range) in starts {
+            sweep.bucket(&buckets, j, &rows[range], &mut suffix, &mut best);
+        }
+    }
+    best
+}
+
+/// The extremes of some rows: of the cut axis' coordinate and of the two other coordinates.
+#[derive(Clone, Copy, Debug)]
+struct Extremes {
+    axis_lo: Real,
+    axis_hi: Real,
+    /// [min b, max b, min c, max c].
+    other: [Real; 4],
+}
+
+impl Default for Extremes {
+    fn default() -> Self {
+        Self::EMPTY
+    }
+}
+
+impl Extremes {
+    const EMPTY: Self = Self {
+        axis_lo: Real::INFINITY,
+        axis_hi: Real::NEG_INFINITY,
+        other: [Real::INFINITY, Real::NEG_INFINITY, Real::INFINITY, Real::NEG_INFINITY],
+    };
+
+    fn with(self, a: Real, b: Real, c: Real) -> Self {
+        Self {
+            axis_lo: self.axis_lo.min(a),
+            axis_hi: self.axis_hi.max(a),
+            other: extend(self.other, b, c),
+        }
+    }
+
+    fn union(self, o: Self) -> Self {
+        Self {
+            axis_lo: self.axis_lo.min(o.axis_lo),
+            axis_hi: self.axis_hi.max(o.axis_hi),
+            other: [
+                self.other[0].min(o.other[0]),
+                self.other[1].max(o.other[1]),
+                self.other[2].min(o.other[2]),
+                self.other[3].max(o.other[3]),
+            ],
+        }
+    }
+
+    /// The span of the other coordinate `f` (0 or 1); 0 for no rows.
+    fn range(&self, f: usize) -> Real {
+        (self.other[2 * f + 1] - self.other[2 * f]).max(0.0)
+    }
+}
+
+/// The points of a node in buckets of increasing coordinate along one axis: the bucket
+/// `(x - lo) * buckets / (hi - lo)` never decreases as `x` grows (every step rounds
+/// monotonically), so equal values share a bucket and a bucket's values all come before the
+/// next one's.
+#[derive(Default)]
+struct Buckets {
+    /// The bucket of every point.
+    of_point: Vec<u32>,
+    count: Vec<usize>,
+    /// Points in the buckets before each bucket.
+    count_before: Vec<usize>,
+    extremes: Vec<Extremes>,
+    /// The extremes of the buckets before, and after, each bucket.
+    before: Vec<Extremes>,
+    after: Vec<Extremes>,
+    /// The lowest coordinate of the next bucket that holds points (the bucket's own highest
+    /// for the last one).
+    next_lo: Vec<Real>,
+    whole: Extremes,
+}
+
+impl Buckets {
+    fn fill(&mut self, local: &[Vec3], axis: usize, others: [usize; 2]) {
+        let (lo, hi) = local.iter().fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p[axis]), hi.max(p[axis]))
+        });
+        let buckets = (local.len() / ROWS_PER_BUCKET).max(1);
+        let scale = if hi > lo { buckets as Real / (hi - lo) } else { 0.0 };
+        self.of_point.clear();
+        self.count.clear();
+        self.count.resize(buckets, 0);
+        self.extremes.clear();
+        self.extremes.resize(buckets, Extremes::EMPTY);
+        for p in local {
+            let j = (((p[axis] - lo) * scale) as usize).min(buckets - 1);
+            self.of_point.push(j as u32);
+            self.count[j] += 1;
+            self.extremes[j] = self.extremes[j].with(p[axis], p[others[0]], p[others[1]]);
+        }
+        self.count_before.clear();
+        self.before.clear();
+        let (mut points, mut seen) = (0, Extremes::EMPTY);
+        for (count, extremes) in self.count.iter().zip(&self.extremes) {
+            self.count_before.push(points);
+            self.before.push(seen);
+            points += count;
+            seen = seen.union(*extremes);
+        }
+        self.whole = seen;
+        self.after.clear();
+        self.after.resize(buckets, Extremes::EMPTY);
+        self.next_lo.clear();
+        self.next_lo.resize(buckets, hi);
+        let (mut seen, mut next_lo) = (Extremes::EMPTY, None);
+        for j in (0..buckets).rev() {
+            self.after[j] = seen;
+            self.next_lo[j] = next_lo.unwrap_or(self.extremes[j].axis_hi);
+            if self.count[j] > 0 {
+                seen = seen.union(self.extremes[j]);
+                next_lo = Some(self.extremes[j].axis_lo);
+            }
+        }
+    }
+
+    /// A score no cut inside bucket `j` goes below (infinite for an empty bucket): its first
+    /// side spans at least from the lowest value to the bucket's lowest and holds the buckets
+    /// before; its second side spans at least from the next bucket's lowest to the highest and
+    /// holds the buckets after.
+    fn score_bound(&self, j: usize, sweep: &Sweep) -> Real {
+        if self.count[j] == 0 {
+            return Real::INFINITY;
+        }
+        let first_span = self.extremes[j].axis_lo - sweep.lowest;
+        let second_span = sweep.highest - self.next_lo[j];
+        (0..2)
+            .map(|f| {
+                let cost =
+                    first_span * self.before[j].range(f) + second_span * self.after[j].range(f);
+                cut_score(cost, sweep.face_areas[f], sweep.cut_cost)
+            })
+            .fold(Real::INFINITY, Real::min)
+    }
+
+    /// Fill `rows` with the rows of the buckets `take` keeps, grouped by bucket in order and
+    /// sorted in each: the buckets and their ranges in `rows`.
+    fn gather(
+        &self,
+        local: &[Vec3],
+        axis: usize,
+        others: [usize; 2],
+        take: impl Fn(usize) -> bool,
+        rows: &mut Vec<(u64, Real, Real)>,
+    ) -> Vec<(usize, std::ops::Range<usize>)> {
+        let mut ranges = Vec::new();
+        let mut slot = vec![usize::MAX; self.count.len()];
+        let mut total = 0;
+        for (j, &count) in self.count.iter().enumerate() {
+            if count > 0 && take(j) {
+                slot[j] = total;
+                ranges.push((j, total..total + count));
+                total += count;
+            }
+        }
+        rows.clear();
+        rows.resize(total, (0, 0.0, 0.0));
+        for (p, &j) in local.iter().zip(&self.of_point) {
+            let next = &mut slot[j as usize];
+            if *next != usize::MAX {
+                rows[*next] = (sortable_bits(p[axis]), p[others[0]], p[others[1]]);
+                *next += 1;
+            }
+        }
+        for (_, range) in &ranges {
+            rows[range.clone()].sort_unstable_by_key(|r| r.0);
+        }
+        ranges
+    }
+}
+
+/// What the sweep of one axis needs.
+struct Sweep {
+    n: usize,
+    axis: usize,
+    others: [usize; 2],
+    lowest: Real,
+    highest: Real,
+    face_areas: [Real; 2],
+    min_points: usize,
+    cut_cost: CutCost,
+}
+
+impl Sweep {
+    /// Try every cut after a row of bucket `j` (its `rows`, sorted) and keep the best in `best`:
+    /// the least score, then the first in the order axis, value, face axis.
+    fn bucket(
+        &self,
+        buckets: &Buckets,
+        j: usize,
+        rows: &[(u64, Real, Real)],
+        suffix: &mut Vec<[Real; 4]>,
+        best: &mut Option<(Real, Cut)>,
+    ) {
+        let m = rows.len();
+        // suffix[t]: the other coordinates' extremes after row t (this bucket's and the next).
+        suffix.clear();
+        suffix.resize(m, [0.0; 4]);
+        let mut acc = buckets.after[j].other;
+        for t in (0..m).rev() {
+            suffix[t] = acc;
+            acc = extend(acc, rows[t].1, rows[t].2);
+        }
+        let value = |key: u64| from_sortable_bits(key);
+        let mut prefix = buckets.before[j].other;
+        for t in 0..m {
+            prefix = extend(prefix, rows[t].1, rows[t].2);
+            let first_count = buckets.count_before[j] + t + 1;
+            if first_count == self.n {
+                break;
+            }
+            if first_count < self.min_points || self.n - first_count < self.min_points {
                 continue;
             }
-            if rows[k].0 == rows[k + 1].0 {
-                continue; // not between two distinct values
-            }
-            let (here, next) = (value(k), value(k + 1));
-            let first_span = here - lowest;
-            let second_span = highest - next;
-            let rest = suffix[k + 1];
-            for (f, &face_axis) in others.iter().enumerate() {
+            let next = match rows.get(t + 1) {
+                Some(next) if next.0 == rows[t].0 => continue, // not between two distinct values
+                Some(next) => value(next.0),
+                None => buckets.next_lo[j],
+            };
+            let here = value(rows[t].0);
+            let (first_span, second_span) = (here - self.lowest, self.highest - next);
+            let rest = suffix[t];
+            for (f, &face_axis) in self.others.iter().enumerate() {
                 let cost = first_span * (prefix[2 * f + 1] - prefix[2 * f])
-                    + second_span * (rest[2 * f + 1] - rest[2 * f]);
-                let score = cut_score(cost, face_areas[f], cut_cost);
-                if best.is_none_or(|(b, _)| score < b) {
-                    best = Some((
+                    + second_span * (rest[2 * f + 1] - rest[2 * f]).max(0.0);
+                let score = cut_score(cost, self.face_areas[f], self.cut_cost);
+                let better = best.as_ref().is_none_or(|(b, cut)| {
+                    score < *b
+                        || (score == *b
+                            && (self.axis, here, face_axis) < (cut.axis, cut.value, cut.face_axis))
+                });
+                if better {
+                    *best = Some((
                         score,
                         Cut {
-                            axis,
+                            axis: self.axis,
                             face_axis,
                             value: here,
                             first_count,
                             cost,
-                            face_area: face_areas[f],
+                            face_area: self.face_areas[f],
                         },
                     ));
                 }
             }
         }
     }
-    best
 }
 
 /// Nodes from this many points search axis 0 beside axes 1 and 2.
@@ -149,66 +375,8 @@ fn from_sortable_bits(key: u64) -> Real {
     Real::from_bits(if key >> 63 == 1 { key & !(1 << 63) } else { !key })
 }
 
-/// Fill `rows` with `(key of the axis coordinate, other coordinate, other coordinate)` of every
-/// point of `local`, sorted by key. A bucket sort: the bucket `(x - lo) * buckets / (hi - lo)`
-/// never decreases as `x` grows (every step rounds monotonically), so rows go straight to
-/// their bucket and only the few rows of each bucket need sorting: O(n) for spread values, a
-/// plain sort when they all fall in one bucket.
-fn sort_rows(
-    local: &[Vec3],
-    axis: usize,
-    others: [usize; 2],
-    rows: &mut Vec<(u64, Real, Real)>,
-    bucket_ends: &mut Vec<usize>,
-) {
-    let row = |p: &Vec3| (sortable_bits(p[axis]), p[others[0]], p[others[1]]);
-    let n = local.len();
-    if n < BUCKET_SORT_ROWS {
-        rows.clear();
-        rows.extend(local.iter().map(row));
-        rows.sort_unstable_by_key(|r| r.0);
-        return;
-    }
-    let (lo, hi) = local.iter().fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| {
-        (lo.min(p[axis]), hi.max(p[axis]))
-    });
-    let buckets = n / ROWS_PER_BUCKET;
-    let scale = if hi > lo { buckets as Real / (hi - lo) } else { 0.0 };
-    let bucket = |x: Real| (((x - lo) * scale) as usize).min(buckets - 1);
-    // Bucket starts, then (while filling) the next free slot of each bucket: its end at last.
-    bucket_ends.clear();
-    bucket_ends.resize(buckets, 0);
-    for p in local {
-        bucket_ends[bucket(p[axis])] += 1;
-    }
-    let mut start = 0;
-    for slot in bucket_ends.iter_mut() {
-        (*slot, start) = (start, start + *slot);
-    }
-    // Every slot is written below: fill the buffer once, not once per axis.
-    if rows.len() != n {
-        rows.clear();
-        rows.resize(n, (0, 0.0, 0.0));
-    }
-    for p in local {
-        let slot = &mut bucket_ends[bucket(p[axis])];
-        rows[*slot] = row(p);
-        *slot += 1;
-    }
-    let mut begin = 0;
-    for &end in bucket_ends.iter() {
-        if end - begin > 1 {
-            rows[begin..end].sort_unstable_by_key(|r| r.0);
-        }
-        begin = end;
-    }
-}
-
-/// Nodes of fewer points than this sort their rows directly (faster while they fit in cache).
-const BUCKET_SORT_ROWS: usize = 50_000;
-
-/// About this many rows a bucket.
-const ROWS_PER_BUCKET: usize = 4;
+/// About this many rows a bucket: fewer make the bounds tighter but cost more buckets.
+const ROWS_PER_BUCKET: usize = 8;
 
 /// The score (cost or share, by `cut_cost`) of the best cut by trying every axis, face and value against every point, O(n^2):
 /// the reference [`best_cut`] is tested against.
@@ -284,6 +452,90 @@ mod tests {
         assert_eq!((cut.axis, cut.face_axis, cut.first_count), (0, 1, 216));
         assert!((cut.value - 0.1).abs() < 1e-12);
         assert!((cut.face_area - 0.12).abs() < 1e-12);
+    }
+
+    /// Every candidate of every axis, swept in order after one sort: what the bucket bounds
+    /// must reproduce exactly.
+    fn best_cut_by_full_sweep(local: &[Vec3], min_points: usize, cut_cost: CutCost) -> Option<Cut> {
+        let n = local.len();
+        let mut best: Option<(Real, Cut)> = None;
+        for axis in 0..3 {
+            let others = [[1, 2], [0, 2], [0, 1]][axis];
+            let mut rows: Vec<(u64, Real, Real)> = local
+                .iter()
+                .map(|p| (sortable_bits(p[axis]), p[others[0]], p[others[1]]))
+                .collect();
+            rows.sort_by_key(|r| r.0);
+            let value = |k: usize| from_sortable_bits(rows[k].0);
+            let (lowest, highest) = (value(0), value(n - 1));
+            let range = |rows: &[(u64, Real, Real)]| {
+                rows.iter().fold(Extremes::EMPTY.other, |acc, r| extend(acc, r.1, r.2))
+            };
+            let whole = range(&rows);
+            let face_areas = [0, 1].map(|f| (highest - lowest) * (whole[2 * f + 1] - whole[2 * f]));
+            for k in 0..n - 1 {
+                let first_count = k + 1;
+                if first_count < min_points.max(1)
+                    || n - first_count < min_points.max(1)
+                    || rows[k].0 == rows[k + 1].0
+                {
+                    continue;
+                }
+                let (prefix, rest) = (range(&rows[..=k]), range(&rows[k + 1..]));
+                for (f, &face_axis) in others.iter().enumerate() {
+                    let cost = (value(k) - lowest) * (prefix[2 * f + 1] - prefix[2 * f])
+                        + (highest - value(k + 1)) * (rest[2 * f + 1] - rest[2 * f]);
+                    let score = cut_score(cost, face_areas[f], cut_cost);
+                    if best.is_none_or(|(b, _)| score < b) {
+                        let face_area = face_areas[f];
+                        let value = value(k);
+                        best = Some((
+                            score,
+                            Cut { axis, face_axis, value, first_count, cost, face_area },
+                        ));
+                    }
+                }
+            }
+        }
+        best.map(|(_, cut)| cut)
+    }
+
+    #[test]
+    fn bucket_bounds_find_the_cut_of_the_full_sweep() {
+        use rand::{RngExt, SeedableRng};
+        for seed in 0..400u64 {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let n = rng.random_range(2..300);
+            // Clouds of every kind: spread, clustered, on a coarse grid (many equal values),
+            // with a far outlier (one bucket holds nearly every point).
+            let kind = seed % 4;
+            let mut points: Vec<Vec3> = (0..n)
+                .map(|_| {
+                    let p = Vec3::new(
+                        rng.random(),
+                        rng.random::<f64>() * 0.3,
+                        rng.random::<f64>() * 0.1,
+                    );
+                    match kind {
+                        1 => (p * 4.0).round() * 0.25,
+                        2 if rng.random_bool(0.5) => p * 0.05 + Vec3::new(0.8, 0.0, 0.0),
+                        _ => p,
+                    }
+                })
+                .collect();
+            if kind == 3 {
+                points.push(Vec3::new(50.0, 0.0, 0.0));
+            }
+            for min_points in [1, 3, 20] {
+                for cut_cost in [CutCost::Relative, CutCost::Absolute] {
+                    assert_eq!(
+                        best_cut(&points, min_points, cut_cost),
+                        best_cut_by_full_sweep(&points, min_points, cut_cost),
+                        "seed {seed}, min_points {min_points}, {cut_cost:?}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

@@ -299,6 +299,8 @@ struct HullShadow<'a> {
     normals: Vec<Vec3>,
     /// Twice the area of each facet.
     areas: Vec<Real>,
+    /// Each facet's normal times twice its area.
+    area_normals: Vec<Vec3>,
     /// The two end vertices of every edge.
     edge_vertices: Vec<[u32; 2]>,
     /// The two facets of every edge; an edge with only one facet (never on a closed hull) gets
@@ -335,19 +337,20 @@ struct Scratch {
 
 impl<'a> HullShadow<'a> {
     fn new(vertices: &'a [Vec3], triangles: &[[u32; 3]]) -> Self {
-        let (normals, areas) = triangles
+        let area_normals: Vec<Vec3> = triangles
             .iter()
             .map(|t| {
                 let [a, b, c] = t.map(|i| vertices[i as usize]);
-                let n = (b - a).cross(c - a);
-                (n.normalize_or_zero(), n.length())
+                (b - a).cross(c - a)
             })
-            .unzip();
+            .collect();
+        let (normals, areas) =
+            area_normals.iter().map(|n| (n.normalize_or_zero(), n.length())).unzip();
         let open = triangles.len() as u32;
         let edges = pair_edges(triangles, open);
         let (edge_vertices, edge_facets) = edges.into_iter().unzip();
         let vertex_radius = vertices.iter().fold(0.0, |r: Real, v| r.max(v.length()));
-        Self { vertices, normals, areas, edge_vertices, edge_facets, vertex_radius }
+        Self { vertices, normals, areas, area_normals, edge_vertices, edge_facets, vertex_radius }
     }
 
     /// The coarse search: the largest facet of every direction bin (and the principal and world
@@ -372,7 +375,12 @@ impl<'a> HullShadow<'a> {
                 .map(canonical)
                 .collect();
         directions.extend(representative.iter().flatten().map(|&(_, f)| canonical_normals[f]));
-        let mut tried = self.boxes_along(&directions);
+        // Only the best direction is kept unless some are refined: skip the hopeless ones then.
+        let mut tried = if search.refined_bins == 0 {
+            self.smallest_boxes_along(&directions)
+        } else {
+            self.boxes_along(&directions)
+        };
         tried.sort_by(|a, b| a.0.total_cmp(&b.0));
         // Refine: every facet normal within about a bin of the best few directions.
         let cos_radius = (1.0 / bins as Real).min(1.0).cos();
@@ -466,6 +474,67 @@ impl<'a> HullShadow<'a> {
             })
             .collect();
         found.into_iter().flatten().collect()
+    }
+
+    /// The boxes of [`Self::boxes_along`] that can be the smallest, in the order given: the
+    /// directions go by increasing [`Self::volume_bound`], and those whose bound is above the
+    /// best box found are skipped, so the smallest box is the one the full search finds.
+    fn smallest_boxes_along(&self, directions: &[Vec3]) -> Vec<(Real, Vec3, Mat3)> {
+        let mut order: Vec<(Real, usize)> = directions
+            .iter()
+            .enumerate()
+            .map(|(i, &d)| {
+                let bound = self.volume_bound(d) * (1.0 - BOUND_ROUNDING);
+                (if bound.is_nan() { 0.0 } else { bound }, i)
+            })
+            .collect();
+        order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let width = if self.vertices.len() < PARALLEL_VERTICES {
+            1
+        } else {
+            rayon::current_num_threads().max(1)
+        };
+        let mut scratch = Scratch::default();
+        let mut best = Real::INFINITY;
+        let mut found: Vec<(usize, Real, Mat3)> = Vec::new();
+        for batch in order.chunks(width) {
+            let live: Vec<usize> =
+                batch.iter().filter(|(bound, _)| *bound <= best).map(|&(_, i)| i).collect();
+            if live.is_empty() {
+                break; // the bounds only grow from here
+            }
+            let boxes: Vec<Option<(Real, Mat3)>> = if width == 1 {
+                live.iter().map(|&i| self.box_along(directions[i], &mut scratch)).collect()
+            } else {
+                live.par_iter()
+                    .map_init(Scratch::default, |scratch, &i| {
+                        self.box_along(directions[i], scratch)
+                    })
+                    .collect()
+            };
+            for (i, found_box) in live.into_iter().zip(boxes) {
+                if let Some((volume, axes)) = found_box {
+                    best = best.min(volume);
+                    found.push((i, volume, axes));
+                }
+            }
+        }
+        found.sort_unstable_by_key(|f| f.0);
+        found.into_iter().map(|(i, volume, axes)| (volume, directions[i], axes)).collect()
+    }
+
+    /// A volume no box with an axis along the unit direction `d` goes below: the hull's extent
+    /// along `d` times the area of its shadow (half the facets' projected areas), which the
+    /// box's rectangle encloses. It costs a dot product per facet and per vertex, a fraction of
+    /// [`Self::box_along`].
+    fn volume_bound(&self, d: Vec3) -> Real {
+        let shadow: Real = 0.25 * self.area_normals.iter().map(|w| w.dot(d).abs()).sum::<Real>();
+        let (lo, hi) =
+            self.vertices.iter().fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| {
+                let s = p.dot(d);
+                (lo.min(s), hi.max(s))
+            });
+        shadow * (hi - lo)
     }
 
     /// The edges, facets and vertices that matter for directions within the chord `radius` of
@@ -581,6 +650,10 @@ impl<'a> HullShadow<'a> {
     }
 }
 
+/// [`HullShadow::volume_bound`] is shrunk by this share before it is compared, so its rounding
+/// never skips a direction whose box is as small as the best.
+const BOUND_ROUNDING: Real = 1e-9;
+
 /// Hulls with fewer vertices than this are searched on one thread (too little work to share).
 const PARALLEL_VERTICES: usize = 128;
 
@@ -635,4 +708,51 @@ fn pair_edges(triangles: &[[u32; 3]], open: u32) -> Vec<([u32; 2], [u32; 2])> {
         edges.sort_unstable();
     }
     edges
+}
+
+#[cfg(test)]
+mod tests {
+    use rand::{RngExt, SeedableRng};
+
+    use super::*;
+    use crate::geometry::convex_hull;
+
+    /// The first smallest box of a list, as the coarse search picks it.
+    fn smallest(boxes: &[(Real, Vec3, Mat3)]) -> (Real, Vec3, Mat3) {
+        *boxes.iter().min_by(|a, b| a.0.total_cmp(&b.0)).expect("some box")
+    }
+
+    #[test]
+    fn skipping_by_the_volume_bound_keeps_the_smallest_box() {
+        let (mut kept_boxes, mut all_boxes) = (0, 0);
+        for seed in 0..60u64 {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let stretch = Vec3::new(1.0, rng.random_range(0.1..1.0), rng.random_range(0.01..0.5));
+            let turn = crate::math::Quat::from_euler(
+                glam::EulerRot::XYZ,
+                rng.random_range(-3.0..3.0),
+                rng.random_range(-3.0..3.0),
+                rng.random_range(-3.0..3.0),
+            );
+            let n = rng.random_range(10..400);
+            let points: Vec<Vec3> = (0..n)
+                .map(|_| {
+                    let p = Vec3::new(rng.random(), rng.random(), rng.random()) * 2.0 - 1.0;
+                    turn * (p.normalize_or_zero() * stretch)
+                })
+                .collect();
+            let hull = convex_hull(&points).expect("a 3D cloud");
+            let shadow = HullShadow::new(&hull.vertices, &hull.triangles);
+            let directions: Vec<Vec3> = shadow.normals.iter().map(|n| canonical(*n)).collect();
+            let all = shadow.boxes_along(&directions);
+            let kept = shadow.smallest_boxes_along(&directions);
+            (kept_boxes, all_boxes) = (kept_boxes + kept.len(), all_boxes + all.len());
+            assert_eq!(smallest(&kept), smallest(&all), "seed {seed}");
+            for (volume, d, _) in &all {
+                assert!(shadow.volume_bound(*d) <= volume * (1.0 + 1e-12), "seed {seed}");
+            }
+        }
+        // The bound skips most directions (else the test would not test the skipping).
+        assert!(kept_boxes * 2 < all_boxes, "{kept_boxes} of {all_boxes}");
+    }
 }
