@@ -6,6 +6,31 @@ pub use glam::{DMat3 as Mat3, DQuat as Quat, DVec2 as Vec2, DVec3 as Vec3};
 /// The scalar type of all geometry in the core library.
 pub type Real = f64;
 
+/// The smaller of two numbers, neither NaN: one instruction in hot loops, where `f64::min`
+/// spends several on NaN (every point is finite once read).
+#[inline(always)]
+pub fn lesser(a: Real, b: Real) -> Real {
+    if b < a { b } else { a }
+}
+
+/// The larger of two numbers, neither NaN (see [`lesser`]).
+#[inline(always)]
+pub fn greater(a: Real, b: Real) -> Real {
+    if b > a { b } else { a }
+}
+
+/// The lower corner of two points' box, neither NaN (see [`lesser`]).
+#[inline(always)]
+pub fn lower_corner(a: Vec3, b: Vec3) -> Vec3 {
+    Vec3::select(b.cmplt(a), b, a)
+}
+
+/// The upper corner of two points' box, neither NaN (see [`lesser`]).
+#[inline(always)]
+pub fn upper_corner(a: Vec3, b: Vec3) -> Vec3 {
+    Vec3::select(b.cmpgt(a), b, a)
+}
+
 /// A rigid transform `a_from_b`: `p_in_a = a_from_b * p_in_b`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pose {

@@ -274,6 +274,11 @@ fn bad_input_gives_valid_output_or_a_clear_error() {
     };
     let points = shapes::pot_with_handle(100, 1);
     assert!(message(decompose(&[], &DecomposeParams::default())).contains("no points"));
+    for bad in [f64::NAN, f64::INFINITY] {
+        let mut with_bad = points.clone();
+        with_bad[7].y = bad;
+        assert!(message(decompose(&with_bad, &DecomposeParams::default())).contains("point 7"));
+    }
     for t in [0.0, -0.5, 1.5, f64::NAN] {
         assert!(
             message(decompose(&points, &DecomposeParams { threshold: t, ..Default::default() }))

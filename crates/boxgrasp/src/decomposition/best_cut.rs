@@ -5,7 +5,7 @@
 //! instead of the authors' O(n^2).
 
 use super::CutCost;
-use crate::math::{Real, Vec3};
+use crate::math::{Real, Vec3, greater, lesser};
 
 /// The cheapest cut of a node's points.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -79,22 +79,17 @@ fn best_cut_on_axes(
         let span = highest - lowest;
         let face_areas = [span * whole.range(0), span * whole.range(1)];
         let sweep = Sweep { n, axis, others, lowest, highest, face_areas, min_points, cut_cost };
-        // The bucket of least bound first, then every bucket whose bound does not exceed the
-        // best cut found.
-        let bounds: Vec<Real> =
-            (0..buckets.count.len()).map(|j| buckets.score_bound(j, &sweep)).collect();
-        let first = (0..bounds.len()).min_by(|&a, &b| bounds[a].total_cmp(&bounds[b]));
-        let Some(first) = first else { continue };
-        let live = |j: usize, best: &Option<(Real, Cut)>| best.is_none_or(|(b, _)| bounds[j] <= b);
-        let mut done = vec![false; bounds.len()];
-        if live(first, &best) {
-            buckets.gather(local, axis, others, |j| j == first, &mut rows);
-            sweep.bucket(&buckets, first, &rows, &mut suffix, &mut best);
-            done[first] = true;
-        }
-        let searched: Vec<bool> = (0..bounds.len()).map(|j| !done[j] && live(j, &best)).collect();
-        let starts = buckets.gather(local, axis, others, |j| searched[j], &mut rows);
-        for (j, range) in starts {
+        // A cut at a bucket's end is scored from the buckets alone: the best of those bounds
+        // the best cut from above, and only buckets whose bound from below does not exceed it
+        // are swept.
+        let buckets_count = buckets.count.len();
+        let at_ends = (0..buckets_count).filter_map(|j| buckets.end_score(j, &sweep));
+        let best_known = best.map(|(b, _)| b).into_iter();
+        let threshold = at_ends.chain(best_known).fold(Real::INFINITY, Real::min);
+        let searched: Vec<bool> =
+            (0..buckets_count).map(|j| buckets.score_bound(j, &sweep) <= threshold).collect();
+        let ranges = buckets.gather(local, axis, others, |j| searched[j], &mut rows);
+        for (j, range) in ranges {
             sweep.bucket(&buckets, j, &rows[range], &mut suffix, &mut best);
         }
     }
@@ -125,21 +120,21 @@ impl Extremes {
 
     fn with(self, a: Real, b: Real, c: Real) -> Self {
         Self {
-            axis_lo: self.axis_lo.min(a),
-            axis_hi: self.axis_hi.max(a),
+            axis_lo: lesser(self.axis_lo, a),
+            axis_hi: greater(self.axis_hi, a),
             other: extend(self.other, b, c),
         }
     }
 
     fn union(self, o: Self) -> Self {
         Self {
-            axis_lo: self.axis_lo.min(o.axis_lo),
-            axis_hi: self.axis_hi.max(o.axis_hi),
+            axis_lo: lesser(self.axis_lo, o.axis_lo),
+            axis_hi: greater(self.axis_hi, o.axis_hi),
             other: [
-                self.other[0].min(o.other[0]),
-                self.other[1].max(o.other[1]),
-                self.other[2].min(o.other[2]),
-                self.other[3].max(o.other[3]),
+                lesser(self.other[0], o.other[0]),
+                greater(self.other[1], o.other[1]),
+                lesser(self.other[2], o.other[2]),
+                greater(self.other[3], o.other[3]),
             ],
         }
     }
@@ -174,7 +169,7 @@ struct Buckets {
 impl Buckets {
     fn fill(&mut self, local: &[Vec3], axis: usize, others: [usize; 2]) {
         let (lo, hi) = local.iter().fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| {
-            (lo.min(p[axis]), hi.max(p[axis]))
+            (lesser(lo, p[axis]), greater(hi, p[axis]))
         });
         let buckets = (local.len() / ROWS_PER_BUCKET).max(1);
         let scale = if hi > lo { buckets as Real / (hi - lo) } else { 0.0 };
@@ -231,6 +226,27 @@ impl Buckets {
                 cut_score(cost, sweep.face_areas[f], sweep.cut_cost)
             })
             .fold(Real::INFINITY, Real::min)
+    }
+
+    /// The score of the cut after the last row of bucket `j`, when that is a cut.
+    fn end_score(&self, j: usize, sweep: &Sweep) -> Option<Real> {
+        let first_count = self.count_before[j] + self.count[j];
+        if self.count[j] == 0
+            || first_count == sweep.n
+            || first_count < sweep.min_points
+            || sweep.n - first_count < sweep.min_points
+        {
+            return None;
+        }
+        let first = self.before[j].union(self.extremes[j]);
+        let first_span = self.extremes[j].axis_hi - sweep.lowest;
+        let second_span = sweep.highest - self.next_lo[j];
+        (0..2)
+            .map(|f| {
+                let cost = first_span * first.range(f) + second_span * self.after[j].range(f);
+                cut_score(cost, sweep.face_areas[f], sweep.cut_cost)
+            })
+            .reduce(Real::min)
     }
 
     /// Fill `rows` with the rows of the buckets `take` keeps, grouped by bucket in order and
@@ -361,7 +377,7 @@ fn cut_score(cost: Real, face_area: Real, cut_cost: CutCost) -> Real {
 }
 
 fn extend(acc: [Real; 4], b: Real, c: Real) -> [Real; 4] {
-    [acc[0].min(b), acc[1].max(b), acc[2].min(c), acc[3].max(c)]
+    [lesser(acc[0], b), greater(acc[1], b), lesser(acc[2], c), greater(acc[3], c)]
 }
 
 /// A key whose unsigned order is the order of the finite float `x` (-0 and +0 made equal).

@@ -9,7 +9,7 @@ use super::best_cut::best_cut;
 use super::{Criterion, DecomposeParams, Fit};
 use crate::error::{Error, Result};
 use crate::geometry::{OrientedBox, min_volume_box, min_volume_box_bound, pca_box};
-use crate::math::{Real, Vec3};
+use crate::math::{Real, Vec3, lower_corner, upper_corner};
 
 /// One leaf box of a decomposition.
 #[derive(Clone, Debug, PartialEq)]
@@ -45,7 +45,7 @@ pub fn fit_box(points: &[Vec3], fit: Fit) -> Option<OrientedBox> {
 /// [`order_boxes`](super::order_boxes) for another). Same input, same output.
 ///
 /// # Errors
-/// [`Error::Parameter`] for no points or invalid parameters.
+/// [`Error::Parameter`] for no points, a NaN or infinite coordinate, or invalid parameters.
 ///
 /// ```
 /// use boxgrasp::decomposition::{DecomposeParams, decompose};
@@ -64,6 +64,15 @@ pub fn fit_box(points: &[Vec3], fit: Fit) -> Option<OrientedBox> {
 /// ```
 pub fn decompose(points: &[Vec3], params: &DecomposeParams) -> Result<Decomposition> {
     params.validate()?;
+    if let Some(i) = points.iter().position(|p| !p.is_finite()) {
+        return Err(Error::Parameter {
+            name: "points",
+            message: format!(
+                "point {i} is {:?}: every coordinate must be finite (the readers drop such points)",
+                points[i]
+            ),
+        });
+    }
     let root = fit_box(points, params.fit).ok_or_else(|| Error::Parameter {
         name: "points",
         message: "no points to decompose: the object is empty".into(),
@@ -177,7 +186,7 @@ fn split(
             second.push(i)
         }
         let (lo, hi) = &mut frame_bounds[side];
-        (*lo, *hi) = (lo.min(*p), hi.max(*p));
+        (*lo, *hi) = (lower_corner(*lo, *p), upper_corner(*hi, *p));
     }
     drop(local);
     let gather =

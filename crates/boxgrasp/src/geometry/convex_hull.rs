@@ -1,7 +1,7 @@
 //! 3D convex hull (quickhull, from parry), with the input normalised first so far-off clouds
 //! (1e6 m offsets) keep their precision.
 
-use crate::math::Vec3;
+use crate::math::{Vec3, lower_corner, upper_corner};
 
 /// A closed convex hull: vertices and outward (counter-clockwise) triangles.
 #[derive(Clone, Debug, PartialEq)]
@@ -26,8 +26,9 @@ fn hull_with(points: &[Vec3], fast: bool) -> Option<ConvexHull> {
     if points.len() < 4 {
         return None;
     }
-    let (lo, hi) =
-        points.iter().fold((points[0], points[0]), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+    let (lo, hi) = points
+        .iter()
+        .fold((points[0], points[0]), |(lo, hi), p| (lower_corner(lo, *p), upper_corner(hi, *p)));
     let center = (lo + hi) * 0.5;
     let scale = (hi - lo).max_element();
     if scale.is_nan() || scale <= 0.0 || !scale.is_finite() {

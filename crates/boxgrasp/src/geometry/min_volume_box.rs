@@ -12,7 +12,7 @@ use super::convex_hull_2d::convex_hull_2d_in_place;
 use super::oriented_box::bounds;
 use super::pca_box::principal_axes_about;
 use super::{OrientedBox, convex_hull_2d, min_area_rectangle, principal_axes};
-use crate::math::{Mat3, Real, Vec2, Vec3};
+use crate::math::{Mat3, Real, Vec2, Vec3, greater, lesser, lower_corner, upper_corner};
 
 /// The tightest box of `points` found by the facet-normal search; contains every point. Flat,
 /// thin or duplicated clouds give a flat, thin or zero box. `None` for no points.
@@ -198,10 +198,13 @@ fn hull_candidates(
         .map(|part| {
             part.iter().fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| {
                 let q = local(p);
-                (lo.min(q), hi.max(q))
+                (lower_corner(lo, q), upper_corner(hi, q))
             })
         })
-        .reduce(|| (Vec3::INFINITY, Vec3::NEG_INFINITY), |a, b| (a.0.min(b.0), a.1.max(b.1)));
+        .reduce(
+            || (Vec3::INFINITY, Vec3::NEG_INFINITY),
+            |a, b| (lower_corner(a.0, b.0), upper_corner(a.1, b.1)),
+        );
     let extent = hi - lo;
     let to_cell =
         Vec3::select(extent.cmpgt(Vec3::ZERO), Vec3::splat(g as Real) / extent, Vec3::ZERO);
@@ -532,7 +535,7 @@ impl<'a> HullShadow<'a> {
         let (lo, hi) =
             self.vertices.iter().fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| {
                 let s = p.dot(d);
-                (lo.min(s), hi.max(s))
+                (lesser(lo, s), greater(hi, s))
             });
         shadow * (hi - lo)
     }
@@ -562,9 +565,9 @@ impl<'a> HullShadow<'a> {
         }
         let facets = (0..self.normals.len() as u32).filter(|&f| facet_used[f as usize]).collect();
         let heights: Vec<Real> = self.vertices.iter().map(|p| p.dot(anchor)).collect();
-        let (lo, hi) = heights
-            .iter()
-            .fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), &h| (lo.min(h), hi.max(h)));
+        let (lo, hi) = heights.iter().fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), &h| {
+            (lesser(lo, h), greater(hi, h))
+        });
         // A vertex's height changes by at most its distance from the origin times the chord.
         let slack = 2.0 * self.vertex_radius * radius * (1.0 + 1e-6) + 1e-9;
         let extreme_vertices = (0..self.vertices.len() as u32)
@@ -641,7 +644,7 @@ impl<'a> HullShadow<'a> {
         }
         let (lo, hi) = vertices.fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| {
             let s = p.dot(d);
-            (lo.min(s), hi.max(s))
+            (lesser(lo, s), greater(hi, s))
         });
         convex_hull_2d_in_place(&mut scratch.projected, &mut scratch.outline);
         let rect = min_area_rectangle(&scratch.outline)?;

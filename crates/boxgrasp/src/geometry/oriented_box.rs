@@ -1,6 +1,6 @@
 //! An oriented box: a pose and half extents, never eight corners.
 
-use crate::math::{Mat3, Pose, Real, Vec3};
+use crate::math::{Mat3, Pose, Real, Vec3, greater, lesser, lower_corner, upper_corner};
 
 /// A box `{ world_from_box, half_extents }` with its axes ordered by decreasing extent
 /// (`half_extents.x >= half_extents.y >= half_extents.z`).
@@ -59,8 +59,8 @@ impl OrientedBox {
             let d = *p - reference;
             for k in 0..3 {
                 let s = d.dot(columns[k]);
-                min[k] = min[k].min(s);
-                max[k] = max[k].max(s);
+                min[k] = lesser(min[k], s);
+                max[k] = greater(max[k], s);
                 sum[k] += s;
             }
         }
@@ -128,5 +128,9 @@ fn largest_component(v: Vec3) -> Real {
 /// The corners `(min, max)` of the axis-aligned bounds of `points`; `None` for no points.
 pub(crate) fn bounds(points: &[Vec3]) -> Option<(Vec3, Vec3)> {
     let first = *points.first()?;
-    Some(points.iter().fold((first, first), |(lo, hi), p| (lo.min(*p), hi.max(*p))))
+    Some(
+        points
+            .iter()
+            .fold((first, first), |(lo, hi), p| (lower_corner(lo, *p), upper_corner(hi, *p))),
+    )
 }
