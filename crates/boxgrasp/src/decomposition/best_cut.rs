@@ -171,7 +171,7 @@ impl Buckets {
         let (lo, hi) = local.iter().fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| {
             (lesser(lo, p[axis]), greater(hi, p[axis]))
         });
-        let buckets = (local.len() / ROWS_PER_BUCKET).max(1);
+        let buckets = (local.len() / ROWS_PER_BUCKET).clamp(1, MAX_BUCKETS);
         let scale = if hi > lo { buckets as Real / (hi - lo) } else { 0.0 };
         self.of_point.clear();
         self.count.clear();
@@ -393,6 +393,11 @@ fn from_sortable_bits(key: u64) -> Real {
 
 /// About this many rows a bucket: fewer make the bounds tighter but cost more buckets.
 const ROWS_PER_BUCKET: usize = 8;
+
+/// At most this many buckets: their extremes stay in the first-level cache while the points
+/// are dropped in at random (4x faster on 100k points than a bucket per 8 rows), and the few
+/// buckets swept stay small enough to sort.
+const MAX_BUCKETS: usize = 256;
 
 /// The score (cost or share, by `cut_cost`) of the best cut by trying every axis, face and value against every point, O(n^2):
 /// the reference [`best_cut`] is tested against.
