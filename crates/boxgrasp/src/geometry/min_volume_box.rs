@@ -531,13 +531,31 @@ impl<'a> HullShadow<'a> {
     /// box's rectangle encloses. It costs a dot product per facet and per vertex, a fraction of
     /// [`Self::box_along`].
     fn volume_bound(&self, d: Vec3) -> Real {
-        let shadow: Real = 0.25 * self.area_normals.iter().map(|w| w.dot(d).abs()).sum::<Real>();
-        let (lo, hi) =
-            self.vertices.iter().fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| {
-                let s = p.dot(d);
-                (lesser(lo, s), greater(hi, s))
-            });
-        shadow * (hi - lo)
+        // Four running sums and extremes side by side: one chain would wait on every add.
+        let mut sums = [0.0; 4];
+        let mut normals = self.area_normals.chunks_exact(4);
+        for four in &mut normals {
+            for k in 0..4 {
+                sums[k] += four[k].dot(d).abs();
+            }
+        }
+        let rest: Real = normals.remainder().iter().map(|w| w.dot(d).abs()).sum();
+        let shadow = 0.25 * (sums.iter().sum::<Real>() + rest);
+        let (mut lo, mut hi) = ([Real::INFINITY; 4], [Real::NEG_INFINITY; 4]);
+        let mut vertices = self.vertices.chunks_exact(4);
+        for four in &mut vertices {
+            for k in 0..4 {
+                let s = four[k].dot(d);
+                (lo[k], hi[k]) = (lesser(lo[k], s), greater(hi[k], s));
+            }
+        }
+        for v in vertices.remainder() {
+            let s = v.dot(d);
+            (lo[0], hi[0]) = (lesser(lo[0], s), greater(hi[0], s));
+        }
+        let lowest = lo.into_iter().fold(Real::INFINITY, lesser);
+        let highest = hi.into_iter().fold(Real::NEG_INFINITY, greater);
+        shadow * (highest - lowest)
     }
 
     /// The edges, facets and vertices that matter for directions within the chord `radius` of
