@@ -77,6 +77,15 @@ impl Default for MinVolumeSearch {
 
 /// [`min_volume_box`] with explicit search settings.
 pub fn min_volume_box_with(points: &[Vec3], search: &MinVolumeSearch) -> Option<OrientedBox> {
+    // The search forks many small parallel steps: from a thread outside rayon's pool each one
+    // would wake a pool thread and wait for it, so the whole search moves onto the pool.
+    if rayon::current_thread_index().is_none() {
+        return rayon::scope(|_| search_min_volume_box(points, search));
+    }
+    search_min_volume_box(points, search)
+}
+
+fn search_min_volume_box(points: &[Vec3], search: &MinVolumeSearch) -> Option<OrientedBox> {
     let Start { mut best, pca, reference, scale } = Start::of(points)?;
     if !(scale > 0.0 && scale.is_finite()) {
         return Some(best);
