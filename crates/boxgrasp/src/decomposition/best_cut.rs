@@ -174,6 +174,7 @@ impl Buckets {
         let buckets = (local.len() / ROWS_PER_BUCKET).clamp(1, MAX_BUCKETS);
         let scale = if hi > lo { buckets as Real / (hi - lo) } else { 0.0 };
         self.of_point.clear();
+        self.of_point.reserve(local.len());
         self.count.clear();
         self.count.resize(buckets, 0);
         self.extremes.clear();

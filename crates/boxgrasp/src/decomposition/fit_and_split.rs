@@ -175,7 +175,9 @@ fn split(
     if params.criterion == Criterion::Area && cut.cost >= params.threshold * cut.face_area {
         return None;
     }
-    let (mut first, mut second) = (Vec::with_capacity(cut.first_count), Vec::new());
+    let second_count = node.indices.len() - cut.first_count;
+    let (mut first, mut second) =
+        (Vec::with_capacity(cut.first_count), Vec::with_capacity(second_count));
     // Each side's box in the parent's frame, as (min, max) corners.
     let mut frame_bounds = [(Vec3::INFINITY, Vec3::NEG_INFINITY); 2];
     for (&i, p) in node.indices.iter().zip(&local) {
