@@ -182,9 +182,13 @@ pub fn plan(object: &Object, hand: &HandModel, params: &PlanParams) -> Result<Pl
     validate(object, hand, params)?;
     match params.method {
         Method::Mvbb => {
-            let decomposition = decomposition::decompose(&object.points, &params.decompose)?;
+            // The point index does not depend on the boxes: build it while they are found.
+            let (decomposition, checker) = rayon::join(
+                || decomposition::decompose(&object.points, &params.decompose),
+                || CollisionChecker::for_object(object, hand),
+            );
             let standoff_m = params.standoff_m.unwrap_or(hand.standoff_m);
-            plan_on_boxes(object, hand, params, standoff_m, decomposition)
+            plan_on_boxes(object, params, standoff_m, decomposition?, checker)
         }
         Method::Surface => {
             let standoff_m = params.standoff_m.unwrap_or(hand.standoff_m);
@@ -207,7 +211,8 @@ pub fn plan_on_decomposition(
 ) -> Result<Plan> {
     validate(object, hand, params)?;
     let standoff_m = params.standoff_m.unwrap_or(hand.standoff_m);
-    plan_on_boxes(object, hand, params, standoff_m, decomposition)
+    let checker = CollisionChecker::for_object(object, hand);
+    plan_on_boxes(object, params, standoff_m, decomposition, checker)
 }
 
 fn validate(object: &Object, hand: &HandModel, params: &PlanParams) -> Result<()> {
@@ -261,10 +266,10 @@ fn empty_rejections() -> BTreeMap<String, u64> {
 
 fn plan_on_boxes(
     object: &Object,
-    hand: &HandModel,
     params: &PlanParams,
     standoff_m: f64,
     mut decomposition: Decomposition,
+    checker: CollisionChecker,
 ) -> Result<Plan> {
     let center = object.center();
     decomposition::order_boxes(&mut decomposition, params.order, center, object.up);
@@ -275,7 +280,6 @@ fn plan_on_boxes(
         }
         None => params.boxes,
     };
-    let checker = CollisionChecker::for_object(object, hand);
     let mut rejections = empty_rejections();
     let mut count = |reason: Rejection, n: u64| *rejections.get_mut(reason.as_str()).unwrap() += n;
     let mut grasps = Vec::new();
