@@ -2,32 +2,13 @@
 //! points, on the PaCMan kettle (8041 vertices, 100k and 1M surface samples), by a counting
 //! allocator. Run: `cargo bench -p boxgrasp --bench memory`.
 
+#[path = "../tests/support/counting_allocator.rs"]
+mod counting_allocator;
 #[path = "../tests/support/pacman.rs"]
 mod pacman;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
-
 use boxgrasp::decomposition::{DecomposeParams, decompose};
-
-struct Counting;
-static IN_USE: AtomicUsize = AtomicUsize::new(0);
-static PEAK: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let now = IN_USE.fetch_add(layout.size(), Relaxed) + layout.size();
-        PEAK.fetch_max(now, Relaxed);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        IN_USE.fetch_sub(layout.size(), Relaxed);
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
-#[global_allocator]
-static ALLOCATOR: Counting = Counting;
+use counting_allocator::peak_extra_heap;
 
 fn main() {
     if std::env::args().any(|a| a == "--list") {
@@ -47,12 +28,7 @@ fn main() {
             [("min-volume", DecomposeParams::default()), ("paper", DecomposeParams::paper())]
         {
             let peaks: Vec<f64> = (0..5)
-                .map(|_| {
-                    let before = IN_USE.load(Relaxed);
-                    PEAK.store(before, Relaxed);
-                    decompose(&points, &params).unwrap();
-                    (PEAK.load(Relaxed) - before) as f64
-                })
+                .map(|_| peak_extra_heap(|| decompose(&points, &params).unwrap()).0 as f64)
                 .collect();
             let (low, high) =
                 peaks.iter().fold((f64::MAX, 0.0f64), |(l, h), &p| (l.min(p), h.max(p)));
