@@ -1,8 +1,9 @@
 //! The cut search of Algorithm 2 (method.md section 3): over the three faces of a box and both
 //! axes of each face, every distinct coordinate value is a candidate cut, and its cost is the
-//! sum of the areas of the two sides' bounding rectangles in face coordinates. Sorting once per
-//! axis and sweeping prefix and suffix extremes makes every candidate O(1): O(n log n) per node
-//! instead of the authors' O(n^2).
+//! sum of the areas of the two sides' bounding rectangles in face coordinates. Sorted rows and
+//! prefix and suffix extremes make every candidate O(1): O(n log n) per node instead of the
+//! authors' O(n^2). Only the rows of buckets whose cost bound can beat the best cut are sorted,
+//! so a node usually costs two passes per axis.
 
 use super::CutCost;
 use crate::math::{Real, Vec3, greater, lesser};
@@ -339,7 +340,7 @@ impl Sweep {
             let rest = suffix[t];
             for (f, &face_axis) in self.others.iter().enumerate() {
                 let cost = first_span * (prefix[2 * f + 1] - prefix[2 * f])
-                    + second_span * (rest[2 * f + 1] - rest[2 * f]).max(0.0);
+                    + second_span * (rest[2 * f + 1] - rest[2 * f]);
                 let score = cut_score(cost, self.face_areas[f], self.cut_cost);
                 let better = best.as_ref().is_none_or(|(b, cut)| {
                     score < *b

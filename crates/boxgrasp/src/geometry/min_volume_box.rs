@@ -15,7 +15,8 @@ use super::{OrientedBox, convex_hull_2d, min_area_rectangle, principal_axes};
 use crate::math::{Mat3, Real, Vec2, Vec3, greater, lesser, lower_corner, upper_corner};
 
 /// The tightest box of `points` found by the facet-normal search; contains every point. Flat,
-/// thin or duplicated clouds give a flat, thin or zero box. `None` for no points.
+/// thin or duplicated clouds give a flat, thin or zero box. `None` for no points. The points
+/// must be finite (the readers drop the others; `decompose` refuses them).
 ///
 /// ```
 /// use boxgrasp::geometry::{min_volume_box, pca_box};
