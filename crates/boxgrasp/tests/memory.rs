@@ -14,8 +14,12 @@ fn decomposition_holds_a_few_copies_of_the_points() {
     // The only test of this binary, so no other test allocates meanwhile.
     let points = shapes::pot_with_handle(300_000, 3);
     let input = std::mem::size_of_val(points.as_slice());
+    // Two threads, as on the machines measured: every thread adds its own search buffers
+    // (about 1 MB), which a many-core machine would count against the points.
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
     for params in [DecomposeParams::default(), DecomposeParams::paper()] {
-        let (extra, decomposition) = peak_extra_heap(|| decompose(&points, &params).unwrap());
+        let (extra, decomposition) =
+            pool.install(|| peak_extra_heap(|| decompose(&points, &params).unwrap()));
         assert!(decomposition.leaves.len() >= 2, "the pot splits");
         let extra = extra as f64 / input as f64;
         // Measured 1.7-2.7 (it depends on which nodes the two threads hold at once); the cut
