@@ -65,8 +65,9 @@ pub(crate) fn quickhull(points: &[Vec3]) -> Option<(Vec<u32>, Vec<[u32; 3]>)> {
         if simplex.contains(&(i as u32)) {
             continue;
         }
-        if let Some(f) = (0..4).find(|&f| facets[f].distance(p) > OUTSIDE) {
-            add_outside(&mut facets[f], &mut next_outside, i as u32, points);
+        let seen = (0..4).map(|f| (f, facets[f].distance(p))).find(|&(_, h)| h > OUTSIDE);
+        if let Some((f, height)) = seen {
+            add_outside(&mut facets[f], &mut next_outside, i as u32, height);
         }
     }
     let mut visible: Vec<u32> = Vec::new();
@@ -118,10 +119,12 @@ pub(crate) fn quickhull(points: &[Vec3]) -> Option<(Vec<u32>, Vec<[u32; 3]>)> {
                 let following = next_outside[p as usize];
                 if p != eye {
                     let point = points[p as usize];
-                    if let Some(&h) =
-                        created.iter().find(|&&h| facets[h as usize].distance(point) > OUTSIDE)
-                    {
-                        add_outside(&mut facets[h as usize], &mut next_outside, p, points);
+                    let seen = created
+                        .iter()
+                        .map(|&h| (h as usize, facets[h as usize].distance(point)))
+                        .find(|&(_, height)| height > OUTSIDE);
+                    if let Some((h, height)) = seen {
+                        add_outside(&mut facets[h], &mut next_outside, p, height);
                     }
                 }
                 p = following;
@@ -180,8 +183,8 @@ fn new_facet(points: &[Vec3], vertices: [u32; 3], neighbours: [u32; 3]) -> Optio
     })
 }
 
-fn add_outside(facet: &mut Facet, next_outside: &mut [u32], p: u32, points: &[Vec3]) {
-    let distance = facet.distance(points[p as usize]);
+/// Put point `p`, `distance` above `facet`, on the facet's conflict list.
+fn add_outside(facet: &mut Facet, next_outside: &mut [u32], p: u32, distance: Real) {
     next_outside[p as usize] = facet.first_outside;
     facet.first_outside = p;
     if facet.farthest == NONE || distance > facet.farthest_distance {
