@@ -87,9 +87,8 @@ fn best_cut_on_axes(
         let at_ends = (0..buckets_count).filter_map(|j| buckets.end_score(j, &sweep));
         let best_known = best.map(|(b, _)| b).into_iter();
         let threshold = at_ends.chain(best_known).fold(Real::INFINITY, Real::min);
-        let searched: Vec<bool> =
-            (0..buckets_count).map(|j| buckets.score_bound(j, &sweep) <= threshold).collect();
-        let ranges = buckets.gather(local, axis, others, |j| searched[j], &mut rows);
+        let searched = |j| buckets.score_bound(j, &sweep) <= threshold;
+        let ranges = buckets.gather(local, axis, others, searched, &mut rows);
         for (j, range) in ranges {
             sweep.bucket(&buckets, j, &rows[range], &mut suffix, &mut best);
         }
@@ -220,14 +219,7 @@ impl Buckets {
             return Real::INFINITY;
         }
         let first_span = self.extremes[j].axis_lo - sweep.lowest;
-        let second_span = sweep.highest - self.next_lo[j];
-        (0..2)
-            .map(|f| {
-                let cost =
-                    first_span * self.before[j].range(f) + second_span * self.after[j].range(f);
-                cut_score(cost, sweep.face_areas[f], sweep.cut_cost)
-            })
-            .fold(Real::INFINITY, Real::min)
+        sweep.score(first_span, &self.before[j], sweep.highest - self.next_lo[j], &self.after[j])
     }
 
     /// The score of the cut after the last row of bucket `j`, when that is a cut.
@@ -243,12 +235,7 @@ impl Buckets {
         let first = self.before[j].union(self.extremes[j]);
         let first_span = self.extremes[j].axis_hi - sweep.lowest;
         let second_span = sweep.highest - self.next_lo[j];
-        (0..2)
-            .map(|f| {
-                let cost = first_span * first.range(f) + second_span * self.after[j].range(f);
-                cut_score(cost, sweep.face_areas[f], sweep.cut_cost)
-            })
-            .reduce(Real::min)
+        Some(sweep.score(first_span, &first, second_span, &self.after[j]))
     }
 
     /// Fill `rows` with the rows of the buckets `take` keeps, grouped by bucket in order and
@@ -300,6 +287,23 @@ struct Sweep {
 }
 
 impl Sweep {
+    /// The better score over the two faces of a cut whose sides span `first_span` and
+    /// `second_span` along the axis, with the other coordinates' extremes `first` and `second`.
+    fn score(
+        &self,
+        first_span: Real,
+        first: &Extremes,
+        second_span: Real,
+        second: &Extremes,
+    ) -> Real {
+        (0..2)
+            .map(|f| {
+                let cost = first_span * first.range(f) + second_span * second.range(f);
+                cut_score(cost, self.face_areas[f], self.cut_cost)
+            })
+            .fold(Real::INFINITY, Real::min)
+    }
+
     /// Try every cut after a row of bucket `j` (its `rows`, sorted) and keep the best in `best`:
     /// the least score, then the first in the order axis, value, face axis.
     fn bucket(

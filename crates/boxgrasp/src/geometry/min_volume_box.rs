@@ -310,8 +310,6 @@ fn direction_bin(d: Vec3, bins: usize) -> usize {
 struct HullShadow<'a> {
     vertices: &'a [Vec3],
     normals: Vec<Vec3>,
-    /// Twice the area of each facet.
-    areas: Vec<Real>,
     /// Each facet's normal times twice its area.
     area_normals: Vec<Vec3>,
     /// The two end vertices of every edge.
@@ -357,13 +355,12 @@ impl<'a> HullShadow<'a> {
                 (b - a).cross(c - a)
             })
             .collect();
-        let (normals, areas) =
-            area_normals.iter().map(|n| (n.normalize_or_zero(), n.length())).unzip();
+        let normals = area_normals.iter().map(|n| n.normalize_or_zero()).collect();
         let open = triangles.len() as u32;
         let edges = pair_edges(triangles, open);
         let (edge_vertices, edge_facets) = edges.into_iter().unzip();
         let vertex_radius = vertices.iter().fold(0.0, |r: Real, v| r.max(v.length()));
-        Self { vertices, normals, areas, area_normals, edge_vertices, edge_facets, vertex_radius }
+        Self { vertices, normals, area_normals, edge_vertices, edge_facets, vertex_radius }
     }
 
     /// The coarse search: the largest facet of every direction bin (and the principal and world
@@ -378,8 +375,9 @@ impl<'a> HullShadow<'a> {
                 continue;
             }
             let slot = &mut representative[direction_bin(*n, bins)];
-            if slot.is_none_or(|(area, _)| self.areas[f] > area) {
-                *slot = Some((self.areas[f], f));
+            let area = self.area_normals[f].length();
+            if slot.is_none_or(|(largest, _)| area > largest) {
+                *slot = Some((area, f));
             }
         }
         let mut directions: Vec<Vec3> =
@@ -507,26 +505,28 @@ impl<'a> HullShadow<'a> {
         } else {
             rayon::current_num_threads().max(1)
         };
-        let mut scratch = Scratch::default();
+        // One scratch per direction of a batch, kept from batch to batch.
+        let mut scratches: Vec<Scratch> = (0..width).map(|_| Scratch::default()).collect();
         let mut best = Real::INFINITY;
         let mut found: Vec<(usize, Real, Mat3)> = Vec::new();
+        let (mut live, mut boxes) = (Vec::with_capacity(width), Vec::with_capacity(width));
         for batch in order.chunks(width) {
-            let live: Vec<usize> =
-                batch.iter().filter(|(bound, _)| *bound <= best).map(|&(_, i)| i).collect();
+            live.clear();
+            live.extend(batch.iter().filter(|(bound, _)| *bound <= best).map(|&(_, i)| i));
             if live.is_empty() {
                 break; // the bounds only grow from here
             }
-            let boxes: Vec<Option<(Real, Mat3)>> = if width == 1 {
-                live.iter().map(|&i| self.box_along(directions[i], &mut scratch)).collect()
+            if width == 1 {
+                boxes.clear();
+                boxes.push(self.box_along(directions[live[0]], &mut scratches[0]));
             } else {
                 live.par_iter()
-                    .map_init(Scratch::default, |scratch, &i| {
-                        self.box_along(directions[i], scratch)
-                    })
-                    .collect()
-            };
-            for (i, found_box) in live.into_iter().zip(boxes) {
-                if let Some((volume, axes)) = found_box {
+                    .zip(scratches.par_iter_mut())
+                    .map(|(&i, scratch)| self.box_along(directions[i], scratch))
+                    .collect_into_vec(&mut boxes);
+            }
+            for (&i, found_box) in live.iter().zip(&boxes) {
+                if let Some((volume, axes)) = *found_box {
                     best = best.min(volume);
                     found.push((i, volume, axes));
                 }
