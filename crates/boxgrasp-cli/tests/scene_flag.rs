@@ -73,7 +73,7 @@ fn decompose_plan_and_simulate_write_scenes() {
         "--grasps",
         &s("grasps.json"),
         "--criterion",
-        "paper",
+        "authors",
         "--scene",
         &s("sim.glb"),
     ]);

@@ -79,17 +79,104 @@ fn grasps_of_another_object_are_refused() {
     assert!(err.contains("another object"), "{err}");
 }
 
-#[test]
-fn a_point_cloud_is_refused_with_the_formats_that_carry_a_mesh() {
-    let cloud = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/formats/kettle.xyz");
-    if !std::path::Path::new(cloud).exists() {
-        eprintln!("skipped: {cloud} not found");
-        return;
+/// A closed cylinder of points (radius 3 cm, 12 cm tall, metres), as XYZ text.
+fn cylinder_cloud(path: &Path) {
+    let mut text = String::new();
+    for k in 0..=12 {
+        for i in 0..36 {
+            let a = i as f64 * std::f64::consts::TAU / 36.0;
+            let z = 0.01 * k as f64;
+            text += &format!("{} {} {z}\n", 0.03 * a.cos(), 0.03 * a.sin());
+        }
     }
-    let grasps = temp("kettle-grasps.json");
-    plan(cloud, &grasps);
-    let o = boxgrasp(&["simulate", cloud, "--grasps", grasps.to_str().unwrap()]);
+    for r in [0.01, 0.02] {
+        for i in 0..24 {
+            let a = i as f64 * std::f64::consts::TAU / 24.0;
+            for z in [0.0, 0.12] {
+                text += &format!("{} {} {z}\n", r * a.cos(), r * a.sin());
+            }
+        }
+    }
+    std::fs::write(path, text).unwrap();
+}
+
+#[test]
+fn a_point_cloud_is_simulated_as_the_hulls_of_its_boxes() {
+    let cloud = temp("cylinder.xyz");
+    cylinder_cloud(&cloud);
+    let cloud = cloud.to_str().unwrap();
+    let grasps = temp("cylinder-grasps.json");
+    let o = boxgrasp(&[
+        "plan",
+        cloud,
+        "--up",
+        "z",
+        "--per-box",
+        "2",
+        "--out",
+        grasps.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let results = temp("cylinder-results.json");
+    let o = boxgrasp(&[
+        "simulate",
+        cloud,
+        "--up",
+        "z",
+        "--grasps",
+        grasps.to_str().unwrap(),
+        "--criterion",
+        "authors,lift",
+        "--out",
+        results.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&results).unwrap()).unwrap();
+    assert_eq!(json["body"], "hulls");
+    assert_eq!(json["criteria"], serde_json::json!(["authors", "lift"]));
+    // 548 kg/m^3 times the hull of a 36-gon prism of radius 3 cm, 12 cm tall.
+    let mass = json["object_mass_kg"].as_f64().unwrap();
+    assert!((mass - 0.1846).abs() < 0.01, "{mass}");
+    for t in json["trials"].as_array().unwrap() {
+        assert!(t["after_closing"]["origin_speed_m_s"].is_number() || t["early_contact"] == true);
+    }
+
+    let o = boxgrasp(&[
+        "simulate",
+        cloud,
+        "--grasps",
+        grasps.to_str().unwrap(),
+        "--up",
+        "z",
+        "--body",
+        "mesh",
+    ]);
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("mesh") && err.contains("STL") && err.contains("OBJ"), "{err}");
+    assert!(err.contains("mesh") && err.contains("STL") && err.contains("--body hulls"), "{err}");
+}
+
+#[test]
+fn bad_criteria_and_masses_are_clear_errors() {
+    let grasps = temp("mug-bad-grasps.json");
+    plan("builtin:mug", &grasps);
+    let g = grasps.to_str().unwrap();
+    let o = boxgrasp(&["simulate", "builtin:mug", "--grasps", g, "--criterion", "authors,grip"]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("--criterion") && err.contains("grip") && err.contains("release"),
+        "{err}"
+    );
+    let o = boxgrasp(&["simulate", "builtin:mug", "--grasps", g, "--mass", "0"]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("mass must be positive"), "{err}");
+    // The old name of `release` still runs, with a warning.
+    let o = boxgrasp(&["simulate", "builtin:mug", "--grasps", g, "--criterion", "paper"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("old name of `release`"), "{err}");
+    assert!(String::from_utf8_lossy(&o.stdout).contains("release"));
 }

@@ -1,4 +1,4 @@
-//! CPU time of one trial of the full hand: 3 s closing + 2 s of one criterion (5 s simulated),
+//! CPU time of one trial of the full hand: 3 s closing, + 2 s of one criterion but `authors`,
 //! on a closed cylinder the hand wraps and holds (every contact active to the end).
 
 use boxgrasp::simulation::{Criterion, PhysicsEngine, TrialSettings};
@@ -10,11 +10,11 @@ fn trial(c: &mut Bench) {
     let radius = 0.02;
     let object = lying_cylinder(radius, 0.10, 24);
     let hand = boxgrasp::hand::load_hand("softhand-paper").expect("preset");
-    let pose = pose_above_lying_cylinder(radius, 0.045, 0.005);
+    let pose = pose_above_lying_cylinder(radius, 0.03, 0.005);
     let mut group = c.benchmark_group("trial");
     group.sample_size(10);
     for criterion in Criterion::ALL {
-        let settings = TrialSettings { criteria: vec![criterion], object_mass_kg: None };
+        let settings = TrialSettings { criteria: vec![criterion], ..TrialSettings::default() };
         let prepared = RapierEngine.prepare(&object, &hand, &settings).expect("scene");
         group.bench_function(format!("5s_{}", criterion.name()), |b| {
             b.iter(|| RapierEngine.run(&prepared.scene, &pose))

@@ -24,21 +24,26 @@ pub struct SimulationConfig {
     pub early_contact_s: f64,
     pub early_contact_distance_m: f64,
     pub hand_object_friction: f64,
+    pub hand_hand_friction: f64,
     pub object_table_friction: f64,
+    /// The table top sits this far below the object's support plane, m.
+    pub table_gap_m: f64,
     pub object_density_kg_m3: f64,
     pub contact_natural_frequency_hz: f64,
     pub fixed_contact_natural_frequency_hz: f64,
     pub max_speed_m_s: f64,
     pub max_penetration_m: f64,
     pub contact_distance_m: f64,
-    pub paper_max_speed_m_s: f64,
+    pub authors_max_speed_m_s: f64,
+    pub ejected_min_speed_m_s: f64,
+    pub release_max_speed_m_s: f64,
     pub lift_gravity_m_s2: f64,
     pub lift_max_displacement_m: f64,
     pub lift_max_rotation_deg: f64,
     pub lift_min_links: usize,
-    pub joint_damping_n_m_s_rad: f64,
     pub rolling_link_mass_kg: f64,
     pub couple_twin_axes: bool,
+    pub hand_self_contacts: bool,
     pub vhacd_resolution: u32,
     pub vhacd_concavity: f64,
     pub vhacd_max_parts: usize,
@@ -47,13 +52,17 @@ pub struct SimulationConfig {
     pub fingers: Vec<Finger>,
 }
 
-/// The synergy actuation and return spring of every flexion axis.
+/// The synergy actuation and return spring of every flexion rolling joint (the damping is per
+/// finger and joint).
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Flexion {
     pub torque_max_n_m: f64,
     pub time_constant_s: f64,
     pub spring_n_m_rad: f64,
+    /// A constant torque added to the synergy torque (negative: opening), N m.
+    pub preload_n_m: f64,
+    /// A guard limit per axis, past what self-contact allows (ADAMS has no limits).
     pub limit_deg: f64,
 }
 
@@ -73,6 +82,7 @@ pub struct Abduction {
     pub torque_max_n_m: f64,
     pub time_constant_s: f64,
     pub spring_n_m_rad: f64,
+    pub damping_n_m_s_rad: f64,
     /// `[opening, closing]` limits, degrees (closing positive).
     pub limit_deg: [f64; 2],
     /// Where the finger's tip moves when the joint closes.
@@ -100,6 +110,8 @@ pub struct Finger {
     #[serde(default)]
     pub abduction: Option<Abduction>,
     pub flexion_axis: [f64; 3],
+    /// Damping of each rolling joint, proximal first, N m s/rad.
+    pub flexion_damping_n_m_s_rad: Vec<f64>,
     /// Rolling-joint axes, two per flexion joint, proximal first.
     pub axes_mm: Vec<[f64; 3]>,
     /// Proximal first; one more than the rolling joints.
@@ -162,10 +174,13 @@ impl SimulationConfig {
             ("object_density_kg_m3", self.object_density_kg_m3),
             ("max_speed_m_s", self.max_speed_m_s),
             ("max_penetration_m", self.max_penetration_m),
-            ("paper_max_speed_m_s", self.paper_max_speed_m_s),
+            ("authors_max_speed_m_s", self.authors_max_speed_m_s),
+            ("ejected_min_speed_m_s", self.ejected_min_speed_m_s),
+            ("release_max_speed_m_s", self.release_max_speed_m_s),
             ("lift_max_displacement_m", self.lift_max_displacement_m),
             ("lift_max_rotation_deg", self.lift_max_rotation_deg),
             ("rolling_link_mass_kg", self.rolling_link_mass_kg),
+            ("flexion.torque_max_n_m", self.flexion.torque_max_n_m),
             ("flexion.time_constant_s", self.flexion.time_constant_s),
             ("flexion.spring_n_m_rad", self.flexion.spring_n_m_rad),
             ("flexion.limit_deg", self.flexion.limit_deg),
@@ -176,6 +191,23 @@ impl SimulationConfig {
             if !(v.is_finite() && v > 0.0) {
                 return Err(format!("{name} must be a positive number, got {v}"));
             }
+        }
+        let non_negative = [
+            ("hand_object_friction", self.hand_object_friction),
+            ("hand_hand_friction", self.hand_hand_friction),
+            ("object_table_friction", self.object_table_friction),
+            ("table_gap_m", self.table_gap_m),
+        ];
+        for (name, v) in non_negative {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!("{name} must be zero or more, got {v}"));
+            }
+        }
+        if !self.flexion.preload_n_m.is_finite() {
+            return Err(format!(
+                "flexion.preload_n_m must be a number, got {}",
+                self.flexion.preload_n_m
+            ));
         }
         if self.time_step_s > 0.05 {
             return Err(format!("time_step_s {} is too coarse (at most 0.05 s)", self.time_step_s));
@@ -227,21 +259,59 @@ impl SimulationConfig {
                     ));
                 }
             }
-            if let Some(a) = &f.abduction
-                && !(a.limit_deg[0] <= a.limit_deg[1] && a.time_constant_s > 0.0)
+            if f.flexion_damping_n_m_s_rad.len() != f.axes_mm.len() / 2 {
+                return Err(format!(
+                    "finger {}: flexion_damping_n_m_s_rad holds {} values for {} rolling joints",
+                    f.name,
+                    f.flexion_damping_n_m_s_rad.len(),
+                    f.axes_mm.len() / 2
+                ));
+            }
+            if let Some(c) =
+                f.flexion_damping_n_m_s_rad.iter().find(|c| !(c.is_finite() && **c > 0.0))
             {
                 return Err(format!(
-                    "finger {}: abduction limit_deg must be [low, high] and time_constant_s > 0",
+                    "finger {}: flexion_damping_n_m_s_rad must be positive, got {c}",
                     f.name
                 ));
+            }
+            if let Some(a) = &f.abduction {
+                // A torque of zero is the ADAMS model's own (the little finger's abduction).
+                let fields = [
+                    ("torque_max_n_m", a.torque_max_n_m, a.torque_max_n_m >= 0.0),
+                    ("time_constant_s", a.time_constant_s, a.time_constant_s > 0.0),
+                    ("spring_n_m_rad", a.spring_n_m_rad, a.spring_n_m_rad > 0.0),
+                    ("damping_n_m_s_rad", a.damping_n_m_s_rad, a.damping_n_m_s_rad > 0.0),
+                ];
+                for (name, v, ok) in fields {
+                    if !(v.is_finite() && ok) {
+                        return Err(format!(
+                            "finger {}: abduction {name} out of range, got {v}",
+                            f.name
+                        ));
+                    }
+                }
+                if !(a.limit_deg[0] <= a.limit_deg[1]) {
+                    return Err(format!(
+                        "finger {}: abduction limit_deg must be [low, high]",
+                        f.name
+                    ));
+                }
             }
         }
         Ok(())
     }
 
-    /// The synergy torque at time `t_s`, N m.
+    /// The synergy torque at time `t_s`, N m (the preload not included).
     pub fn flexion_torque_n_m(&self, t_s: f64) -> f64 {
         self.flexion.torque_max_n_m * (1.0 - (-t_s / self.flexion.time_constant_s).exp())
+    }
+
+    /// The synergy torque integrated from 0 to `t_s`, N m s: over a damping `c`, the angle a
+    /// free rolling joint has turned by when its spring and inertia are negligible.
+    pub fn flexion_torque_integral_n_m_s(&self, t_s: f64) -> f64 {
+        let tau = self.flexion.time_constant_s;
+        self.flexion.torque_max_n_m * (t_s - tau * (1.0 - (-t_s / tau).exp()))
     }
 }
 

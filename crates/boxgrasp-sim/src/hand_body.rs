@@ -1,20 +1,104 @@
-//! The SoftHand as a rapier multibody rooted at a fixed palm: phalanges joined by rolling joints
-//! (twin parallel axes coupled 1:1), abduction joints, limits, and the synergy actuation.
+//! The SoftHand as rapier multibodies rooted at a fixed palm: phalanges joined by rolling joints
+//! (twin parallel axes coupled 1:1), abduction joints, the synergy actuation, and the hand's
+//! self-contacts of the ADAMS model (method.md section 8).
 //!
 //! The trial runs in the hand frame, so the palm is fixed at the identity and never has to
 //! follow a commanded pose (method.md: a kinematic multibody root did not follow its pose).
-//! Every joint's actuation and return spring is one implicit position motor: with stiffness `k`
-//! and target `tau(t) / k` it applies `tau(t) - k q - c q'`, which is the torque law plus the
-//! spring plus damping, and is stable with reachable limits (unlike rapier's joint springs).
+//! Each rolling joint is actuated once, on one of its two revolutes (the 1:1 coupling shares
+//! it): one implicit position motor with stiffness `k` and target `tau(t) / k` applies
+//! `tau(t) - k q`, the torque law plus the return spring, stable (unlike rapier's joint springs,
+//! method.md); the damper `c q'` is the multibody's own per-DoF damping, implicit in its mass
+//! matrix (rapier gives every free angular DoF 0.1 N m s/rad by default: replaced here, on every
+//! joint, by the hand file's values and 0 on the free twin axis). The damper sets the closing
+//! speed.
 
 use rapier3d::prelude::*;
 
 use crate::config::{Finger, SimulationConfig};
 
-/// Collision groups: the hand touches only the object, the table only the object.
+/// Collision groups: the hand touches the object and, through the self-contact groups below,
+/// itself; the table touches only the object.
 pub const HAND_GROUP: Group = Group::GROUP_1;
 pub const OBJECT_GROUP: Group = Group::GROUP_2;
 pub const TABLE_GROUP: Group = Group::GROUP_3;
+/// The ADAMS self-contacts: every distal against the palm and its own first middle phalanx,
+/// the thumb's distal against the index, middle and ring distals.
+const PALM_GROUP: Group = Group::GROUP_4;
+const DISTAL_GROUP: Group = Group::GROUP_5;
+const OPPOSED_DISTAL_GROUP: Group = Group::GROUP_6;
+const THUMB_DISTAL_GROUP: Group = Group::GROUP_7;
+/// Bit of finger `f`'s distal (own-contact pairs), then of its first middle phalanx.
+const FINGER_DISTAL_BIT: u32 = 7;
+const FINGER_MID1_BIT: u32 = 15;
+
+fn bit(index: u32) -> Group {
+    Group::from_bits_truncate(1 << index)
+}
+
+/// The collision groups of a hand link: `finger` is its finger's index, `role` what it is.
+fn link_groups(config: &SimulationConfig, finger: usize, role: LinkRole) -> InteractionGroups {
+    let mut member = HAND_GROUP;
+    let mut filter = OBJECT_GROUP;
+    if config.hand_self_contacts {
+        let name = config.fingers[finger].name.as_str();
+        let f = finger as u32;
+        match role {
+            LinkRole::Palm => {
+                member |= PALM_GROUP;
+                filter |= DISTAL_GROUP;
+            }
+            LinkRole::Distal => {
+                member |= DISTAL_GROUP | bit(FINGER_DISTAL_BIT + f);
+                filter |= PALM_GROUP;
+                if name == "thumb" {
+                    member |= THUMB_DISTAL_GROUP;
+                    filter |= OPPOSED_DISTAL_GROUP;
+                } else {
+                    filter |= bit(FINGER_MID1_BIT + f);
+                    if matches!(name, "index" | "middle" | "ring") {
+                        member |= OPPOSED_DISTAL_GROUP;
+                        filter |= THUMB_DISTAL_GROUP;
+                    }
+                }
+            }
+            // The thumb's middle phalanx is next to its distal (no own-contact pair there).
+            LinkRole::FirstMiddle if name != "thumb" => {
+                member |= bit(FINGER_MID1_BIT + f);
+                filter |= bit(FINGER_DISTAL_BIT + f);
+            }
+            LinkRole::FirstMiddle | LinkRole::Other => {}
+        }
+    }
+    InteractionGroups::new(member, filter, InteractionTestMode::And)
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum LinkRole {
+    Palm,
+    Distal,
+    FirstMiddle,
+    Other,
+}
+
+/// Sets the friction of the hand's self-contacts (rapier combines one coefficient per
+/// collider, which cannot give 0.9 hand-object, 0.4 hand-hand and 0.7 object-table at once).
+pub struct HandHandFriction {
+    pub friction: f32,
+}
+
+impl PhysicsHooks for HandHandFriction {
+    fn modify_solver_contacts(&self, context: &mut ContactModificationContext) {
+        let is_hand = |h: ColliderHandle| {
+            context.colliders[h].collision_groups().memberships.contains(HAND_GROUP)
+        };
+        if is_hand(context.collider1)
+            && is_hand(context.collider2)
+            && let ModifiableContacts::Rigid(manifold) = &mut context.contacts
+        {
+            *manifold.friction = self.friction;
+        }
+    }
+}
 
 /// One actuated joint axis: a motor whose target follows the torque law.
 #[derive(Clone, Debug)]
@@ -22,6 +106,7 @@ pub struct Actuator {
     pub joint: MultibodyJointHandle,
     pub torque_max_n_m: f64,
     pub time_constant_s: f64,
+    pub preload_n_m: f64,
     pub spring_n_m_rad: f64,
 }
 
@@ -29,7 +114,7 @@ impl Actuator {
     /// The motor target at time `t_s`: where the spring balances the torque.
     pub fn target_rad(&self, t_s: f64) -> f64 {
         let torque = self.torque_max_n_m * (1.0 - (-t_s / self.time_constant_s).exp());
-        torque / self.spring_n_m_rad
+        (torque + self.preload_n_m) / self.spring_n_m_rad
     }
 }
 
@@ -41,7 +126,11 @@ pub struct HandBodies {
     pub link_colliders: Vec<(ColliderHandle, String)>,
     pub bodies: Vec<RigidBodyHandle>,
     pub actuators: Vec<Actuator>,
-    pub damping_n_m_s_rad: f64,
+    /// The first revolute of every rolling joint of each finger (by finger, proximal first):
+    /// its angle is the rolling joint's angle per axis.
+    pub rolling_joints: Vec<Vec<MultibodyJointHandle>>,
+    /// Every joint of the hand with its damping, N m s/rad.
+    pub dampers: Vec<(MultibodyJointHandle, f64)>,
 }
 
 fn v3(p: [f64; 3]) -> Vector {
@@ -54,13 +143,13 @@ fn mm(p: [f64; 3]) -> Vector {
 
 /// Add the hand to `world` (palm fixed at the identity of the world frame = the hand frame).
 pub fn build_hand(world: &mut PhysicsWorld, config: &SimulationConfig) -> HandBodies {
-    let groups = InteractionGroups::new(HAND_GROUP, OBJECT_GROUP, InteractionTestMode::And);
     let friction = config.hand_object_friction as f32;
     let palm = world.insert_body(RigidBodyBuilder::fixed());
     let palm_half = mm(config.palm.size_mm) * 0.5;
     let palm_collider = ColliderBuilder::cuboid(palm_half.x, palm_half.y, palm_half.z)
         .translation(mm(config.palm.center_mm))
-        .collision_groups(groups)
+        .collision_groups(link_groups(config, 0, LinkRole::Palm))
+        .active_hooks(ActiveHooks::MODIFY_SOLVER_CONTACTS)
         .friction(friction)
         .friction_combine_rule(CoefficientCombineRule::Min);
     let palm_collider = world.insert_collider(palm_collider, Some(palm));
@@ -69,15 +158,24 @@ pub fn build_hand(world: &mut PhysicsWorld, config: &SimulationConfig) -> HandBo
         link_colliders: vec![(palm_collider, "palm".to_string())],
         bodies: vec![palm],
         actuators: Vec::new(),
-        damping_n_m_s_rad: config.joint_damping_n_m_s_rad,
+        rolling_joints: Vec::new(),
+        dampers: Vec::new(),
     };
     let mut couplings = Vec::new();
-    for finger in &config.fingers {
-        add_finger(world, config, finger, &mut hand, &mut couplings, groups);
+    for index in 0..config.fingers.len() {
+        add_finger(world, config, index, &mut hand, &mut couplings);
     }
     if config.couple_twin_axes {
         for (first, second) in couplings {
             couple(&mut world.multibody_joints, first, second);
+        }
+    }
+    for &(joint, damping) in &hand.dampers {
+        if let Some((mb, link)) = world.multibody_joints.get_mut(joint) {
+            let dof = mb.link(link).map(|l| l.assembly_id());
+            if let Some(dof) = dof {
+                mb.damping_mut()[dof] = damping as f32;
+            }
         }
     }
     hand
@@ -116,11 +214,11 @@ struct Segment {
 fn add_finger(
     world: &mut PhysicsWorld,
     config: &SimulationConfig,
-    finger: &Finger,
+    finger_index: usize,
     hand: &mut HandBodies,
     couplings: &mut Vec<(MultibodyJointHandle, MultibodyJointHandle)>,
-    groups: InteractionGroups,
 ) {
+    let finger: &Finger = &config.fingers[finger_index];
     let axes: Vec<Vector> = finger.axes_mm.iter().map(|p| mm(*p)).collect();
     let base = mm(finger.palm_joint_mm);
     let joints = axes.len() / 2;
@@ -152,7 +250,7 @@ fn add_finger(
         segments.push(Segment { start, end });
     }
     let flex_limit = (config.flexion.limit_deg as f32).to_radians();
-    let damping = config.joint_damping_n_m_s_rad as f32;
+    let mut rolling_joints = Vec::new();
     // Each finger is its own multibody, rooted at a fixed body that coincides with the palm:
     // five small systems (6-7 DoF each) are much cheaper to solve than one of 32 DoF.
     let root = world.insert_body(RigidBodyBuilder::fixed());
@@ -160,6 +258,11 @@ fn add_finger(
     let mut parent_pos = Vector::ZERO;
     for (k, (segment, phalanx)) in segments.iter().zip(&finger.phalanges).enumerate() {
         let center = (segment.start + segment.end) * 0.5;
+        let role = match k {
+            _ if k == joints => LinkRole::Distal,
+            1 => LinkRole::FirstMiddle,
+            _ => LinkRole::Other,
+        };
         let dir = (segment.end - segment.start).normalize_or(along);
         let x = (flex_axis - dir * flex_axis.dot(dir)).normalize_or(Vector::X);
         let rotation = Rotation::from_mat3(&Matrix::from_cols(x, dir, x.cross(dir)));
@@ -173,12 +276,15 @@ fn add_finger(
         )
         .position(Pose::from_parts(Vector::ZERO, rotation))
         .mass(phalanx.mass_kg as f32)
-        .collision_groups(groups)
+        .collision_groups(link_groups(config, finger_index, role))
+        .active_hooks(ActiveHooks::MODIFY_SOLVER_CONTACTS)
         .friction(config.hand_object_friction as f32)
         .friction_combine_rule(CoefficientCombineRule::Min);
         let name = format!("{}_{}", finger.name, phalanx.name);
         if k == 0 && finger.abduction.is_none() {
-            // Welded to the palm (the middle finger): one more palm collider.
+            // Welded to the palm (the middle finger): one more palm collider, with no
+            // self-contact (it is not part of the ADAMS palm shell).
+            let shape = shape.collision_groups(link_groups(config, finger_index, LinkRole::Other));
             let c = world.insert_collider(shape.translation(center), Some(hand.palm));
             hand.link_colliders.push((c, name));
             continue;
@@ -196,14 +302,18 @@ fn add_finger(
             }
             let limits =
                 [(a.limit_deg[0] as f32).to_radians(), (a.limit_deg[1] as f32).to_radians()];
+            let actuator =
+                Motor { spring_n_m_rad: a.spring_n_m_rad, damping_n_m_s_rad: a.damping_n_m_s_rad };
             let joint =
-                revolute(axis, base - parent_pos, base - center, limits, a.spring_n_m_rad, damping);
+                revolute(axis, base - parent_pos, base - center, Some(limits), Some(actuator));
             let handle = world.insert_multibody_joint(parent, body, joint);
             if let Some(handle) = handle {
+                hand.dampers.push((handle, a.damping_n_m_s_rad));
                 hand.actuators.push(Actuator {
                     joint: handle,
                     torque_max_n_m: a.torque_max_n_m,
                     time_constant_s: a.time_constant_s,
+                    preload_n_m: 0.0,
                     spring_n_m_rad: a.spring_n_m_rad,
                 });
             }
@@ -224,60 +334,77 @@ fn add_finger(
                     .can_sleep(false),
             );
             hand.bodies.push(link);
-            let spring = config.flexion.spring_n_m_rad;
-            let j1 = revolute(
-                flex_axis,
-                a1 - parent_pos,
-                a1 - link_pos,
-                [0.0, flex_limit],
-                spring,
-                damping,
-            );
-            let j2 =
-                revolute(flex_axis, a2 - link_pos, a2 - center, [0.0, flex_limit], spring, damping);
+            // One torque, spring and damper per rolling joint, on its second revolute; with the
+            // twin axes uncoupled, each axis gets its own.
+            let motor = Motor {
+                spring_n_m_rad: config.flexion.spring_n_m_rad,
+                damping_n_m_s_rad: finger.flexion_damping_n_m_s_rad[k - 1],
+            };
+            let first_motor = (!config.couple_twin_axes).then_some(motor);
+            let limits = Some([-flex_limit, flex_limit]);
+            let j1 = revolute(flex_axis, a1 - parent_pos, a1 - link_pos, limits, first_motor);
+            let j2 = revolute(flex_axis, a2 - link_pos, a2 - center, limits, Some(motor));
             let h1 = world.insert_multibody_joint(parent, link, j1);
             let h2 = world.insert_multibody_joint(link, body, j2);
-            for h in [h1, h2].into_iter().flatten() {
+            let actuated = if config.couple_twin_axes { vec![h2] } else { vec![h1, h2] };
+            let free = if config.couple_twin_axes { h1 } else { None };
+            hand.dampers.extend(free.map(|h| (h, 0.0)));
+            for h in actuated.into_iter().flatten() {
+                hand.dampers.push((h, motor.damping_n_m_s_rad));
                 hand.actuators.push(Actuator {
                     joint: h,
                     torque_max_n_m: config.flexion.torque_max_n_m,
                     time_constant_s: config.flexion.time_constant_s,
-                    spring_n_m_rad: spring,
+                    preload_n_m: config.flexion.preload_n_m,
+                    spring_n_m_rad: motor.spring_n_m_rad,
                 });
             }
             if let (Some(h1), Some(h2)) = (h1, h2) {
                 couplings.push((h1, h2));
             }
+            rolling_joints.extend(h1);
         }
         parent = body;
         parent_pos = center;
     }
+    hand.rolling_joints.push(rolling_joints);
 }
 
-/// A revolute joint about `axis` (same in both body frames: every body starts unrotated) with
-/// its actuation-and-spring motor at rest.
+/// The spring and damper of a joint's motor.
+#[derive(Clone, Copy)]
+struct Motor {
+    spring_n_m_rad: f64,
+    damping_n_m_s_rad: f64,
+}
+
+/// A revolute joint about `axis` (same in both body frames: every body starts unrotated), with
+/// its actuation-spring-damper motor at rest when it has one.
 fn revolute(
     axis: Vector,
     anchor1: Vector,
     anchor2: Vector,
-    limits: [f32; 2],
-    spring_n_m_rad: f64,
-    damping: f32,
+    limits: Option<[f32; 2]>,
+    motor: Option<Motor>,
 ) -> GenericJoint {
-    RevoluteJointBuilder::new(axis)
+    let mut joint = RevoluteJointBuilder::new(axis)
         .local_anchor1(anchor1)
         .local_anchor2(anchor2)
-        .limits(limits)
-        .motor_model(MotorModel::ForceBased)
-        .motor_position(0.0, spring_n_m_rad as f32, damping)
-        .contacts_enabled(false)
-        .build()
-        .into()
+        .contacts_enabled(false);
+    if let Some(limits) = limits {
+        joint = joint.limits(limits);
+    }
+    if let Some(m) = motor {
+        joint = joint.motor_model(MotorModel::ForceBased).motor_position(
+            0.0,
+            m.spring_n_m_rad as f32,
+            0.0,
+        );
+    }
+    joint.build().into()
 }
 
 /// Set every motor's target for time `t_s`.
 pub fn actuate(world: &mut PhysicsWorld, hand: &HandBodies, t_s: f64) {
-    let damping = hand.damping_n_m_s_rad as f32;
     for a in &hand.actuators {
         if let Some((mb, link)) = world.multibody_joints.get_mut(a.joint)
             && let Some(link) = mb.link_mut(link)
@@ -286,8 +413,23 @@ pub fn actuate(world: &mut PhysicsWorld, hand: &HandBodies, t_s: f64) {
                 JointAxis::AngX,
                 a.target_rad(t_s) as f32,
                 a.spring_n_m_rad as f32,
-                damping,
+                0.0,
             );
         }
     }
+}
+
+/// The angle per axis of each rolling joint (by finger, proximal first), radians.
+pub fn rolling_angles_rad(world: &PhysicsWorld, hand: &HandBodies) -> Vec<Vec<f64>> {
+    hand.rolling_joints
+        .iter()
+        .map(|joints| {
+            joints
+                .iter()
+                .filter_map(|&h| world.multibody_joints.get(h))
+                .filter_map(|(mb, link)| mb.link(link))
+                .map(|link| f64::from(link.joint.coords()[3]))
+                .collect()
+        })
+        .collect()
 }

@@ -8,21 +8,24 @@
 mod config;
 #[doc(hidden)]
 pub mod fixtures;
+mod free_closing;
 mod hand_body;
 mod object_body;
 mod scene;
 mod trial;
 
 pub use config::{SOFTHAND_TOML, SimulationConfig};
+pub use free_closing::free_closing;
 pub use object_body::ObjectBody;
 pub use object_body::{is_closed, signed_volume};
 pub use scene::Scene;
 
+use boxgrasp::decomposition::{decompose, fit_box};
 use boxgrasp::error::{Error, Result};
 use boxgrasp::hand::HandModel;
 use boxgrasp::input::Object;
 use boxgrasp::math::Pose;
-use boxgrasp::simulation::{PhysicsEngine, Prepared, TrialResult, TrialSettings};
+use boxgrasp::simulation::{BodyKind, PhysicsEngine, Prepared, TrialResult, TrialSettings};
 
 /// The rapier3d engine (stateless: everything lives in the [`Scene`]).
 #[derive(Clone, Copy, Debug, Default)]
@@ -41,12 +44,9 @@ impl PhysicsEngine for RapierEngine {
         if settings.criteria.is_empty() {
             return Err(Error::Parameter {
                 name: "criteria",
-                message: "no success criterion to run: ask for paper, lift or both".into(),
+                message: "no success criterion to run: ask for authors, release or lift".into(),
             });
         }
-        let mut warnings = Vec::new();
-        let body =
-            object_body::ObjectBody::new(object, &config, settings.object_mass_kg, &mut warnings)?;
         let up = object.up.normalize_or_zero();
         if up == boxgrasp::math::Vec3::ZERO || !up.is_finite() {
             return Err(Error::Object {
@@ -54,20 +54,34 @@ impl PhysicsEngine for RapierEngine {
                 message: "has no up direction: the table and gravity need one".into(),
             });
         }
+        let mut warnings = Vec::new();
+        let mass = settings.object_mass_kg;
+        let kind = settings.body.unwrap_or(match object.mesh {
+            Some(_) => BodyKind::Mesh,
+            None => BodyKind::Hulls,
+        });
+        let (body, root) = match kind {
+            BodyKind::Mesh => {
+                let body = ObjectBody::new(object, &config, mass, &mut warnings)?;
+                (body, fit_box(&object.points, settings.decompose.fit))
+            }
+            BodyKind::Hulls => {
+                let decomposition = decompose(&object.points, &settings.decompose)?;
+                let body = ObjectBody::from_leaf_hulls(object, &decomposition, &config, mass)?;
+                (body, Some(decomposition.root))
+            }
+        };
+        let root = root.ok_or_else(|| Error::Object {
+            object: object.source.clone(),
+            message: "has no points to fit its root box to".into(),
+        })?;
+        // The point of the support plane below the root box's centre.
+        let c = root.center();
+        let origin = c - up * (c.dot(up) - object.support_height_m);
         let mut criteria = settings.criteria.clone();
         criteria.sort();
         criteria.dedup();
-        Ok(Prepared {
-            scene: Scene {
-                config,
-                object: body,
-                up,
-                support_height_m: object.support_height_m,
-                center: object.center(),
-                criteria,
-            },
-            warnings,
-        })
+        Ok(Prepared { scene: Scene { config, object: body, up, origin, criteria }, warnings })
     }
 
     fn run(&self, scene: &Scene, object_from_hand: &Pose) -> TrialResult {

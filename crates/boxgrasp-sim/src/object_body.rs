@@ -1,11 +1,14 @@
 //! The object as a rigid body: convex parts from VHACD (so that thin walls, a mug's handle or a
-//! colander's holes stay open) and mass properties from the closed mesh.
+//! colander's holes stay open) and mass properties from the closed mesh; or, for a point cloud or
+//! an open scan, one convex hull per leaf box of the decomposition, weighed from their volume.
 
 use rapier3d::parry::transformation::vhacd::VHACDParameters;
-use rapier3d::prelude::{MassProperties, SharedShape, Vector};
+use rapier3d::prelude::{MassProperties, Pose, SharedShape, Vector};
 
+use boxgrasp::decomposition::Decomposition;
 use boxgrasp::error::{Error, Result};
 use boxgrasp::input::{Object, TriMesh};
+use boxgrasp::simulation::BodyKind;
 
 use crate::config::SimulationConfig;
 
@@ -18,21 +21,90 @@ pub struct ObjectBody {
     /// Mass, centre of mass and inertia in the object frame.
     pub mass_properties: MassProperties,
     pub mass_kg: f64,
-    /// Whether the mesh is closed (every edge shared by exactly two triangles).
+    /// Whether the mesh is closed (every edge shared by exactly two triangles); true for hulls.
     pub closed: bool,
+    pub kind: BodyKind,
 }
 
-/// The message for an object that has no mesh.
+/// The message for a mesh body asked of an object that has no mesh.
 pub fn no_mesh_error(object: &Object) -> Error {
     Error::Object {
         object: object.source.clone(),
-        message: "is a point cloud: the physics trial needs a triangle mesh; give the object as \
-                  a PLY with faces, an STL or an OBJ file (or a builtin: object)"
+        message: "is a point cloud: a mesh body needs a triangle mesh; give the object as \
+                  a PLY with faces, an STL or an OBJ file (or a builtin: object), or use the \
+                  hulls body (--body hulls)"
             .into(),
     }
 }
 
+fn check_mass(object: &Object, mass_kg: Option<f64>) -> Result<()> {
+    match mass_kg {
+        Some(m) if !(m.is_finite() && m > 0.0) => Err(Error::Object {
+            object: object.source.clone(),
+            message: format!("the object mass must be positive, got {m} kg"),
+        }),
+        _ => Ok(()),
+    }
+}
+
+fn to_f32(points: &[boxgrasp::math::Vec3]) -> Vec<Vector> {
+    points.iter().map(|v| Vector::new(v.x as f32, v.y as f32, v.z as f32)).collect()
+}
+
 impl ObjectBody {
+    /// One convex hull per leaf of `decomposition` (of the leaf's points), weighed at the
+    /// configured density unless `mass_kg` is given.
+    ///
+    /// # Errors
+    /// No leaf whose points span a volume, or an invalid mass.
+    pub fn from_leaf_hulls(
+        object: &Object,
+        decomposition: &Decomposition,
+        config: &SimulationConfig,
+        mass_kg: Option<f64>,
+    ) -> Result<Self> {
+        check_mass(object, mass_kg)?;
+        let density = config.object_density_kg_m3 as f32;
+        let mut parts = Vec::new();
+        let mut props = Vec::new();
+        for leaf in &decomposition.leaves {
+            let points: Vec<_> =
+                leaf.point_indices.iter().map(|&i| object.points[i as usize]).collect();
+            let Some(hull) = boxgrasp::geometry::convex_hull(&points) else { continue };
+            let vertices = to_f32(&hull.vertices);
+            let part_props = MassProperties::from_trimesh(density, &vertices, &hull.triangles);
+            let Some(shape) = SharedShape::convex_hull(&vertices) else { continue };
+            if !(part_props.mass() > 0.0 && part_props.mass().is_finite()) {
+                continue;
+            }
+            parts.push((Pose::IDENTITY, shape));
+            props.push(part_props);
+        }
+        if parts.is_empty() {
+            return Err(Error::Object {
+                object: object.source.clone(),
+                message: format!(
+                    "none of the {} boxes of its decomposition holds points that span a volume: \
+                     there is no body to simulate (is the cloud flat, or too sparse?)",
+                    decomposition.leaves.len()
+                ),
+            });
+        }
+        let unit_props: MassProperties = props.into_iter().sum();
+        let mass_properties = match mass_kg {
+            Some(m) => scale_mass(unit_props, m as f32 / unit_props.mass()),
+            None => unit_props,
+        };
+        Ok(Self {
+            parts: parts.len(),
+            shape: SharedShape::compound(parts),
+            mass_kg: mass_properties.mass() as f64,
+            mass_properties,
+            closed: true,
+            kind: BodyKind::Hulls,
+        })
+    }
+
     /// Build the object's body; `warnings` receives what the user should know.
     ///
     /// # Errors
@@ -44,6 +116,7 @@ impl ObjectBody {
         warnings: &mut Vec<String>,
     ) -> Result<Self> {
         let mesh = object.mesh.as_ref().ok_or_else(|| no_mesh_error(object))?;
+        check_mass(object, mass_kg)?;
         let bad = |message: String| Error::Object { object: object.source.clone(), message };
         if mesh.triangles.is_empty() || mesh.vertices.len() < 4 {
             return Err(bad("the mesh has no triangles: the physics trial needs a surface".into()));
@@ -53,13 +126,7 @@ impl ObjectBody {
         {
             return Err(bad(format!("triangle index {i} is out of range of the mesh vertices")));
         }
-        if let Some(m) = mass_kg
-            && !(m.is_finite() && m > 0.0)
-        {
-            return Err(bad(format!("the object mass must be positive, got {m} kg")));
-        }
-        let vertices: Vec<Vector> =
-            mesh.vertices.iter().map(|v| Vector::new(v.x as f32, v.y as f32, v.z as f32)).collect();
+        let vertices = to_f32(&mesh.vertices);
         let closed = is_closed(mesh);
         let density = config.object_density_kg_m3 as f32;
         let unit_props = if closed {
@@ -78,12 +145,7 @@ impl ObjectBody {
             ));
             let hull = boxgrasp::geometry::convex_hull(&mesh.vertices)
                 .ok_or_else(|| bad("the mesh is flat: it has no volume to simulate".into()))?;
-            let hv: Vec<Vector> = hull
-                .vertices
-                .iter()
-                .map(|v| Vector::new(v.x as f32, v.y as f32, v.z as f32))
-                .collect();
-            MassProperties::from_trimesh(density, &hv, &hull.triangles)
+            MassProperties::from_trimesh(density, &to_f32(&hull.vertices), &hull.triangles)
         };
         let natural_mass = unit_props.mass();
         if !(natural_mass.is_finite() && natural_mass > 0.0) {
@@ -107,7 +169,14 @@ impl ObjectBody {
         if parts == 0 {
             return Err(bad("the convex decomposition of the mesh is empty".into()));
         }
-        Ok(Self { shape, parts, mass_kg: mass_properties.mass() as f64, mass_properties, closed })
+        Ok(Self {
+            shape,
+            parts,
+            mass_kg: mass_properties.mass() as f64,
+            mass_properties,
+            closed,
+            kind: BodyKind::Mesh,
+        })
     }
 }
 

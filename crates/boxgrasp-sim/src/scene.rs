@@ -11,10 +11,10 @@ use crate::object_body::ObjectBody;
 pub struct Scene {
     pub config: SimulationConfig,
     pub object: ObjectBody,
-    /// The object's up direction and support plane height (object frame).
+    /// The object's up direction (object frame).
     pub up: Vec3,
-    pub support_height_m: f64,
-    /// The object's centre (the table is placed under it).
-    pub center: Vec3,
+    /// The object frame's origin: the point of the support plane below the root box's centre
+    /// (the authors' rule reads its speed; the table is placed under it).
+    pub origin: Vec3,
     pub criteria: Vec<Criterion>,
 }

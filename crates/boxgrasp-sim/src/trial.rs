@@ -1,14 +1,16 @@
 //! One grasp trial (method.md section 8): open hand at the pose, early-contact check, 3 s of
-//! closing on the supported object, support removed, then each criterion on its own copy of the
-//! world for 2 s. Runs in the hand frame (palm fixed at the identity), with a fixed time step
+//! closing on the supported object (the authors' rule is judged there), support removed, then
+//! each of the other criteria on its own copy of the world for 2 s. Runs in the hand frame (palm fixed at the identity), with a fixed time step
 //! and one thread, so the same pose always gives the same result.
 
 use rapier3d::prelude::*;
 
 use boxgrasp::math::{Pose as PoseF64, Quat as QuatF64, Vec3 as Vec3F64};
-use boxgrasp::simulation::{Criterion, CriterionResult, Outcome, TrialResult};
+use boxgrasp::simulation::{ClosingState, Criterion, CriterionResult, Outcome, TrialResult};
 
-use crate::hand_body::{HAND_GROUP, HandBodies, OBJECT_GROUP, TABLE_GROUP, actuate, build_hand};
+use crate::hand_body::{
+    HAND_GROUP, HandBodies, HandHandFriction, OBJECT_GROUP, TABLE_GROUP, actuate, build_hand,
+};
 use crate::scene::Scene;
 
 /// Half extents of the table, m (its top face is the object's support plane).
@@ -34,6 +36,9 @@ struct TrialWorld {
     object: RigidBodyHandle,
     object_collider: ColliderHandle,
     table_collider: ColliderHandle,
+    /// The object frame's origin (the centre of its support face), in the object body's frame.
+    origin: Vector,
+    hooks: HandHandFriction,
     /// Simulated time, s.
     t_s: f64,
 }
@@ -77,14 +82,12 @@ impl TrialWorld {
                 )),
             Some(object),
         );
-        // The table: top face on the support plane, under the object's centre.
+        // The table: top face `table_gap_m` below the support plane, under the object's origin.
         let up = scene.up;
-        let c = scene.center;
-        let on_plane = c - up * (c.dot(up) - scene.support_height_m);
         let half = TABLE_HALF_EXTENTS;
         let object_from_table = PoseF64::new(
             QuatF64::from_rotation_arc(Vec3F64::Z, up),
-            on_plane - up * f64::from(half[2]),
+            scene.origin - up * (config.table_gap_m + f64::from(half[2])),
         );
         let table = world.insert_body(
             RigidBodyBuilder::fixed().pose(to_f32_pose(&(hand_from_object * object_from_table))),
@@ -100,7 +103,9 @@ impl TrialWorld {
                 )),
             Some(table),
         );
-        Self { world, hand, object, object_collider, table_collider, t_s: 0.0 }
+        let hooks = HandHandFriction { friction: config.hand_hand_friction as f32 };
+        let origin = to_f32(scene.origin);
+        Self { world, hand, object, object_collider, table_collider, origin, hooks, t_s: 0.0 }
     }
 
     /// A copy to run one criterion on.
@@ -127,21 +132,29 @@ impl TrialWorld {
             object: self.object,
             object_collider: self.object_collider,
             table_collider: self.table_collider,
+            origin: self.origin,
+            hooks: HandHandFriction { friction: self.hooks.friction },
             t_s: self.t_s,
         }
     }
 
     fn step(&mut self) {
         actuate(&mut self.world, &self.hand, self.t_s);
-        self.world.step();
+        self.world.step_with_events(&self.hooks, &());
         self.t_s += f64::from(self.world.integration_parameters.dt);
     }
 
     /// Hand links touching the object, and the deepest contact (m, positive = penetration).
     fn contacts(&self, contact_distance_m: f32) -> (usize, f32) {
-        let mut touching = 0;
+        let (links, deepest) = self.touching_links(contact_distance_m);
+        (links.len(), deepest)
+    }
+
+    /// The names of the hand links touching the object, and the deepest contact.
+    fn touching_links(&self, contact_distance_m: f32) -> (Vec<&str>, f32) {
+        let mut touching = Vec::new();
         let mut deepest = 0.0_f32;
-        for (collider, _) in &self.hand.link_colliders {
+        for (collider, name) in &self.hand.link_colliders {
             let Some(pair) = self.world.narrow_phase.contact_pair(*collider, self.object_collider)
             else {
                 continue;
@@ -153,7 +166,9 @@ impl TrialWorld {
                     deepest = deepest.max(-point.dist);
                 }
             }
-            touching += usize::from(touches);
+            if touches {
+                touching.push(name.as_str());
+            }
         }
         (touching, deepest)
     }
@@ -222,6 +237,13 @@ impl TrialWorld {
     fn object_speed(&self) -> f32 {
         self.world.bodies[self.object].linvel().length()
     }
+
+    /// The speed of the object frame's origin.
+    fn origin_speed(&self) -> f32 {
+        let body = &self.world.bodies[self.object];
+        let origin = body.position() * self.origin;
+        body.velocity_at_point(origin).length()
+    }
 }
 
 /// Run one trial of `scene` with the hand at `object_from_hand`. An invalid trial is a numerical
@@ -273,7 +295,7 @@ fn run_at_step(scene: &Scene, object_from_hand: &PoseF64, dt: f64) -> TrialResul
     let mut w = TrialWorld::new(scene, object_from_hand, dt);
     let mut result = TrialResult {
         early_contact: false,
-        links_in_contact_after_closing: 0,
+        after_closing: None,
         invalid_reason: None,
         criteria: Vec::new(),
         simulated_s: 0.0,
@@ -307,7 +329,14 @@ fn run_at_step(scene: &Scene, object_from_hand: &PoseF64, dt: f64) -> TrialResul
             return result;
         }
     }
-    result.links_in_contact_after_closing = w.contacts(touch).0;
+    let (links, _) = w.touching_links(touch);
+    let com_speed = f64::from(w.object_speed());
+    let closing = ClosingState {
+        origin_speed_m_s: f64::from(w.origin_speed()),
+        com_speed_m_s: com_speed,
+        ejected: links.is_empty() && com_speed > config.ejected_min_speed_m_s,
+        links_touching: links.iter().map(|s| s.to_string()).collect(),
+    };
     let closed_pose = w.object_pose();
     if let Some(c) = w.world.colliders.get_mut(w.table_collider) {
         c.set_enabled(false);
@@ -315,6 +344,19 @@ fn run_at_step(scene: &Scene, object_from_hand: &PoseF64, dt: f64) -> TrialResul
     let hold_steps = (config.hold_s / dt).round() as usize;
     let mut simulated = w.t_s;
     for &criterion in &scene.criteria {
+        if criterion == Criterion::Authors {
+            let (outcome, reason) = judge_authors(config, closing.origin_speed_m_s);
+            result.criteria.push(CriterionResult {
+                criterion,
+                outcome,
+                displacement_m: 0.0,
+                rotation_rad: 0.0,
+                speed_m_s: closing.origin_speed_m_s,
+                links_in_contact: closing.links_touching.len(),
+                reason,
+            });
+            continue;
+        }
         let mut run = w.fork();
         if criterion == Criterion::Lift {
             run.world.gravity = to_f32(
@@ -360,8 +402,29 @@ fn run_at_step(scene: &Scene, object_from_hand: &PoseF64, dt: f64) -> TrialResul
             reason,
         });
     }
+    result.after_closing = Some(closing);
     result.simulated_s = simulated;
     result
+}
+
+/// The authors' rule: the origin's speed strictly between 0 and the limit (an object the hand
+/// never touched stays at exactly 0 without gravity, and fails).
+fn judge_authors(
+    config: &crate::config::SimulationConfig,
+    origin_speed_m_s: f64,
+) -> (Outcome, Option<String>) {
+    if origin_speed_m_s == 0.0 {
+        (Outcome::Failure, Some("the object never moved: the hand did not touch it".into()))
+    } else if origin_speed_m_s >= config.authors_max_speed_m_s {
+        let limit = config.authors_max_speed_m_s;
+        let message = format!(
+            "the object's origin moves at {origin_speed_m_s:.3} m/s at the end of closing \
+             (limit {limit} m/s)"
+        );
+        (Outcome::Failure, Some(message))
+    } else {
+        (Outcome::Success, None)
+    }
 }
 
 fn judge(
@@ -374,13 +437,14 @@ fn judge(
 ) -> (Outcome, Option<String>) {
     let fail = |m: String| (Outcome::Failure, Some(m));
     match criterion {
-        Criterion::Paper => {
+        Criterion::Authors => judge_authors(config, speed_m_s),
+        Criterion::Release => {
             if links == 0 {
                 fail("no hand link touches the object".into())
-            } else if speed_m_s >= config.paper_max_speed_m_s {
+            } else if speed_m_s >= config.release_max_speed_m_s {
                 fail(format!(
                     "the object still moves at {speed_m_s:.3} m/s (limit {} m/s)",
-                    config.paper_max_speed_m_s
+                    config.release_max_speed_m_s
                 ))
             } else {
                 (Outcome::Success, None)

@@ -56,17 +56,24 @@ fn the_hand_holds_a_cylinder_it_wraps_and_not_one_it_misses() {
     let prepared =
         engine.prepare(&lying_cylinder(), &hand(None), &TrialSettings::default()).unwrap();
     assert!(prepared.warnings.is_empty(), "{:?}", prepared.warnings);
-    let held = engine.run(&prepared.scene, &pose_from_above(0.045, 0.005));
+    let held = engine.run(&prepared.scene, &pose_from_above(0.03, 0.005));
     assert!(!held.early_contact);
     assert_eq!(held.time_step_s, 0.005, "a valid trial is not run again");
-    assert!(held.links_in_contact_after_closing >= 3, "{held:#?}");
+    let closing = held.after_closing.as_ref().unwrap();
+    assert!(closing.links_touching.len() >= 3, "{held:#?}");
+    assert!(!closing.ejected, "{held:#?}");
     let lift = held.get(Criterion::Lift).unwrap();
     assert_eq!(lift.outcome, Outcome::Success, "{held:#?}");
     assert!(lift.displacement_m < 0.02 && lift.links_in_contact >= 2, "{held:#?}");
-    assert_eq!(held.get(Criterion::Paper).unwrap().outcome, Outcome::Success, "{held:#?}");
+    assert_eq!(held.get(Criterion::Release).unwrap().outcome, Outcome::Success, "{held:#?}");
+    assert_eq!(held.get(Criterion::Authors).unwrap().outcome, Outcome::Success, "{held:#?}");
 
-    let missed = engine.run(&prepared.scene, &pose_from_above(0.045, 0.30));
-    assert_eq!(missed.links_in_contact_after_closing, 0, "{missed:#?}");
+    let missed = engine.run(&prepared.scene, &pose_from_above(0.03, 0.30));
+    let closing = missed.after_closing.as_ref().unwrap();
+    assert!(closing.links_touching.is_empty(), "{missed:#?}");
+    // Never touched: exactly still, which the authors' rule does not count.
+    assert_eq!(closing.origin_speed_m_s, 0.0);
+    assert!(!closing.ejected);
     for criterion in Criterion::ALL {
         assert_eq!(missed.get(criterion).unwrap().outcome, Outcome::Failure, "{missed:#?}");
     }
@@ -121,9 +128,13 @@ fn bad_objects_are_clear_errors_or_warnings() {
     let engine = RapierEngine;
     let mut cloud = cylinder();
     cloud.mesh = None;
-    let e = engine.prepare(&cloud, &hand(None), &TrialSettings::default()).err().unwrap();
+    let mesh_body = TrialSettings {
+        body: Some(boxgrasp::simulation::BodyKind::Mesh),
+        ..TrialSettings::default()
+    };
+    let e = engine.prepare(&cloud, &hand(None), &mesh_body).err().unwrap();
     let message = e.to_string();
-    assert!(message.contains("mesh") && message.contains("STL") && message.contains("OBJ"));
+    assert!(message.contains("mesh") && message.contains("STL") && message.contains("hulls"));
 
     // An open mesh (one triangle removed): a warning, and the mass of the convex hull.
     let mut open = cylinder();
@@ -151,4 +162,133 @@ fn mass_comes_from_the_closed_volume_at_548_kg_per_m3() {
     let given = TrialSettings { object_mass_kg: Some(0.103), ..TrialSettings::default() };
     let prepared = engine.prepare(&cylinder(), &hand(None), &given).unwrap();
     assert!((prepared.scene.object.mass_kg - 0.103).abs() < 1e-6);
+}
+
+#[test]
+fn a_free_finger_closes_at_the_speed_its_damper_allows_and_stops_on_the_palm() {
+    // ADAMS: c q' = tau(t) - k q + preload, so while the spring is small q(t) is near
+    // integral(tau) / c; the middle finger's rolling joints are at about 6 degrees at 0.5 s and
+    // 25 at 1 s there.
+    let config = SimulationConfig::softhand().unwrap();
+    let middle = config.fingers.iter().position(|f| f.name == "middle").unwrap();
+    let angles = boxgrasp_sim::free_closing(&config, &[0.5, 1.0, 3.0]);
+    for (sample, t) in angles.iter().zip([0.5, 1.0]) {
+        for (joint, &q) in sample[middle].iter().enumerate() {
+            let c = config.fingers[middle].flexion_damping_n_m_s_rad[joint];
+            let no_spring = config.flexion_torque_integral_n_m_s(t) / c;
+            // The same law with its spring, integrated finely (inertia is negligible).
+            let (k, preload) = (config.flexion.spring_n_m_rad, config.flexion.preload_n_m);
+            let mut exact = 0.0;
+            let dt = 1e-4;
+            for i in 0..(t / dt).round() as usize {
+                let tau = config.flexion_torque_n_m(i as f64 * dt) + preload;
+                exact += dt * (tau - k * exact) / c;
+            }
+            let degrees = |a: f64| a.to_degrees();
+            assert!(
+                (q - exact).abs() < 0.05 * exact,
+                "joint {joint} at {t} s: {:.2} degrees, the damper-spring law {:.2}",
+                degrees(q),
+                degrees(exact)
+            );
+            // The spring slows the 0.20-damped proximal joint by just over a fifth at 1 s.
+            let tolerance = if c >= 0.25 { 0.2 } else { 0.25 };
+            assert!(
+                (q - no_spring).abs() < tolerance * no_spring,
+                "joint {joint} at {t} s: {:.1} degrees, integral(tau)/c = {:.1}",
+                degrees(q),
+                degrees(no_spring)
+            );
+        }
+    }
+    // Unlimited, the torque would balance the spring at tau / k = 170 degrees per axis at 3 s;
+    // the tip on the palm stops every finger near 45 degrees per axis, below the guard limit.
+    for (finger, joints) in config.fingers.iter().zip(&angles[2]) {
+        if finger.name == "thumb" {
+            continue;
+        }
+        let mean = joints.iter().sum::<f64>() / joints.len() as f64;
+        assert!(
+            (25.0..55.0).contains(&mean.to_degrees()),
+            "{}: {:.1} degrees per axis at 3 s",
+            finger.name,
+            mean.to_degrees()
+        );
+        assert!(joints.iter().all(|q| q.to_degrees() < config.flexion.limit_deg - 1.0));
+    }
+}
+
+#[test]
+fn without_self_contacts_the_fingers_fold_through_the_palm_to_the_guard() {
+    let doc: toml::Table = toml::from_str(boxgrasp_sim::SOFTHAND_TOML).unwrap();
+    let mut table = doc["simulation"].as_table().unwrap().clone();
+    table.insert("hand_self_contacts".into(), toml::Value::Boolean(false));
+    let config = SimulationConfig::from_table("t", table).unwrap();
+    let middle = config.fingers.iter().position(|f| f.name == "middle").unwrap();
+    let angles = boxgrasp_sim::free_closing(&config, &[3.0]);
+    let mean = angles[0][middle].iter().sum::<f64>() / 3.0;
+    assert!(mean.to_degrees() > 60.0, "{:.1} degrees", mean.to_degrees());
+}
+
+#[test]
+fn a_point_cloud_is_simulated_as_the_hulls_of_its_leaf_boxes() {
+    use boxgrasp::simulation::BodyKind;
+    let engine = RapierEngine;
+    let mut cloud = lying_cylinder();
+    cloud.mesh = None;
+    let prepared = engine.prepare(&cloud, &hand(None), &TrialSettings::default()).unwrap();
+    let body = &prepared.scene.object;
+    assert_eq!(body.kind, BodyKind::Hulls);
+    // The hulls of the prism's vertices: the prism itself, 548 kg/m^3.
+    let n = 24.0_f64;
+    let volume = 0.5 * n * RADIUS * RADIUS * (std::f64::consts::TAU / n).sin() * HEIGHT;
+    assert!((body.mass_kg - 548.0 * volume).abs() < 0.02 * body.mass_kg, "{}", body.mass_kg);
+    let held = engine.run(&prepared.scene, &pose_from_above(0.03, 0.005));
+    assert_eq!(held.get(Criterion::Lift).unwrap().outcome, Outcome::Success, "{held:#?}");
+
+    // A flat cloud has no volume to simulate.
+    let mut flat = cloud.clone();
+    for p in &mut flat.points {
+        p.z = 0.0;
+    }
+    let e = engine.prepare(&flat, &hand(None), &TrialSettings::default()).err().unwrap();
+    assert!(e.to_string().contains("volume"), "{e}");
+}
+
+#[test]
+fn the_hand_file_refuses_zero_negative_or_nan_dynamics_with_the_field_named() {
+    let doc: toml::Table = toml::from_str(boxgrasp_sim::SOFTHAND_TOML).unwrap();
+    let base = doc["simulation"].as_table().unwrap().clone();
+    for (field, value) in
+        [("torque_max_n_m", 0.0), ("spring_n_m_rad", -0.1), ("spring_n_m_rad", f64::NAN)]
+    {
+        let mut table = base.clone();
+        table["flexion"].as_table_mut().unwrap().insert(field.into(), toml::Value::Float(value));
+        let e = SimulationConfig::from_table("h", table).unwrap_err().to_string();
+        assert!(e.contains(&format!("flexion.{field}")), "{e}");
+    }
+    for value in [0.0, -0.25, f64::NAN] {
+        let mut table = base.clone();
+        let fingers = table["fingers"].as_array_mut().unwrap();
+        fingers[0].as_table_mut().unwrap().insert(
+            "flexion_damping_n_m_s_rad".into(),
+            toml::Value::Array(vec![toml::Value::Float(value); 3]),
+        );
+        let e = SimulationConfig::from_table("h", table).unwrap_err().to_string();
+        assert!(e.contains("flexion_damping_n_m_s_rad"), "{e}");
+    }
+    let mut table = base.clone();
+    let finger = table["fingers"].as_array_mut().unwrap()[0].as_table_mut().unwrap();
+    finger["abduction"]
+        .as_table_mut()
+        .unwrap()
+        .insert("damping_n_m_s_rad".into(), toml::Value::Float(0.0));
+    let e = SimulationConfig::from_table("h", table).unwrap_err().to_string();
+    assert!(e.contains("abduction damping_n_m_s_rad"), "{e}");
+    // A rolling joint without its coupled partner: an odd number of axes.
+    let mut table = base.clone();
+    let finger = table["fingers"].as_array_mut().unwrap()[1].as_table_mut().unwrap();
+    finger["axes_mm"].as_array_mut().unwrap().pop();
+    let e = SimulationConfig::from_table("h", table).unwrap_err().to_string();
+    assert!(e.contains("axes_mm") && e.contains("pairs"), "{e}");
 }

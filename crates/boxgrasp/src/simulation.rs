@@ -3,12 +3,14 @@
 //!
 //! A trial follows method.md section 8: the hand opens at the candidate pose, a pose that touches
 //! the object within the first 10 ms fails, the hand closes for 3 s with the object on its
-//! support, then the support is removed and each requested criterion runs on for 2 s:
-//! [`Criterion::Paper`] (no gravity, the object must come to rest) and [`Criterion::Lift`]
-//! (gravity along `-up`, the object must stay in place in the palm frame).
+//! support ([`Criterion::Authors`] is judged then), then the support is removed and each of the
+//! other requested criteria runs on for 2 s: [`Criterion::Release`] (no gravity, the object must
+//! come to rest, still touched) and [`Criterion::Lift`] (gravity along `-up`, the object must
+//! stay in place in the palm frame).
 
 use serde::{Deserialize, Serialize};
 
+use crate::decomposition::DecomposeParams;
 use crate::error::Result;
 use crate::hand::HandModel;
 use crate::input::Object;
@@ -20,24 +22,59 @@ use crate::math::Pose;
 )]
 #[serde(rename_all = "lowercase")]
 pub enum Criterion {
-    /// The authors' ADAMS protocol: no gravity, object speed below a threshold 2 s after the
-    /// support is removed (and, so that a pose that never touched does not count, at least one
-    /// hand link touching the object).
+    /// How the authors scored Table I: at the end of closing, table still there, the speed of
+    /// the object frame's origin (the centre of its support face) is above 0 and below
+    /// 0.05 m/s. No contact check: a slow object the hand knocked away counts (see
+    /// [`ClosingState::ejected`]); an object never touched (speed exactly 0) does not.
     #[default]
-    Paper,
+    Authors,
+    /// The authors' second script: table removed, 2 s more without gravity, the object slower
+    /// than 0.05 m/s and still touched by the hand. Named `paper` before 0.2 (still read).
+    #[serde(alias = "paper")]
+    Release,
     /// Gravity on for 2 s: the object stays within 2 cm and 15 degrees of its place in the palm
     /// frame, touched by at least two hand links.
     Lift,
 }
 
 impl Criterion {
-    pub const ALL: [Criterion; 2] = [Criterion::Paper, Criterion::Lift];
+    pub const ALL: [Criterion; 3] = [Criterion::Authors, Criterion::Release, Criterion::Lift];
 
     pub fn name(self) -> &'static str {
         match self {
-            Criterion::Paper => "paper",
+            Criterion::Authors => "authors",
+            Criterion::Release => "release",
             Criterion::Lift => "lift",
         }
+    }
+
+    /// A criterion by name; `paper` is the old name of `release` (the second value says that
+    /// an alias was used, so the caller can warn).
+    ///
+    /// # Errors
+    /// An unknown name, with the known ones listed.
+    pub fn parse(name: &str) -> Result<(Criterion, bool)> {
+        let criterion = match name.trim() {
+            "authors" => Criterion::Authors,
+            "release" => Criterion::Release,
+            "lift" => Criterion::Lift,
+            "paper" => return Ok((Criterion::Release, true)),
+            other => {
+                return Err(crate::Error::Parameter {
+                    name: "criterion",
+                    message: format!(
+                        "unknown success criterion `{other}`: use authors, release or lift \
+                         (or a comma-separated list of them)"
+                    ),
+                });
+            }
+        };
+        Ok((criterion, false))
+    }
+
+    /// Whether the criterion needs the 2 s after closing (each such criterion runs its own).
+    pub fn needs_hold(self) -> bool {
+        self != Criterion::Authors
     }
 }
 
@@ -47,18 +84,48 @@ impl std::fmt::Display for Criterion {
     }
 }
 
+/// What the object's rigid body is made of.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BodyKind {
+    /// Convex parts of the object's triangle mesh (VHACD), weighed from the closed mesh.
+    Mesh,
+    /// One convex hull per leaf box of the decomposition (of that leaf's points), weighed from
+    /// the hulls' volume: the body of a point cloud, or of an open scan.
+    Hulls,
+}
+
+impl BodyKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            BodyKind::Mesh => "mesh",
+            BodyKind::Hulls => "hulls",
+        }
+    }
+}
+
 /// What a trial is asked to do, beyond the engine's own model settings.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TrialSettings {
-    /// Criteria to run after closing (each costs its own 2 s of simulated time).
+    /// Criteria to judge (each but `authors` costs its own 2 s of simulated time).
     pub criteria: Vec<Criterion>,
-    /// The object's mass, kg; `None`: from its closed volume and the engine's density.
+    /// The object's mass, kg; `None`: from its volume and the engine's density.
     pub object_mass_kg: Option<f64>,
+    /// The object's body; `None`: its mesh when it has one, else the leaf hulls.
+    pub body: Option<BodyKind>,
+    /// The decomposition whose root box gives the object frame's origin and whose leaves give
+    /// the hulls body.
+    pub decompose: DecomposeParams,
 }
 
 impl Default for TrialSettings {
     fn default() -> Self {
-        Self { criteria: Criterion::ALL.to_vec(), object_mass_kg: None }
+        Self {
+            criteria: Criterion::ALL.to_vec(),
+            object_mass_kg: None,
+            body: None,
+            decompose: DecomposeParams::default(),
+        }
     }
 }
 
@@ -97,13 +164,30 @@ impl CriterionResult {
     }
 }
 
+/// The object at the end of closing (t = 3 s), what separates the criteria.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ClosingState {
+    /// Speed of the object frame's origin (the centre of its support face), m/s: what the
+    /// authors' rule reads.
+    pub origin_speed_m_s: f64,
+    /// Speed of the object's centre of mass, m/s.
+    pub com_speed_m_s: f64,
+    /// The hand links touching the object, by name (e.g. `index_distal`).
+    pub links_touching: Vec<String>,
+    /// No link touches the object and its centre of mass moves faster than 0.01 m/s: the hand
+    /// knocked it away.
+    pub ejected: bool,
+}
+
 /// The result of one trial: one entry per requested criterion.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrialResult {
     /// The hand touched the object within the first 10 ms (the trial fails).
     pub early_contact: bool,
-    /// Hand links touching the object at the end of closing.
-    pub links_in_contact_after_closing: usize,
+    /// The object at the end of closing; `None` when the trial ended before (early contact, or
+    /// an invalid closing).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub after_closing: Option<ClosingState>,
     /// Set when the closing phase itself was invalid (every criterion is then invalid).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub invalid_reason: Option<String>,
@@ -118,6 +202,11 @@ impl TrialResult {
     /// The result for `criterion`, when it was run.
     pub fn get(&self, criterion: Criterion) -> Option<&CriterionResult> {
         self.criteria.iter().find(|c| c.criterion == criterion)
+    }
+
+    /// Whether the object was knocked away by the end of closing.
+    pub fn ejected(&self) -> bool {
+        self.after_closing.as_ref().is_some_and(|c| c.ejected)
     }
 }
 
@@ -158,6 +247,9 @@ pub struct Tally {
     pub poses: usize,
     pub successes: usize,
     pub invalid: usize,
+    /// Successes whose object was ejected at the end of closing (only the authors' rule, which
+    /// has no contact check, can count those).
+    pub ejected_successes: usize,
 }
 
 impl Tally {
@@ -171,7 +263,10 @@ impl Tally {
             if let Some(c) = result.get(criterion) {
                 tally.poses += 1;
                 match c.outcome {
-                    Outcome::Success => tally.successes += 1,
+                    Outcome::Success => {
+                        tally.successes += 1;
+                        tally.ejected_successes += usize::from(result.ejected());
+                    }
                     Outcome::Invalid => tally.invalid += 1,
                     Outcome::Failure => {}
                 }
@@ -194,7 +289,7 @@ mod tests {
     fn trial(outcome: Outcome) -> TrialResult {
         TrialResult {
             early_contact: false,
-            links_in_contact_after_closing: 0,
+            after_closing: None,
             time_step_s: 0.005,
             invalid_reason: None,
             criteria: vec![CriterionResult {
@@ -219,9 +314,9 @@ mod tests {
             trial(Outcome::Success),
         ];
         let t = Tally::of(&results, Criterion::Lift);
-        assert_eq!(t, Tally { poses: 4, successes: 2, invalid: 1 });
+        assert_eq!(t, Tally { poses: 4, successes: 2, invalid: 1, ejected_successes: 0 });
         assert!((t.success_rate() - 0.5).abs() < 1e-12);
-        assert_eq!(Tally::of(&results, Criterion::Paper).poses, 0);
+        assert_eq!(Tally::of(&results, Criterion::Authors).poses, 0);
         assert_eq!(Tally::default().success_rate(), 0.0);
     }
 
@@ -230,5 +325,16 @@ mod tests {
         let json = serde_json::to_string(&trial(Outcome::Invalid)).unwrap();
         assert!(json.contains("\"criterion\":\"lift\""), "{json}");
         assert!(json.contains("\"outcome\":\"invalid\""), "{json}");
+    }
+
+    #[test]
+    fn criteria_parse_by_name_and_paper_is_the_old_name_of_release() {
+        assert_eq!(Criterion::parse("authors").unwrap(), (Criterion::Authors, false));
+        assert_eq!(Criterion::parse("paper").unwrap(), (Criterion::Release, true));
+        let e = Criterion::parse("grip").unwrap_err().to_string();
+        assert!(e.contains("grip") && e.contains("authors, release or lift"), "{e}");
+        let old: Criterion = serde_json::from_str("\"paper\"").unwrap();
+        assert_eq!(old, Criterion::Release);
+        assert_eq!(serde_json::to_string(&Criterion::Release).unwrap(), "\"release\"");
     }
 }

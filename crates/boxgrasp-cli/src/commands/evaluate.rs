@@ -1,9 +1,11 @@
 //! `boxgrasp evaluate`: plan and simulate objects with each method and print the paper's
-//! Table I (share of simulated poses that held the object, per object and on average).
+//! Table I (share of simulated poses that held the object, per object and on average), under our
+//! protocol or the authors' (`--protocol paper`).
 
 use std::path::PathBuf;
 
 use anyhow::Context;
+use boxgrasp::decomposition::DecomposeParams;
 use boxgrasp::hand;
 use boxgrasp::input::UpAxis;
 use boxgrasp::output;
@@ -14,31 +16,44 @@ use serde::Serialize;
 
 use super::decomposition_args::DecompositionArgs;
 use super::object::{ObjectArgs, UnitsArg, parse_up};
-use super::trials::{self, CriterionArg};
+use super::trials::{self, BodyArg};
 
 /// Options of `boxgrasp evaluate`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// Mesh files (.ply with faces, .stl, .obj) or `builtin:NAME` objects.
+    /// Object files (meshes or point clouds) or `builtin:NAME` objects, each optionally named
+    /// `NAME=PATH` (the table's row; `cup`, `plate`, `pot` and `colander` get the paper's numbers
+    /// beside them under `--protocol paper`, and the colander 3 boxes).
     #[arg(required = true)]
     pub objects: Vec<String>,
+    /// `ours` (the defaults of plan: min-volume fit, 5 boxes x 40 poses) or `paper` (as the
+    /// authors ran Table I: PCA fit, area criterion, t 0.9, min volume 1e-5, which override the
+    /// decomposition flags; 20 poses on each of the first 2 boxes, 3 for the colander).
+    #[arg(long, value_enum, default_value = "ours")]
+    pub protocol: Protocol,
     /// Which planners to compare: `mvbb` (the paper's), `surface` (its baseline) or both.
     #[arg(long, value_enum, default_value = "both")]
     pub method: MethodArg,
-    /// Which success criteria to run (`--criterion` is the decomposition's split criterion).
-    #[arg(long = "success-criterion", value_enum, default_value = "both")]
-    pub success_criterion: CriterionArg,
+    /// Success criteria, comma-separated: authors, release, lift or all (`--criterion` is the
+    /// decomposition's split criterion here).
+    #[arg(long = "success-criterion", value_name = "LIST", default_value = "all")]
+    pub success_criterion: Vec<String>,
+    /// The objects' body: `mesh` (default for meshes) or `hulls` (one convex hull per leaf box;
+    /// the default for point clouds).
+    #[arg(long, value_enum)]
+    pub body: Option<BodyArg>,
     /// Seed of the planners' random choices.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// A built-in hand or a hand TOML file with a `[simulation]` table.
     #[arg(long, default_value = "softhand-paper")]
     pub hand: String,
-    /// Boxes (in order) that get poses, and poses per box (the paper: 5 x 40).
-    #[arg(long, default_value_t = 5)]
-    pub boxes: usize,
-    #[arg(long = "per-box", default_value_t = 40)]
-    pub per_box: usize,
+    /// Boxes (in order) that get poses (default 5; `--protocol paper`: 2, the colander 3).
+    #[arg(long)]
+    pub boxes: Option<usize>,
+    /// Poses per box (default 40; `--protocol paper`: 20).
+    #[arg(long = "per-box")]
+    pub per_box: Option<usize>,
     /// Length unit of the files (default: guessed from their size).
     #[arg(long, value_enum)]
     pub units: Option<UnitsArg>,
@@ -53,6 +68,29 @@ pub struct Args {
     pub out: Option<PathBuf>,
     #[command(flatten)]
     pub decomposition: DecompositionArgs,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Protocol {
+    Ours,
+    Paper,
+}
+
+/// The paper's Table I (authors' rule): box method and earlier method, percent.
+const PAPER_TABLE_I: [(&str, f64, f64); 4] =
+    [("colander", 61.66, 5.25), ("cup", 52.5, 7.5), ("plate", 80.0, 28.0), ("pot", 97.5, 34.5)];
+const PAPER_AVERAGE: (f64, f64) = (77.61, 18.81);
+
+/// A table row's name and the object's source: `NAME=PATH`, or the file stem / built-in name.
+fn named_source(text: &str) -> (String, String) {
+    if let Some((name, path)) = text.split_once('=')
+        && !name.is_empty()
+        && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+    {
+        return (name.to_string(), path.to_string());
+    }
+    (object_name(text), text.to_string())
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -81,6 +119,9 @@ pub struct Row {
     pub poses: usize,
     pub successes: usize,
     pub invalid: usize,
+    /// Successes whose object had been knocked away (no link touching it, still moving) at the
+    /// end of closing: only the authors' rule counts those.
+    pub ejected_successes: usize,
     pub success_rate: f64,
 }
 
@@ -97,6 +138,7 @@ pub struct Average {
 struct TableFile<'a> {
     boxgrasp_version: &'static str,
     hand: &'a str,
+    protocol: Protocol,
     seed: u64,
     rows: &'a [Row],
     average: &'a [Average],
@@ -106,17 +148,26 @@ struct TableFile<'a> {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let start = std::time::Instant::now();
     let hand = hand::load_hand(&args.hand)?;
-    let criteria = args.success_criterion.criteria();
+    let criteria = trials::parse_criteria("--success-criterion", &args.success_criterion)?;
     let methods = args.method.methods();
+    let paper = args.protocol == Protocol::Paper;
+    let decompose = if paper { DecomposeParams::paper() } else { args.decomposition.params() };
     let pool = trials::pool(args.threads)?;
     if let Some(dir) = &args.out {
         std::fs::create_dir_all(dir)
             .with_context(|| format!("{}: cannot create the output folder", dir.display()))?;
     }
     let engine = RapierEngine;
-    let settings = TrialSettings { criteria: criteria.clone(), object_mass_kg: None };
+    let settings = TrialSettings {
+        criteria: criteria.clone(),
+        body: args.body.map(BodyArg::kind),
+        decompose: decompose.clone(),
+        ..TrialSettings::default()
+    };
     let mut rows = Vec::new();
-    for source in &args.objects {
+    for text in &args.objects {
+        let (name, source) = named_source(text);
+        let source = &source;
         let object_args = ObjectArgs {
             object: source.clone(),
             units: args.units,
@@ -132,13 +183,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         for w in &prepared.warnings {
             eprintln!("warning: {w}");
         }
-        let name = object_name(source);
+        let paper_boxes = if name == "colander" { 3 } else { 2 };
+        let boxes = args.boxes.unwrap_or(if paper { paper_boxes } else { 5 });
+        let per_box = args.per_box.unwrap_or(if paper { 20 } else { 40 });
         for &method in &methods {
             let params = PlanParams {
                 method,
-                decompose: args.decomposition.params(),
-                boxes: args.boxes,
-                per_box: args.per_box,
+                decompose: decompose.clone(),
+                boxes,
+                per_box,
                 seed: args.seed,
                 ..PlanParams::default()
             };
@@ -156,6 +209,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     poses: tally.poses,
                     successes: tally.successes,
                     invalid: tally.invalid,
+                    ejected_successes: tally.ejected_successes,
                     success_rate: tally.success_rate(),
                 });
             }
@@ -168,7 +222,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
     }
     let average = averages(&rows, &methods, &criteria);
-    let markdown = table_markdown(&rows, &average, &methods, &criteria);
+    let mut markdown = table_markdown(&rows, &average, &methods, &criteria);
+    if paper {
+        markdown += &paper_comparison(&rows);
+    }
     print!("{markdown}");
     let seconds = start.elapsed().as_secs_f64();
     println!("{} objects in {seconds:.0} s", args.objects.len());
@@ -176,6 +233,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let file = TableFile {
             boxgrasp_version: env!("CARGO_PKG_VERSION"),
             hand: &hand.name,
+            protocol: args.protocol,
             seed: args.seed,
             rows: &rows,
             average: &average,
@@ -226,18 +284,64 @@ pub fn averages(rows: &[Row], methods: &[Method], criteria: &[Criterion]) -> Vec
     out
 }
 
-/// Table I: one line per object, one column per method and criterion, then the average.
+/// Our `authors` rows beside the paper's Table I, for the rows named as the paper's objects.
+fn paper_comparison(rows: &[Row]) -> String {
+    let rate = |object: &str, method: &str| {
+        rows.iter()
+            .find(|r| r.object == object && r.method == method && r.criterion == Criterion::Authors)
+            .map(|r| 100.0 * r.success_rate)
+    };
+    let cell = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.2}%"));
+    let mut text = String::from(
+        "\nUnder the authors' rule, beside the paper's Table I:\n\n| object | mvbb | paper's \
+         box method | surface | paper's earlier method |\n|---|---|---|---|---|\n",
+    );
+    let mut ours = (Vec::new(), Vec::new());
+    for (object, box_method, earlier) in PAPER_TABLE_I {
+        let (m, s) = (rate(object, "mvbb"), rate(object, "surface"));
+        if m.is_none() && s.is_none() {
+            continue;
+        }
+        ours.0.extend(m);
+        ours.1.extend(s);
+        text += &format!(
+            "| {object} | {} | {box_method:.2}% | {} | {earlier:.2}% |\n",
+            cell(m),
+            cell(s)
+        );
+    }
+    let mean = |v: &Vec<f64>| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
+    text += &format!(
+        "| **average** | {} | {:.2}% | {} | {:.2}% |\n",
+        cell(mean(&ours.0)),
+        PAPER_AVERAGE.0,
+        cell(mean(&ours.1)),
+        PAPER_AVERAGE.1
+    );
+    text
+}
+
+/// Table I: one line per object, one column per method and criterion (the authors' rule with
+/// the ejected successes beside it), then the average.
 pub fn table_markdown(
     rows: &[Row],
     average: &[Average],
     methods: &[Method],
     criteria: &[Criterion],
 ) -> String {
-    let columns: Vec<(&str, Criterion)> =
-        methods.iter().flat_map(|&m| criteria.iter().map(move |&c| (m.as_str(), c))).collect();
+    // After each `authors` column, its ejected successes in a column of their own.
+    let columns: Vec<(&str, Criterion, bool)> = methods
+        .iter()
+        .flat_map(|&m| {
+            criteria.iter().flat_map(move |&c| {
+                let ejected = (c == Criterion::Authors).then_some((m.as_str(), c, true));
+                std::iter::once((m.as_str(), c, false)).chain(ejected)
+            })
+        })
+        .collect();
     let mut text = String::from("| object |");
-    for (m, c) in &columns {
-        text += &format!(" {m} ({c}) |");
+    for (m, c, ejected) in &columns {
+        text += &if *ejected { format!(" {m} ({c}): ejected |") } else { format!(" {m} ({c}) |") };
     }
     text += "\n|---|";
     text += &"---|".repeat(columns.len());
@@ -250,8 +354,11 @@ pub fn table_markdown(
     }
     for object in objects {
         text += &format!("| {object} |");
-        for (m, c) in &columns {
+        for (m, c, ejected) in &columns {
             match rows.iter().find(|r| r.object == object && r.method == *m && r.criterion == *c) {
+                Some(r) if *ejected => {
+                    text += &format!(" {} of {} |", r.ejected_successes, r.successes);
+                }
                 Some(r) => {
                     let invalid = if r.invalid > 0 {
                         format!(", {} invalid", r.invalid)
@@ -271,8 +378,9 @@ pub fn table_markdown(
         text += "\n";
     }
     text += "| **average** |";
-    for (m, c) in &columns {
+    for (m, c, ejected) in &columns {
         match average.iter().find(|a| a.method == *m && a.criterion == *c) {
+            Some(_) if *ejected => text += " |",
             Some(a) => text += &format!(" **{:.2}%** |", 100.0 * a.success_rate),
             None => text += " - |",
         }
@@ -288,10 +396,11 @@ mod tests {
         Row {
             object: object.into(),
             method,
-            criterion: Criterion::Paper,
+            criterion: Criterion::Release,
             poses,
             successes,
             invalid: 1,
+            ejected_successes: 0,
             success_rate: successes as f64 / poses as f64,
         }
     }
@@ -300,13 +409,38 @@ mod tests {
     fn the_average_is_the_mean_of_the_objects_rates() {
         let rows =
             [row("cup", "mvbb", 1, 2), row("pot", "mvbb", 3, 4), row("cup", "surface", 0, 5)];
-        let avg = averages(&rows, &[Method::Mvbb, Method::Surface], &[Criterion::Paper]);
+        let avg = averages(&rows, &[Method::Mvbb, Method::Surface], &[Criterion::Release]);
         assert!((avg[0].success_rate - 0.625).abs() < 1e-12);
         assert_eq!(avg[0].objects, 2);
         assert_eq!(avg[1].success_rate, 0.0);
-        let md = table_markdown(&rows, &avg, &[Method::Mvbb, Method::Surface], &[Criterion::Paper]);
+        let md =
+            table_markdown(&rows, &avg, &[Method::Mvbb, Method::Surface], &[Criterion::Release]);
         assert!(md.contains("| cup | 50.00% (1/2, 1 invalid) | 0.00% (0/5, 1 invalid) |"), "{md}");
         assert!(md.contains("| pot | 75.00% (3/4, 1 invalid) | - |"), "{md}");
         assert!(md.contains("**62.50%**"), "{md}");
+    }
+
+    #[test]
+    fn authors_rows_get_an_ejected_column_and_the_papers_numbers() {
+        let mut cup = row("cup", "mvbb", 21, 40);
+        cup.criterion = Criterion::Authors;
+        cup.ejected_successes = 5;
+        let rows = [cup];
+        let avg = averages(&rows, &[Method::Mvbb], &[Criterion::Authors]);
+        let md = table_markdown(&rows, &avg, &[Method::Mvbb], &[Criterion::Authors]);
+        assert!(md.contains("| object | mvbb (authors) | mvbb (authors): ejected |"), "{md}");
+        assert!(md.contains("| cup | 52.50% (21/40, 1 invalid) | 5 of 21 |"), "{md}");
+        let paper = paper_comparison(&rows);
+        assert!(paper.contains("| cup | 52.50% | 52.50% | - | 7.50% |"), "{paper}");
+        assert!(paper.contains("| **average** | 52.50% | 77.61% | - | 18.81% |"), "{paper}");
+    }
+
+    #[test]
+    fn objects_may_be_named_for_the_table() {
+        assert_eq!(named_source("cup=a/b.stl"), ("cup".into(), "a/b.stl".into()));
+        assert_eq!(named_source("a/b.stl"), ("b".into(), "a/b.stl".into()));
+        assert_eq!(named_source("builtin:mug"), ("mug".into(), "builtin:mug".into()));
+        assert_eq!(named_source("dir=x/y/z.stl"), ("dir".into(), "x/y/z.stl".into()));
+        assert_eq!(named_source("a/b=c.stl"), ("b=c".into(), "a/b=c.stl".into()));
     }
 }

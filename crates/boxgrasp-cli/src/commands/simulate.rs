@@ -6,12 +6,12 @@ use anyhow::Context;
 use boxgrasp::hand;
 use boxgrasp::input::Object;
 use boxgrasp::output::{self, ObjectRecord, PlanFile};
-use boxgrasp::simulation::{Criterion, PhysicsEngine, Tally, TrialResult, TrialSettings};
+use boxgrasp::simulation::{BodyKind, Criterion, PhysicsEngine, Tally, TrialResult, TrialSettings};
 use boxgrasp_sim::RapierEngine;
 use serde::Serialize;
 
 use super::object::ObjectArgs;
-use super::trials::{self, CriterionArg};
+use super::trials::{self, BodyArg};
 
 /// Options of `boxgrasp simulate`.
 #[derive(clap::Args)]
@@ -21,16 +21,21 @@ pub struct Args {
     /// The grasps of this object, as written by `boxgrasp plan`.
     #[arg(long)]
     pub grasps: PathBuf,
-    /// Which success criteria to run after closing.
-    #[arg(long, value_enum, default_value = "both")]
-    pub criterion: CriterionArg,
+    /// Success criteria, comma-separated: `authors` (the authors' Table I rule, at the end of
+    /// closing), `release` (2 s more without table or gravity), `lift` (2 s under gravity), `all`.
+    #[arg(long, value_name = "LIST", default_value = "all")]
+    pub criterion: Vec<String>,
+    /// The object's body: `mesh` (default for meshes) or `hulls` (one convex hull per leaf box;
+    /// the default, and the only body, of a point cloud).
+    #[arg(long, value_enum)]
+    pub body: Option<BodyArg>,
     /// Worker threads (default: one per core). Results do not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
     /// The hand to simulate (default: the one the grasps were planned with).
     #[arg(long)]
     pub hand: Option<String>,
-    /// The object's mass, kg (default: its closed volume at the hand file's density, 548 kg/m^3).
+    /// The object's mass, kg (default: its volume at the hand file's density, 548 kg/m^3).
     #[arg(long = "mass")]
     pub mass_kg: Option<f64>,
     /// Write the results as JSON here (default: only the summary is printed).
@@ -78,6 +83,9 @@ struct ResultsFile<'a> {
     object: ObjectRecord,
     hand: &'a str,
     method: &'a str,
+    /// `mesh` or `hulls`.
+    body: BodyKind,
+    object_mass_kg: f64,
     criteria: Vec<Criterion>,
     summary: Vec<Summary>,
     trials: Vec<TrialRecord<'a>>,
@@ -127,8 +135,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let hand_name = args.hand.clone().unwrap_or_else(|| plan.hand.name.clone());
     let hand = hand::load_hand(&hand_name)?;
     let poses = plan.grasps.iter().map(trials::grasp_pose).collect::<anyhow::Result<Vec<_>>>()?;
-    let criteria = args.criterion.criteria();
-    let settings = TrialSettings { criteria: criteria.clone(), object_mass_kg: args.mass_kg };
+    let criteria = trials::parse_criteria("--criterion", &args.criterion)?;
+    let settings = TrialSettings {
+        criteria: criteria.clone(),
+        object_mass_kg: args.mass_kg,
+        body: args.body.map(BodyArg::kind),
+        ..TrialSettings::default()
+    };
     let engine = RapierEngine;
     let prepared = engine
         .prepare(object, &hand, &settings)
@@ -142,18 +155,26 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let results = trials::run_all(&engine, &prepared.scene, &poses, &pool, &bar);
     let elapsed = start.elapsed().as_secs_f64();
     let summary = summaries(&results, &criteria);
+    let body = &prepared.scene.object;
     println!(
-        "{} trials of {} ({} poses, hand {}, object {:.0} g in {} convex parts) in {elapsed:.1} s",
+        "{} trials of {} ({} poses, hand {}, object {:.0} g in {} convex parts of its {}) in \
+         {elapsed:.1} s",
         results.len(),
         object.source,
         plan.method,
         hand.name,
-        prepared.scene.object.mass_kg * 1e3,
-        prepared.scene.object.parts
+        body.mass_kg * 1e3,
+        body.parts,
+        body.kind.name(),
     );
     for s in &summary {
+        let ejected = if s.tally.ejected_successes > 0 {
+            format!(" ({} of them ejected)", s.tally.ejected_successes)
+        } else {
+            String::new()
+        };
         println!(
-            "  {:<5} {:>4} of {:>4} held ({:.1}%), {} invalid",
+            "  {:<7} {:>4} of {:>4} held ({:.1}%){ejected}, {} invalid",
             s.criterion.name(),
             s.tally.successes,
             s.tally.poses,
@@ -161,6 +182,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             s.tally.invalid
         );
     }
+    let ejected = results.iter().filter(|r| r.ejected()).count();
+    println!("  {ejected} of {} objects ejected at the end of closing", results.len());
     if let (Some(path), Some(&criterion)) = (&args.scene, criteria.first()) {
         let mut scene = boxgrasp_render::Scene::from_plan_file(object, &plan, &hand)?;
         scene.apply_outcomes(&boxgrasp_render::PoseOutcomes::of_trials(
@@ -175,6 +198,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             object: ObjectRecord::of(object),
             hand: &hand.name,
             method: &plan.method,
+            body: body.kind,
+            object_mass_kg: body.mass_kg,
             criteria,
             summary,
             trials: plan

@@ -5,25 +5,63 @@ use std::io::IsTerminal;
 
 use boxgrasp::math::{Pose, Quat, Vec3};
 use boxgrasp::output::GraspRecord;
-use boxgrasp::simulation::{Criterion, PhysicsEngine, TrialResult};
+use boxgrasp::simulation::{BodyKind, Criterion, PhysicsEngine, TrialResult};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 
-/// `--criterion paper|lift|both`.
-#[derive(clap::ValueEnum, Clone, Copy, Debug, Default)]
-pub enum CriterionArg {
-    Paper,
-    Lift,
-    #[default]
-    Both,
+/// The success criteria of a comma-separated list (`authors`, `release`, `lift`, or `all`),
+/// in the order given, each once. `paper` (the old name of `release`) and `both` (the old
+/// default, `release,lift`) still work, with a warning.
+///
+/// # Errors
+/// An unknown name.
+pub fn parse_criteria(flag: &str, names: &[String]) -> anyhow::Result<Vec<Criterion>> {
+    let mut criteria = Vec::new();
+    for name in names.iter().flat_map(|n| n.split(',')) {
+        let found = match name.trim() {
+            "all" => Criterion::ALL.to_vec(),
+            "both" => {
+                eprintln!("warning: {flag} both is now release,lift (authors is a third)");
+                vec![Criterion::Release, Criterion::Lift]
+            }
+            other => {
+                let (criterion, alias) =
+                    Criterion::parse(other).map_err(|e| anyhow::anyhow!("{flag}: {e}"))?;
+                if alias {
+                    eprintln!(
+                        "warning: {flag} {other} is the old name of `release` (the authors' \
+                         second script); their Table I rule is `authors`"
+                    );
+                }
+                vec![criterion]
+            }
+        };
+        for c in found {
+            if !criteria.contains(&c) {
+                criteria.push(c);
+            }
+        }
+    }
+    if criteria.is_empty() {
+        anyhow::bail!("{flag}: no success criterion given (authors, release, lift or all)");
+    }
+    Ok(criteria)
 }
 
-impl CriterionArg {
-    pub fn criteria(self) -> Vec<Criterion> {
+/// `--body`: what the object's rigid body is made of.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub enum BodyArg {
+    /// Convex parts of the mesh (needs a mesh).
+    Mesh,
+    /// One convex hull per leaf box of the decomposition (point clouds, open scans).
+    Hulls,
+}
+
+impl BodyArg {
+    pub fn kind(self) -> BodyKind {
         match self {
-            CriterionArg::Paper => vec![Criterion::Paper],
-            CriterionArg::Lift => vec![Criterion::Lift],
-            CriterionArg::Both => Criterion::ALL.to_vec(),
+            BodyArg::Mesh => BodyKind::Mesh,
+            BodyArg::Hulls => BodyKind::Hulls,
         }
     }
 }
