@@ -134,7 +134,11 @@ fn summary(plan: &Plan, hand: &HandModel) -> String {
             Some((lo, hi)) => format!("x_t in [{:.1}, {:.1}] mm", lo * 1e3, hi * 1e3),
             None => "no collision-free x_t".to_string(),
         };
-        let approach = if r.alignment.upright { "from the side" } else { "from above" };
+        let approach = match (r.alignment.over_edge, r.alignment.upright) {
+            (true, _) => "over its edge",
+            (false, true) => "from the side",
+            (false, false) => "from above",
+        };
         text += &format!(
             "  box {} (node {}): {} poses in {} tries, {range}, {approach}\n",
             r.box_id, r.node_id, r.kept, r.tries

@@ -19,7 +19,15 @@ struct HandRecord {
     standoff_m: f64,
     finger_width_m: Option<f64>,
     boxes: Vec<HandBoxRecord>,
+    thin_boxes: Option<ThinBoxRecord>,
     simulation: Option<toml::Table>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ThinBoxRecord {
+    max_thickness_m: f64,
+    outward_offset_m: f64,
 }
 
 #[derive(Deserialize)]
@@ -78,12 +86,34 @@ pub fn parse_hand_toml(text: &str, origin: &str) -> Result<HandModel> {
             "finger_width_m = {finger_width_m} must be a width > 0 in metres"
         )));
     }
+    let thin_boxes = match record.thin_boxes {
+        Some(t) => {
+            if !(t.max_thickness_m.is_finite() && t.max_thickness_m > 0.0) {
+                return Err(fail(format!(
+                    "thin_boxes.max_thickness_m = {} must be a thickness > 0 in metres",
+                    t.max_thickness_m
+                )));
+            }
+            if !t.outward_offset_m.is_finite() {
+                return Err(fail(format!(
+                    "thin_boxes.outward_offset_m = {} must be a distance in metres",
+                    t.outward_offset_m
+                )));
+            }
+            Some(super::ThinBoxGrasp {
+                max_thickness_m: t.max_thickness_m,
+                outward_offset_m: t.outward_offset_m,
+            })
+        }
+        None => None,
+    };
     Ok(HandModel {
         name: record.name,
         frame: record.frame,
         standoff_m: record.standoff_m,
         finger_width_m,
         boxes,
+        thin_boxes,
         simulation: record.simulation,
     })
 }

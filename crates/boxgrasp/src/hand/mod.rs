@@ -33,8 +33,21 @@ pub struct HandModel {
     pub finger_width_m: f64,
     /// Open-hand collision boxes.
     pub boxes: Vec<HandBox>,
+    /// How the hand takes a thin box standing on edge (`None`: like any other box).
+    pub thin_boxes: Option<ThinBoxGrasp>,
     /// The `[simulation]` table of the hand file, read by the physics crate (`None` when absent).
     pub simulation: Option<toml::Table>,
+}
+
+/// A thin box standing on edge (a slice of a cup's wall, a rim) is taken over its free edge,
+/// palm down, fingers toward the object's inside (method.md section 5).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ThinBoxGrasp {
+    /// A box whose shortest side is at most this is thin, metres.
+    pub max_thickness_m: f64,
+    /// The palm is moved this far outward from above the edge, so that the edge lies under the
+    /// fingers' first segments, metres.
+    pub outward_offset_m: f64,
 }
 
 /// A hand by preset name, or from a TOML file path.

@@ -1,6 +1,7 @@
 //! One hand pose per box (method.md section 5, with its corrections): the palm's width along the
 //! box's longest side, approaching from above through the face whose normal is nearest to up,
-//! or from outside the object when the box stands upright.
+//! or from outside the object when the box stands upright; a thin box standing on edge is taken
+//! over an edge instead, palm down, fingers toward the object's inside.
 
 use crate::geometry::OrientedBox;
 use crate::math::{Mat3, Pose, Vec3};
@@ -14,6 +15,8 @@ pub struct Alignment {
     pub face_normal: Vec3,
     /// Whether the box's longest axis was nearest to up, so the hand came from the side.
     pub upright: bool,
+    /// Whether the box is thin and on edge, so the hand came over one of its edges.
+    pub over_edge: bool,
     /// Half the box's longest side: the x_t sweep covers `[-half_length_m, half_length_m]`.
     pub half_length_m: f64,
 }
@@ -79,8 +82,62 @@ pub fn align_hand(
         object_from_hand: Pose::from_axes(Mat3::from_cols(hand_x, hand_y, hand_z), origin),
         face_normal,
         upright,
+        over_edge: false,
         half_length_m: half.x,
     }
+}
+
+/// The poses over the edges of a thin box standing on edge (its shortest side at most
+/// `thin.max_thickness_m`, and that side's axis not the one nearest to up), nearest to up first;
+/// empty for any other box. Over the edge face with outward normal `s` (one of the box's two
+/// longer axes, in either sign, pointing up at least a little): palm down onto it (hand
+/// z = -s), the palm's width along the edge, the fingers along the thin axis toward the object's
+/// inside, the palm `standoff_m` above the edge and `thin.outward_offset_m` outward of it.
+///
+/// Which edge is free is left to the collision check: the caller takes the first whose x_t
+/// sweep finds room.
+pub fn align_over_edges(
+    oriented_box: &OrientedBox,
+    up: Vec3,
+    object_center: Vec3,
+    standoff_m: f64,
+    thin: &crate::hand::ThinBoxGrasp,
+) -> Vec<Alignment> {
+    let axes = [oriented_box.axis(0), oriented_box.axis(1), oriented_box.axis(2)];
+    let half = oriented_box.half_extents.to_array();
+    let thin_axis = (0..3).min_by(|&a, &b| half[a].total_cmp(&half[b])).unwrap_or(2);
+    let lies_flat = (0..3).all(|i| axes[thin_axis].dot(up).abs() >= axes[i].dot(up).abs());
+    if 2.0 * half[thin_axis] > thin.max_thickness_m || lies_flat {
+        return Vec::new();
+    }
+    let center = oriented_box.center();
+    let inward = object_center - center;
+    let fingers =
+        if axes[thin_axis].dot(inward) < 0.0 { -axes[thin_axis] } else { axes[thin_axis] };
+    let mut edges: Vec<(usize, f64)> = (0..3)
+        .filter(|&i| i != thin_axis)
+        .flat_map(|i| [(i, 1.0), (i, -1.0)])
+        .filter(|&(i, sign)| (axes[i] * sign).dot(up) > 1e-9)
+        .collect();
+    edges.sort_by(|a, b| (axes[b.0] * b.1).dot(up).total_cmp(&(axes[a.0] * a.1).dot(up)));
+    edges
+        .into_iter()
+        .map(|(i, sign)| {
+            let face_normal = axes[i] * sign;
+            let hand_z = -face_normal;
+            let hand_x = fingers.cross(hand_z);
+            let along = 3 - i - thin_axis;
+            let origin =
+                center + face_normal * (half[i] + standoff_m) - fingers * thin.outward_offset_m;
+            Alignment {
+                object_from_hand: Pose::from_axes(Mat3::from_cols(hand_x, fingers, hand_z), origin),
+                face_normal,
+                upright: false,
+                over_edge: true,
+                half_length_m: half[along],
+            }
+        })
+        .collect()
 }
 
 impl Alignment {
@@ -141,6 +198,36 @@ mod tests {
         assert!((a.face_normal - Vec3::X).length() < 1e-12, "from outside: +x");
         assert!((a.object_from_hand.translation.x - (0.08 + 0.01 + 0.005)).abs() < 1e-12);
         assert!(r.x_axis.dot(Vec3::Z).abs() > 1.0 - 1e-12, "palm width along the height");
+    }
+
+    #[test]
+    fn a_thin_wall_standing_on_edge_is_taken_over_its_top_edge_fingers_inward() {
+        // A 100 x 60 x 8 mm slice of a cup's wall at +x of the cup's axis: a1 up, a3 radial.
+        let wall = box_at(
+            Quat::from_rotation_y(-std::f64::consts::FRAC_PI_2),
+            Vec3::new(0.04, 0.0, 0.05),
+            Vec3::new(0.05, 0.03, 0.004),
+        );
+        let thin = crate::hand::ThinBoxGrasp { max_thickness_m: 0.02, outward_offset_m: 0.025 };
+        let center = Vec3::new(0.0, 0.0, 0.05);
+        let edges = align_over_edges(&wall, Vec3::Z, center, 0.005, &thin);
+        assert_eq!(edges.len(), 1, "only the top edge faces up");
+        let a = edges[0];
+        let r = a.object_from_hand.rotation_matrix();
+        assert!((r.determinant() - 1.0).abs() < 1e-12);
+        assert!((r.z_axis + Vec3::Z).length() < 1e-12, "palm down");
+        assert!((r.y_axis + Vec3::X).length() < 1e-12, "fingers toward the cup's axis");
+        assert!(r.x_axis.dot(Vec3::Y).abs() > 1.0 - 1e-12, "palm width along the wall");
+        let expected = Vec3::new(0.04 + 0.025, 0.0, 0.1 + 0.005);
+        assert!((a.object_from_hand.translation - expected).length() < 1e-12);
+        assert!((a.half_length_m - 0.03).abs() < 1e-12);
+        assert!(a.over_edge);
+        // Thicker than the hand's limit, or lying flat: not a thin box on edge.
+        let thick =
+            box_at(wall.world_from_box.rotation, wall.center(), Vec3::new(0.05, 0.03, 0.015));
+        assert!(align_over_edges(&thick, Vec3::Z, center, 0.005, &thin).is_empty());
+        let flat = box_at(Quat::IDENTITY, Vec3::ZERO, Vec3::new(0.05, 0.03, 0.004));
+        assert!(align_over_edges(&flat, Vec3::Z, center, 0.005, &thin).is_empty());
     }
 
     #[test]

@@ -12,7 +12,7 @@ mod variations;
 #[cfg(test)]
 mod tests;
 
-pub use alignment::{Alignment, align_hand, varied_pose};
+pub use alignment::{Alignment, align_hand, align_over_edges, varied_pose};
 pub use collision::{CollisionChecker, brute_force_check};
 pub use plan_record::{moveit_grasp, plan_file};
 pub use point_tree::{BoxQuery, PointTree};
@@ -188,7 +188,7 @@ pub fn plan(object: &Object, hand: &HandModel, params: &PlanParams) -> Result<Pl
                 || CollisionChecker::for_object(object, hand),
             );
             let standoff_m = params.standoff_m.unwrap_or(hand.standoff_m);
-            plan_on_boxes(object, params, standoff_m, decomposition?, checker)
+            plan_on_boxes(object, hand, params, standoff_m, decomposition?, checker)
         }
         Method::Surface => {
             let standoff_m = params.standoff_m.unwrap_or(hand.standoff_m);
@@ -212,7 +212,7 @@ pub fn plan_on_decomposition(
     validate(object, hand, params)?;
     let standoff_m = params.standoff_m.unwrap_or(hand.standoff_m);
     let checker = CollisionChecker::for_object(object, hand);
-    plan_on_boxes(object, params, standoff_m, decomposition, checker)
+    plan_on_boxes(object, hand, params, standoff_m, decomposition, checker)
 }
 
 fn validate(object: &Object, hand: &HandModel, params: &PlanParams) -> Result<()> {
@@ -266,6 +266,7 @@ fn empty_rejections() -> BTreeMap<String, u64> {
 
 fn plan_on_boxes(
     object: &Object,
+    hand: &HandModel,
     params: &PlanParams,
     standoff_m: f64,
     mut decomposition: Decomposition,
@@ -285,24 +286,54 @@ fn plan_on_boxes(
     let mut grasps = Vec::new();
     let mut box_reports = Vec::new();
     let per_box = params.per_box;
+    let checks = |r: &std::result::Result<XRange, usize>| match r {
+        Ok(r) => r.checks,
+        Err(checks) => *checks,
+    };
     for (box_id, leaf) in decomposition.leaves.iter().enumerate().take(box_count) {
-        // Hand x = a1 or -a1 (the thumb on one side of the box or the other): the one with the
-        // longer collision-free x_t range, a1 on a tie.
-        let a1 = align_hand(&leaf.oriented_box, object.up, center, standoff_m);
-        let candidates = [a1, a1.flipped()].map(|alignment| {
-            let range =
-                collision_free_x_range(&checker, &alignment.object_from_hand, a1.half_length_m);
-            (alignment, range)
-        });
-        let length =
-            |r: &std::result::Result<XRange, usize>| r.as_ref().map_or(-1.0, |r| r.max_m - r.min_m);
-        let flipped = length(&candidates[1].1) > length(&candidates[0].1);
-        let [(alignment, range), _] =
-            if flipped { [candidates[1], candidates[0]] } else { candidates };
-        let sweep_checks = candidates.iter().map(|(_, r)| match r {
-            Ok(r) => r.checks,
-            Err(checks) => *checks,
-        });
+        // A thin box on edge: over the first edge, nearest to up, that has room for the hand.
+        let mut sweep_checks = 0;
+        let mut over_edge = None;
+        if let Some(thin) = &hand.thin_boxes {
+            for alignment in
+                align_over_edges(&leaf.oriented_box, object.up, center, standoff_m, thin)
+            {
+                let range = collision_free_x_range(
+                    &checker,
+                    &alignment.object_from_hand,
+                    alignment.half_length_m,
+                );
+                sweep_checks += checks(&range);
+                if range.is_ok() {
+                    over_edge = Some((alignment, range));
+                    break;
+                }
+            }
+        }
+        // Otherwise hand x = a1 or -a1 (the thumb on one side of the box or the other): the one
+        // with the longer collision-free x_t range, a1 on a tie.
+        let (alignment, range, flipped) = match over_edge {
+            Some((alignment, range)) => (alignment, range, false),
+            None => {
+                let a1 = align_hand(&leaf.oriented_box, object.up, center, standoff_m);
+                let candidates = [a1, a1.flipped()].map(|alignment| {
+                    let range = collision_free_x_range(
+                        &checker,
+                        &alignment.object_from_hand,
+                        a1.half_length_m,
+                    );
+                    (alignment, range)
+                });
+                let length = |r: &std::result::Result<XRange, usize>| {
+                    r.as_ref().map_or(-1.0, |r| r.max_m - r.min_m)
+                };
+                let flipped = length(&candidates[1].1) > length(&candidates[0].1);
+                sweep_checks += candidates.iter().map(|(_, r)| checks(r)).sum::<usize>();
+                let [(alignment, range), _] =
+                    if flipped { [candidates[1], candidates[0]] } else { candidates };
+                (alignment, range, flipped)
+            }
+        };
         let aligned = alignment.object_from_hand;
         let mut report = BoxReport {
             box_id,
@@ -310,7 +341,7 @@ fn plan_on_boxes(
             alignment,
             flipped,
             x_range_m: None,
-            sweep_checks: sweep_checks.sum(),
+            sweep_checks,
             tries: 0,
             kept: 0,
         };

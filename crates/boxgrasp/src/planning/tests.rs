@@ -275,3 +275,33 @@ fn the_plan_file_carries_moveit_grasps() {
     let back: crate::output::PlanFile = serde_json::from_value(json).unwrap();
     assert_eq!(back, file);
 }
+
+#[test]
+fn thin_walls_standing_on_edge_are_taken_over_their_top_edge_fingers_inward() {
+    // Two 8 mm walls, 60 mm wide and 100 mm tall, 70 mm apart: the slices of a cup's wall.
+    let wall = box_cloud(Vec3::new(0.008, 0.06, 0.10), 0.003);
+    let mut points: Vec<Vec3> = wall.iter().map(|p| *p + Vec3::new(0.035, 0.0, 0.0)).collect();
+    points.extend(wall.iter().map(|p| *p - Vec3::new(0.035, 0.0, 0.0)));
+    let object = object_of(points);
+    let hand = load_hand("softhand-paper").unwrap();
+    let plan = plan(&object, &hand, &PlanParams { boxes: 2, ..PlanParams::default() }).unwrap();
+    assert_eq!(plan.box_reports.len(), 2);
+    assert_eq!(plan.grasps.len(), 80, "{:?}", plan.rejections);
+    assert_collision_free(&object, &hand, &plan);
+    for report in &plan.box_reports {
+        let a = &report.alignment;
+        assert!(a.over_edge && !a.upright, "box {}", report.box_id);
+        assert!((a.face_normal - Vec3::Z).length() < 1e-9);
+        let r = a.object_from_hand.rotation_matrix();
+        let wall_x = plan.decomposition.leaves[report.box_id].oriented_box.center().x;
+        assert!(r.y_axis.x * -wall_x > 0.99 * wall_x.abs(), "fingers toward the other wall");
+        let t = a.object_from_hand.translation;
+        assert!((t.z - (0.10 + hand.standoff_m)).abs() < 1e-6, "{t:?}");
+        assert!((t.x.abs() - (0.035 + 0.025)).abs() < 1e-6, "25 mm outward of the wall: {t:?}");
+    }
+    // A hand without the thin-box table aligns them from the side, as before.
+    let mut plain = hand.clone();
+    plain.thin_boxes = None;
+    let side = super::plan(&object, &plain, &PlanParams { boxes: 2, ..PlanParams::default() });
+    assert!(side.unwrap().box_reports.iter().all(|r| r.alignment.upright));
+}
