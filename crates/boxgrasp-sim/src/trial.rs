@@ -44,12 +44,12 @@ struct TrialWorld {
 }
 
 impl TrialWorld {
-    fn new(scene: &Scene, object_from_hand: &PoseF64, time_step_s: f64) -> Self {
+    fn new(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> Self {
         let config = &scene.config;
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::ZERO;
-        world.integration_parameters.dt = time_step_s as f32;
-        world.integration_parameters.num_solver_iterations = config.solver_iterations;
+        world.integration_parameters.dt = solver.dt as f32;
+        world.integration_parameters.num_solver_iterations = solver.iterations;
         // Hand-sized scene: rapier's tolerances are tuned for metre-sized bodies (5 mm slop, 2 cm
         // prediction, 5 cm contact recycling); scale them to a decimetre, and never recycle
         // contacts (a finger moves millimetres per step: recycled contacts go stale and sink in).
@@ -195,10 +195,10 @@ impl TrialWorld {
         let (_, reported) = self.contacts(f32::NEG_INFINITY);
         // A deep contact point is confirmed by an exact query before the trial is invalid.
         if reported > max_penetration_m {
-            let deepest = self.deepest_overlap();
+            let (deepest, link) = self.deepest_overlap();
             if deepest > max_penetration_m {
                 return Some(format!(
-                    "hand and object overlap by {:.1} mm (limit {:.1} mm)",
+                    "{link} and the object overlap by {:.1} mm (limit {:.1} mm)",
                     deepest * 1e3,
                     max_penetration_m * 1e3
                 ));
@@ -212,10 +212,10 @@ impl TrialWorld {
     /// parry's face clipping (0.31) can report points tens of millimetres deep while the two
     /// shapes are millimetres apart (62 of 160 trials on the PaCMan pot were called invalid
     /// that way).
-    fn deepest_overlap(&self) -> f32 {
+    fn deepest_overlap(&self) -> (f32, &str) {
         let object = &self.world.colliders[self.object_collider];
-        let mut deepest = 0.0_f32;
-        for (handle, _) in &self.hand.link_colliders {
+        let mut deepest = (0.0_f32, "");
+        for (handle, name) in &self.hand.link_colliders {
             let link = &self.world.colliders[*handle];
             if let Ok(Some(contact)) = rapier3d::parry::query::contact(
                 link.position(),
@@ -224,7 +224,9 @@ impl TrialWorld {
                 object.shape(),
                 0.0,
             ) {
-                deepest = deepest.max(-contact.dist);
+                if -contact.dist > deepest.0 {
+                    deepest = (-contact.dist, name);
+                }
             }
         }
         deepest
@@ -248,18 +250,27 @@ impl TrialWorld {
 
 /// Run one trial of `scene` with the hand at `object_from_hand`. An invalid trial is a numerical
 /// failure (a fingertip pushed through a thin wall, a body flung), so it runs again at half the
-/// time step, up to `invalid_reruns` times; the last run is the result.
+/// time step and twice the solver iterations, up to `invalid_reruns` times; the last run is the
+/// result.
 pub fn run(scene: &Scene, object_from_hand: &PoseF64) -> TrialResult {
-    let mut dt = scene.config.time_step_s;
-    let mut result = run_at_step(scene, object_from_hand, dt);
+    let mut solver =
+        Solver { dt: scene.config.time_step_s, iterations: scene.config.solver_iterations };
+    let mut result = run_with(scene, object_from_hand, solver);
     for _ in 0..scene.config.invalid_reruns {
         if !result.criteria.iter().any(|c| c.outcome == Outcome::Invalid) {
             break;
         }
-        dt *= 0.5;
-        result = run_at_step(scene, object_from_hand, dt);
+        solver = Solver { dt: solver.dt * 0.5, iterations: solver.iterations * 2 };
+        result = run_with(scene, object_from_hand, solver);
     }
     result
+}
+
+/// The time step (s) and solver iterations of one run.
+#[derive(Clone, Copy)]
+struct Solver {
+    dt: f64,
+    iterations: usize,
 }
 
 /// The same result for every criterion of `scene`: the trial ended before they could differ.
@@ -286,13 +297,14 @@ fn for_every_criterion(
         .collect()
 }
 
-/// One trial at time step `dt` (s).
-fn run_at_step(scene: &Scene, object_from_hand: &PoseF64, dt: f64) -> TrialResult {
+/// One trial with `solver`'s step and iterations.
+fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialResult {
+    let dt = solver.dt;
     let config = &scene.config;
     let max_speed = config.max_speed_m_s as f32;
     let max_depth = config.max_penetration_m as f32;
     let touch = config.contact_distance_m as f32;
-    let mut w = TrialWorld::new(scene, object_from_hand, dt);
+    let mut w = TrialWorld::new(scene, object_from_hand, solver);
     let mut result = TrialResult {
         early_contact: false,
         after_closing: None,
@@ -300,6 +312,7 @@ fn run_at_step(scene: &Scene, object_from_hand: &PoseF64, dt: f64) -> TrialResul
         criteria: Vec::new(),
         simulated_s: 0.0,
         time_step_s: dt,
+        solver_iterations: solver.iterations,
     };
     let all_invalid = |result: &mut TrialResult, reason: String, t_s: f64| {
         let nan = (f64::NAN, f64::NAN, f64::NAN);

@@ -59,6 +59,7 @@ fn the_hand_holds_a_cylinder_it_wraps_and_not_one_it_misses() {
     let held = engine.run(&prepared.scene, &pose_from_above(0.03, 0.005));
     assert!(!held.early_contact);
     assert_eq!(held.time_step_s, 0.005, "a valid trial is not run again");
+    assert_eq!(held.solver_iterations, 4);
     let closing = held.after_closing.as_ref().unwrap();
     assert!(closing.links_touching.len() >= 3, "{held:#?}");
     assert!(!closing.ejected, "{held:#?}");
@@ -119,8 +120,10 @@ fn an_exploding_trial_is_invalid_not_a_failure() {
     let r = engine.run(&prepared.scene, &pose_along_fingers(-0.02, 0.01));
     assert!(r.invalid_reason.as_deref().unwrap_or("").contains("m/s"), "{r:#?}");
     assert!(r.criteria.iter().all(|c| c.outcome == Outcome::Invalid));
-    // Run again at half and a quarter of the step before it was called invalid.
+    // Run again at half and a quarter of the step, with 8 and 16 solver iterations, before it
+    // was called invalid.
     assert_eq!(r.time_step_s, 0.00125);
+    assert_eq!(r.solver_iterations, 16);
 }
 
 #[test]

@@ -196,6 +196,9 @@ pub struct TrialResult {
     pub simulated_s: f64,
     /// The time step of the run reported, s (an engine may rerun an invalid trial finer).
     pub time_step_s: f64,
+    /// The solver iterations per step of the run reported (0: not reported).
+    #[serde(default)]
+    pub solver_iterations: usize,
 }
 
 impl TrialResult {
@@ -291,6 +294,7 @@ mod tests {
             early_contact: false,
             after_closing: None,
             time_step_s: 0.005,
+            solver_iterations: 4,
             invalid_reason: None,
             criteria: vec![CriterionResult {
                 criterion: Criterion::Lift,
