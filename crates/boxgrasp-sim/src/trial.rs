@@ -249,18 +249,18 @@ impl TrialWorld {
 }
 
 /// Run one trial of `scene` with the hand at `object_from_hand`. An invalid trial is a numerical
-/// failure (a fingertip pushed through a thin wall, a body flung), so it runs again at half the
-/// time step and twice the solver iterations, up to `invalid_reruns` times; the last run is the
-/// result.
+/// failure (a fingertip pushed through a thin wall, a body flung), so it runs again with twice
+/// the solver iterations, then also at half the time step and so on, up to `invalid_reruns`
+/// times; the last run is the result.
 pub fn run(scene: &Scene, object_from_hand: &PoseF64) -> TrialResult {
-    let mut solver =
-        Solver { dt: scene.config.time_step_s, iterations: scene.config.solver_iterations };
-    let mut result = run_with(scene, object_from_hand, solver);
+    let base = Solver { dt: scene.config.time_step_s, iterations: scene.config.solver_iterations };
+    let mut result = run_with(scene, object_from_hand, base);
+    let mut solver = Solver { dt: base.dt * 2.0, iterations: base.iterations * 2 };
     for _ in 0..scene.config.invalid_reruns {
         if !result.criteria.iter().any(|c| c.outcome == Outcome::Invalid) {
             break;
         }
-        solver = Solver { dt: solver.dt * 0.5, iterations: solver.iterations * 2 };
+        solver.dt *= 0.5;
         result = run_with(scene, object_from_hand, solver);
     }
     result

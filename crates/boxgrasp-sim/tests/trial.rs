@@ -120,10 +120,10 @@ fn an_exploding_trial_is_invalid_not_a_failure() {
     let r = engine.run(&prepared.scene, &pose_along_fingers(-0.02, 0.01));
     assert!(r.invalid_reason.as_deref().unwrap_or("").contains("m/s"), "{r:#?}");
     assert!(r.criteria.iter().all(|c| c.outcome == Outcome::Invalid));
-    // Run again at half and a quarter of the step, with 8 and 16 solver iterations, before it
-    // was called invalid.
-    assert_eq!(r.time_step_s, 0.00125);
-    assert_eq!(r.solver_iterations, 16);
+    // Run again with 8 solver iterations, then also at half the step, before it was called
+    // invalid.
+    assert_eq!(r.time_step_s, 0.0025);
+    assert_eq!(r.solver_iterations, 8);
 }
 
 #[test]

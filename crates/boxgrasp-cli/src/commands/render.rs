@@ -26,8 +26,8 @@ pub struct Args {
     /// Results file written by `boxgrasp simulate`: poses drawn green (held) or red (failed).
     #[arg(long, value_name = "RESULTS.json", requires = "grasps")]
     pub results: Option<PathBuf>,
-    /// With --results: which success criterion colours the poses (`paper`, `lift`); default:
-    /// the first the results list.
+    /// With --results: which success criterion colours the poses (`authors`, `release`,
+    /// `lift`); default: the first the results list.
     #[arg(long, value_name = "NAME", requires = "results")]
     pub success_criterion: Option<String>,
     /// With --results: draw the success map (x_t against alpha_t per box, the paper's Fig. 8)

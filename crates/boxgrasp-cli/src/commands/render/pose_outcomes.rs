@@ -58,12 +58,15 @@ pub fn read_pose_outcomes(
 
 fn outcome_of(entry: &Value, criterion: Option<&str>) -> Result<Outcome, String> {
     if let Some(criteria) = entry.get("criteria").and_then(Value::as_array) {
+        // `paper` is the old name of `release`: either name finds either.
+        let same =
+            |a: &str, b: &str| a == b || [a, b].iter().all(|n| matches!(*n, "paper" | "release"));
         let chosen = match criterion {
             Some(name) => criteria
                 .iter()
-                .find(|c| c.get("criterion").and_then(Value::as_str) == Some(name))
+                .find(|c| c.get("criterion").and_then(Value::as_str).is_some_and(|c| same(c, name)))
                 .ok_or_else(|| {
-                    format!("no `{name}` criterion (simulate with `--criterion {name}` or `both`)")
+                    format!("no `{name}` criterion (simulate with `--criterion {name}` or `all`)")
                 })?,
             None => criteria.first().ok_or("no criterion results")?,
         };
