@@ -10,7 +10,7 @@ use boxgrasp::hand;
 use boxgrasp::input::UpAxis;
 use boxgrasp::output;
 use boxgrasp::planning::{self, Method, PlanParams};
-use boxgrasp::simulation::{Criterion, PhysicsEngine, Tally, TrialSettings};
+use boxgrasp::simulation::{BodyKind, Criterion, PhysicsEngine, Tally, TrialSettings};
 use boxgrasp_sim::RapierEngine;
 use serde::Serialize;
 
@@ -114,6 +114,11 @@ impl MethodArg {
 #[derive(Clone, Debug, Serialize)]
 pub struct Row {
     pub object: String,
+    /// Where the object was read from.
+    pub source: String,
+    /// The object's body in the trial (`mesh` or `hulls`) and its mass.
+    pub body: BodyKind,
+    pub object_mass_kg: f64,
     pub method: &'static str,
     pub criterion: Criterion,
     pub poses: usize,
@@ -204,6 +209,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 let tally = Tally::of(&results, criterion);
                 rows.push(Row {
                     object: name.clone(),
+                    source: source.clone(),
+                    body: prepared.scene.object.kind,
+                    object_mass_kg: prepared.scene.object.mass_kg,
                     method: method.as_str(),
                     criterion,
                     poses: tally.poses,
@@ -395,6 +403,9 @@ mod tests {
     fn row(object: &str, method: &'static str, successes: usize, poses: usize) -> Row {
         Row {
             object: object.into(),
+            source: format!("{object}.stl"),
+            body: BodyKind::Mesh,
+            object_mass_kg: 0.1,
             method,
             criterion: Criterion::Release,
             poses,
