@@ -58,11 +58,10 @@ impl TrialWorld {
         // Clustering merges the manifolds of the object's convex parts; unclustered, fewer
         // trials meet the false deep contacts described at `deepest_overlap`.
         world.integration_parameters.contact_clustering = false;
-        let stiffer = (config.time_step_s / solver.dt) as f32;
         world.integration_parameters.contact_softness.natural_frequency =
-            config.contact_natural_frequency_hz as f32 * stiffer;
+            config.contact_natural_frequency_hz as f32;
         world.integration_parameters.static_contact_softness.natural_frequency =
-            config.fixed_contact_natural_frequency_hz as f32 * stiffer;
+            config.fixed_contact_natural_frequency_hz as f32;
         let hand = build_hand(&mut world, config);
         let hand_from_object = object_from_hand.inverse();
         let object = world.insert_body(
@@ -252,9 +251,7 @@ impl TrialWorld {
 /// Run one trial of `scene` with the hand at `object_from_hand`. An invalid trial is a numerical
 /// failure (a fingertip pushed through a thin wall, a body flung), so it runs again with twice
 /// the solver iterations, then also at half the time step and so on, up to `invalid_reruns`
-/// times; the last run is the result. A finer step takes contacts as many times stiffer (the
-/// same natural frequency per step: at 5 ms, 300 Hz and above jitter), since most invalid
-/// trials are a finger pressed through a thin wall of the object.
+/// times; the last run is the result.
 pub fn run(scene: &Scene, object_from_hand: &PoseF64) -> TrialResult {
     let base = Solver { dt: scene.config.time_step_s, iterations: scene.config.solver_iterations };
     let mut result = run_with(scene, object_from_hand, base);
