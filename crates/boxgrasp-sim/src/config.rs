@@ -291,7 +291,7 @@ impl SimulationConfig {
                         ));
                     }
                 }
-                if !(a.limit_deg[0] <= a.limit_deg[1]) {
+                if a.limit_deg[0] > a.limit_deg[1] || a.limit_deg.iter().any(|v| !v.is_finite()) {
                     return Err(format!(
                         "finger {}: abduction limit_deg must be [low, high]",
                         f.name

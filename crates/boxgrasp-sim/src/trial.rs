@@ -223,10 +223,9 @@ impl TrialWorld {
                 object.position(),
                 object.shape(),
                 0.0,
-            ) {
-                if -contact.dist > deepest.0 {
-                    deepest = (-contact.dist, name);
-                }
+            ) && -contact.dist > deepest.0
+            {
+                deepest = (-contact.dist, name);
             }
         }
         deepest

@@ -364,6 +364,7 @@ pub fn table_markdown(
         text += &format!("| {object} |");
         for (m, c, ejected) in &columns {
             match rows.iter().find(|r| r.object == object && r.method == *m && r.criterion == *c) {
+                Some(r) if r.poses == 0 => text += " no poses |",
                 Some(r) if *ejected => {
                     text += &format!(" {} of {} |", r.ejected_successes, r.successes);
                 }
