@@ -346,7 +346,7 @@ fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialR
     let closing = ClosingState {
         origin_speed_m_s: f64::from(w.origin_speed()),
         com_speed_m_s: com_speed,
-        ejected: links.is_empty() && com_speed > config.ejected_min_speed_m_s,
+        ejected: is_ejected(config, links.len(), com_speed),
         links_touching: links.iter().map(|s| s.to_string()).collect(),
     };
     let closed_pose = w.object_pose();
@@ -419,6 +419,11 @@ fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialR
     result
 }
 
+/// No link touches the object and it still moves: the hand knocked it away.
+fn is_ejected(config: &crate::config::SimulationConfig, links: usize, com_speed_m_s: f64) -> bool {
+    links == 0 && com_speed_m_s > config.ejected_min_speed_m_s
+}
+
 /// The authors' rule: the origin's speed strictly between 0 and the limit (an object the hand
 /// never touched stays at exactly 0 without gravity, and fails).
 fn judge_authors(
@@ -484,5 +489,44 @@ fn judge(
                 (Outcome::Success, None)
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::SimulationConfig;
+
+    #[test]
+    fn each_criterion_fails_for_its_own_reason() {
+        let c = SimulationConfig::softhand().unwrap();
+        let outcome = |criterion, displacement, rotation_deg: f64, speed, links| {
+            judge(criterion, &c, displacement, rotation_deg.to_radians(), speed, links).0
+        };
+        use Criterion::{Authors, Lift, Release};
+        use Outcome::{Failure, Success};
+        // The authors' rule: strictly between 0 and 0.05 m/s, whatever touches.
+        assert_eq!(outcome(Authors, 0.0, 0.0, 0.0, 3), Failure, "never touched");
+        assert_eq!(outcome(Authors, 0.0, 0.0, 0.01, 0), Success, "no contact check");
+        assert_eq!(outcome(Authors, 0.0, 0.0, 0.05, 3), Failure);
+        // Release: slow and still touched.
+        assert_eq!(outcome(Release, 0.3, 90.0, 0.01, 1), Success);
+        assert_eq!(outcome(Release, 0.0, 0.0, 0.01, 0), Failure);
+        assert_eq!(outcome(Release, 0.0, 0.0, 0.06, 3), Failure);
+        // Lift: in place, not turned, two links.
+        assert_eq!(outcome(Lift, 0.019, 14.9, 1.0, 2), Success);
+        assert_eq!(outcome(Lift, 0.021, 0.0, 0.0, 5), Failure);
+        assert_eq!(outcome(Lift, 0.0, 15.1, 0.0, 5), Failure);
+        assert_eq!(outcome(Lift, 0.0, 0.0, 0.0, 1), Failure);
+        let reason = judge(Lift, &c, 0.0, 0.0, 0.0, 1).1.unwrap();
+        assert!(reason.contains("1 hand links") && reason.contains("at least 2"), "{reason}");
+    }
+
+    #[test]
+    fn an_object_is_ejected_when_untouched_and_moving() {
+        let c = SimulationConfig::softhand().unwrap();
+        assert!(is_ejected(&c, 0, 0.02));
+        assert!(!is_ejected(&c, 1, 0.5), "touched");
+        assert!(!is_ejected(&c, 0, 0.005), "at rest");
     }
 }

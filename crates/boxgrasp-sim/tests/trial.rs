@@ -295,3 +295,24 @@ fn the_hand_file_refuses_zero_negative_or_nan_dynamics_with_the_field_named() {
     let e = SimulationConfig::from_table("h", table).unwrap_err().to_string();
     assert!(e.contains("axes_mm") && e.contains("pairs"), "{e}");
 }
+
+#[test]
+fn a_small_object_flicked_by_the_fingertips_is_ejected_and_the_authors_rule_still_counts_it() {
+    // A 12 mm cylinder 30 mm long lying under the fingertips' path: the closing tips knock it
+    // off; at 3 s nothing touches it and it drifts, slowly enough for the authors' rule.
+    let radius = 0.012;
+    let object = boxgrasp_sim::fixtures::lying_cylinder(radius, 0.03, 16);
+    let engine = RapierEngine;
+    let prepared = engine.prepare(&object, &hand(None), &TrialSettings::default()).unwrap();
+    let r = engine.run(
+        &prepared.scene,
+        &boxgrasp_sim::fixtures::pose_above_lying_cylinder(radius, 0.10, 0.005),
+    );
+    let closing = r.after_closing.as_ref().unwrap();
+    assert!(closing.ejected && closing.links_touching.is_empty(), "{r:#?}");
+    assert!(closing.com_speed_m_s > 0.01 && closing.origin_speed_m_s < 0.05, "{r:#?}");
+    assert_eq!(r.get(Criterion::Authors).unwrap().outcome, Outcome::Success);
+    assert!(r.ejected());
+    assert_eq!(r.get(Criterion::Release).unwrap().outcome, Outcome::Failure);
+    assert_eq!(r.get(Criterion::Lift).unwrap().outcome, Outcome::Failure);
+}
