@@ -3,10 +3,9 @@
 //! sample of it, and `plan` on the 100,000 points (decomposition included, 200 poses).
 //!
 //! `cargo bench -p boxgrasp --bench planning`. Needs `../shared/data` beside the workspace
-//! (or `BOXGRASP_DATA=/path/to/shared/data`).
+//! (or `BOXGRASP_DATA=/path/to/shared/data`; see tests/support/shared_data.rs).
 
 use std::hint::black_box;
-use std::path::PathBuf;
 
 use boxgrasp::decomposition::{Decomposition, decompose, order_boxes};
 use boxgrasp::hand::{HandModel, load_hand};
@@ -17,19 +16,11 @@ use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// `../shared/data` beside the workspace, or `$BOXGRASP_DATA`.
-fn data_dir() -> PathBuf {
-    std::env::var_os("BOXGRASP_DATA").map(PathBuf::from).unwrap_or_else(|| {
-        PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data"))
-    })
-}
+#[path = "../tests/support/shared_data.rs"]
+mod shared_data;
 
 fn kettle(sample_points: Option<usize>) -> Option<Object> {
-    let path = data_dir().join("formats/kettle_binary_le.ply");
-    if !path.exists() {
-        eprintln!("skipped: {} not found", path.display());
-        return None;
-    }
+    let path = shared_data::shared_data("formats/kettle_binary_le.ply")?;
     let options =
         LoadOptions { units: Some(Units::Millimetres), up: UpAxis::Auto, sample_points, seed: 0 };
     Some(input::load(path.to_str()?, &options).expect("the kettle loads").object)

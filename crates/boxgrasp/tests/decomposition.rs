@@ -295,3 +295,13 @@ fn bad_input_gives_valid_output_or_a_clear_error() {
         );
     }
 }
+
+#[test]
+fn every_pacman_scan_is_found_the_mugs_a_folder_deeper_included() {
+    if pacman::laser_dir().is_none() {
+        return;
+    }
+    let objects = pacman::laser_objects();
+    let mugs = objects.iter().filter(|(_, p)| p.to_string_lossy().contains("9_Mug")).count();
+    assert_eq!((objects.len(), mugs), (29, 7), "{objects:?}");
+}

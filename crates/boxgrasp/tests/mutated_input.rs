@@ -1,8 +1,6 @@
 //! Readers never panic or hang on damaged files: every truncation and many single-byte changes
 //! of small valid files of each format, and truncations of the real kettle files.
 
-use std::path::Path;
-
 use boxgrasp::input::{FormatError, Records, obj, pcd, ply, shl, stl, xyz};
 
 type Reader = fn(&[u8]) -> Result<Records, FormatError>;
@@ -65,15 +63,12 @@ fn every_truncation_and_byte_change_of_small_files() {
     }
 }
 
+#[path = "support/shared_data.rs"]
+mod shared_data;
+
 #[test]
 fn truncated_real_files() {
-    let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/formats"));
-    let dir = std::env::var_os("BOXGRASP_DATA")
-        .map_or(dir.to_path_buf(), |d| Path::new(&d).join("formats"));
-    if !dir.is_dir() {
-        println!("skipped: {} not found", dir.display());
-        return;
-    }
+    let Some(dir) = shared_data::shared_data("formats") else { return };
     let readers: [(&str, Reader); 4] = [
         ("ply", ply::read_bytes),
         ("pcd", pcd::read_bytes),

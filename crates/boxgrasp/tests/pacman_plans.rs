@@ -1,19 +1,12 @@
 //! The default plan on the PaCMan laser scans of the paper's objects (pot, mug, plate, kettle):
 //! 200 poses, or fewer with the reasons counted, and every pose collision-free by brute force.
 
-use std::path::PathBuf;
-
 use boxgrasp::hand::load_hand;
 use boxgrasp::input::{self, LoadOptions, Units, UpAxis};
 use boxgrasp::planning::{self, PlanParams, Rejection, brute_force_check};
 
-/// `../shared/data/pacman/laser` beside the workspace, or under `$BOXGRASP_DATA`.
-fn pacman() -> PathBuf {
-    let root = std::env::var_os("BOXGRASP_DATA").map(PathBuf::from).unwrap_or_else(|| {
-        PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data"))
-    });
-    root.join("pacman/laser")
-}
+#[path = "support/shared_data.rs"]
+mod shared_data;
 
 const OBJECTS: [&str; 4] = [
     "11_Pot_with_lid/pot",
@@ -25,12 +18,9 @@ const OBJECTS: [&str; 4] = [
 #[test]
 fn the_default_plan_gives_200_poses_or_says_why_fewer() {
     let hand = load_hand("softhand-paper").unwrap();
+    let Some(laser) = shared_data::shared_data("pacman/laser") else { return };
     for name in OBJECTS {
-        let path = pacman().join(format!("{name}.ply"));
-        if !path.exists() {
-            eprintln!("skipped: {} not found", path.display());
-            return;
-        }
+        let path = laser.join(format!("{name}.ply"));
         let options =
             LoadOptions { units: Some(Units::Millimetres), up: UpAxis::Auto, ..Default::default() };
         let object = input::load(path.to_str().unwrap(), &options).unwrap().object;

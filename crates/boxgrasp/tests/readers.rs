@@ -1,22 +1,12 @@
 //! Every reader on the real files: the shared kettle in every format, and the PaCMan scans.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use boxgrasp::input::{self, LoadOptions, Units, UpAxis};
 
-/// `../shared/data/SUB` beside the workspace (or under `$BOXGRASP_DATA`), if it is there.
-fn data_dir(sub: &str) -> Option<PathBuf> {
-    let root = std::env::var_os("BOXGRASP_DATA").map(PathBuf::from).unwrap_or_else(|| {
-        Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data")).to_path_buf()
-    });
-    let dir = root.join(sub);
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        println!("skipped: {} not found", dir.display());
-        None
-    }
-}
+#[path = "support/shared_data.rs"]
+mod shared_data;
+use shared_data::shared_data as data_dir;
 
 /// The kettle's sum of x over its vertices, millimetres (formats/README.md).
 const KETTLE_SUM_X_MM: f64 = -189816.6459961161;

@@ -10,31 +10,26 @@ use boxgrasp::math::Vec3;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// `../shared/data/pacman/laser` beside the workspace (or beside the folder of worktrees that
-/// holds it), if present.
+#[path = "shared_data.rs"]
+mod shared_data;
+
+/// `shared/data/pacman/laser` (see [`shared_data::shared_data`]), if present.
 pub fn laser_dir() -> Option<PathBuf> {
-    let beside =
-        PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/pacman/laser"));
-    let above =
-        PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../../shared/data/pacman/laser"));
-    if beside.is_dir() {
-        Some(beside)
-    } else if above.is_dir() {
-        Some(above)
-    } else {
-        eprintln!("skipped: {} not found", beside.display());
-        None
-    }
+    shared_data::shared_data("pacman/laser")
 }
 
-/// Every `.ply` scan under the laser folder, sorted by path, as (name, path).
+/// Every `.ply` scan under the laser folder at any depth (the mugs are a folder deeper than the
+/// rest), sorted by path, as (name, path).
 pub fn laser_objects() -> Vec<(String, PathBuf)> {
     let Some(dir) = laser_dir() else { return Vec::new() };
     let mut found = Vec::new();
-    for entry in std::fs::read_dir(&dir).into_iter().flatten().flatten() {
-        for file in std::fs::read_dir(entry.path()).into_iter().flatten().flatten() {
-            let path = file.path();
-            if path.extension().is_some_and(|e| e == "ply") {
+    let mut folders = vec![dir];
+    while let Some(folder) = folders.pop() {
+        for entry in std::fs::read_dir(&folder).into_iter().flatten().flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                folders.push(path);
+            } else if path.extension().is_some_and(|e| e == "ply") {
                 let name = path.file_stem().unwrap().to_string_lossy().into_owned();
                 found.push((name, path));
             }
