@@ -4,30 +4,128 @@ use std::path::Path;
 
 use crate::error::{Error, Result};
 
-/// Write `bytes` to `path` atomically: into a temporary file beside it, then renamed over it, so
-/// that a reader never sees half a file and a failed write leaves nothing behind.
+/// Write `bytes` to `path` atomically: into a new temporary file beside it, then renamed over
+/// it, so that a reader never sees half a file and a failed write leaves nothing behind (the old
+/// file, if any, stays as it was).
+///
+/// The temporary file is created exclusively (`O_EXCL`: never through a link planted at its
+/// name, never over another file) under a name of this process, the time and a counter. `path`
+/// itself must be a regular file or not exist: a device, FIFO or folder is refused, so that
+/// `--out /dev/null` as root cannot replace the device with a file.
 ///
 /// # Errors
-/// The folder does not exist or is not writable.
+/// The folder does not exist or is not writable, or `path` is not a regular file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let io = |e: std::io::Error| Error::Io {
-        path: path.to_path_buf(),
-        message: format!("cannot write: {e}"),
-    };
+    use std::io::Write;
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+
+    let fail = |message: String| Error::Io { path: path.to_path_buf(), message };
+    let name = path.file_name().ok_or_else(|| fail("is not a file path".into()))?;
+    if let Ok(meta) = std::fs::metadata(path)
+        && !meta.is_file()
+    {
+        let kind =
+            if meta.is_dir() { "a folder" } else { "not a regular file (a device or FIFO?)" };
+        return Err(fail(format!("is {kind}: give the path of a file to write")));
+    }
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
-    let name = path.file_name().ok_or_else(|| Error::Io {
-        path: path.to_path_buf(),
-        message: "is not a file path".into(),
-    })?;
-    let tmp = dir.join(format!(".{}.tmp{}", name.to_string_lossy(), std::process::id()));
-    std::fs::write(&tmp, bytes).map_err(io)?;
-    std::fs::rename(&tmp, path).map_err(|e| {
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.subsec_nanos());
+    let (tmp, mut file) = loop {
+        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+        let tmp = dir.join(format!(
+            ".{}.{}-{nanos:09}-{n}.tmp",
+            name.to_string_lossy(),
+            std::process::id()
+        ));
+        match std::fs::OpenOptions::new().write(true).create_new(true).open(&tmp) {
+            Ok(file) => break (tmp, file),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && n < 1000 => continue,
+            Err(e) => return Err(fail(format!("cannot write: {e}"))),
+        }
+    };
+    let written = file.write_all(bytes).and_then(|()| file.sync_all());
+    drop(file);
+    if let Err(e) = written.and_then(|()| std::fs::rename(&tmp, path)) {
         let _ = std::fs::remove_file(&tmp);
-        io(e)
-    })
+        return Err(fail(format!("cannot write: {e}")));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn temp_dir(name: &str) -> std::path::PathBuf {
+        let dir =
+            std::env::temp_dir().join(format!("boxgrasp-output-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    fn leftovers(dir: &Path) -> Vec<String> {
+        std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.ends_with(".tmp"))
+            .collect()
+    }
+
+    #[test]
+    fn a_file_is_replaced_whole_and_no_temporary_file_is_left() {
+        let dir = temp_dir("replace");
+        let path = dir.join("out.json");
+        write_atomic(&path, b"old").unwrap();
+        write_atomic(&path, b"new").unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"new");
+        assert!(leftovers(&dir).is_empty());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_folder_or_a_fifo_is_refused_and_the_old_file_kept_on_failure() {
+        let dir = temp_dir("refuse");
+        let e = write_atomic(&dir, b"x").unwrap_err().to_string();
+        assert!(e.contains("folder"), "{e}");
+        let fifo = dir.join("fifo");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        if made.is_ok_and(|s| s.success()) {
+            let e = write_atomic(&fifo, b"x").unwrap_err().to_string();
+            assert!(e.contains("not a regular file"), "{e}");
+        }
+        // A folder that does not exist: nothing written, nothing left.
+        let e = write_atomic(&dir.join("missing/out.json"), b"x").unwrap_err().to_string();
+        assert!(e.contains("cannot write"), "{e}");
+        assert!(leftovers(&dir).is_empty());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_link_planted_where_a_temporary_file_could_go_is_not_followed() {
+        let dir = temp_dir("link");
+        let victim = dir.join("victim");
+        std::fs::write(&victim, b"precious").unwrap();
+        // Links at every name the old code would have used, and at this process's next names.
+        for n in 0..50 {
+            let _ = std::os::unix::fs::symlink(&victim, dir.join(format!(".out.json.tmp{n}")));
+        }
+        let _ = std::os::unix::fs::symlink(
+            &victim,
+            dir.join(format!(".out.json.tmp{}", std::process::id())),
+        );
+        write_atomic(&dir.join("out.json"), b"written").unwrap();
+        assert_eq!(std::fs::read(&victim).unwrap(), b"precious");
+        assert_eq!(std::fs::read(dir.join("out.json")).unwrap(), b"written");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
 
 mod plan_file;
