@@ -180,3 +180,27 @@ fn bad_criteria_and_masses_are_clear_errors() {
     assert!(err.contains("old name of `release`"), "{err}");
     assert!(String::from_utf8_lossy(&o.stdout).contains("release"));
 }
+
+#[test]
+fn a_grasps_file_naming_a_path_as_its_hand_is_refused_without_reading_it() {
+    let grasps = temp("mug-hand-path-grasps.json");
+    plan("builtin:mug", &grasps);
+    let secret = temp("secret.toml");
+    std::fs::write(&secret, "top secret line\n").unwrap();
+    let mut json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&grasps).unwrap()).unwrap();
+    json["hand"]["name"] = serde_json::Value::String(secret.to_str().unwrap().to_string());
+    std::fs::write(&grasps, json.to_string()).unwrap();
+    for command in ["simulate", "render"] {
+        let mut args = vec![command, "builtin:mug", "--grasps", grasps.to_str().unwrap()];
+        let png = temp("hand-path.png");
+        if command == "render" {
+            args.extend(["--out", png.to_str().unwrap()]);
+        }
+        let o = boxgrasp(&args);
+        assert_eq!(o.status.code(), Some(1), "{command}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains("not built in") && err.contains("--hand FILE"), "{command}: {err}");
+        assert!(!err.contains("top secret"), "{command}: {err}");
+    }
+}

@@ -89,8 +89,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut scene = match &args.grasps {
         Some(path) => {
             let plan = read_plan_file(path)?;
-            let hand_name = args.hand.clone().unwrap_or_else(|| plan.hand.name.clone());
-            let hand = boxgrasp::hand::load_hand(&hand_name)
+            let hand = super::trials::hand_of_plan(args.hand.as_deref(), &plan)
                 .with_context(|| format!("cannot draw the hand poses of {}", path.display()))?;
             let scene = Scene::from_plan_file(object, &plan, &hand)
                 .with_context(|| path.display().to_string())?;

@@ -3,7 +3,6 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use boxgrasp::hand;
 use boxgrasp::input::Object;
 use boxgrasp::output::{self, ObjectRecord, PlanFile};
 use boxgrasp::simulation::{BodyKind, Criterion, PhysicsEngine, Tally, TrialResult, TrialSettings};
@@ -132,8 +131,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let loaded = args.object.load()?;
     let object = &loaded.object;
     check_same_object(&plan, object)?;
-    let hand_name = args.hand.clone().unwrap_or_else(|| plan.hand.name.clone());
-    let hand = hand::load_hand(&hand_name)?;
+    let hand = trials::hand_of_plan(args.hand.as_deref(), &plan)?;
     let poses = plan.grasps.iter().map(trials::grasp_pose).collect::<anyhow::Result<Vec<_>>>()?;
     let criteria = trials::parse_criteria("--criterion", &args.criterion)?;
     let settings = TrialSettings {

@@ -80,6 +80,30 @@ pub fn grasp_pose(record: &GraspRecord) -> anyhow::Result<Pose> {
     Ok(Pose::new(q.normalize(), position))
 }
 
+/// The hand of a grasps file: `--hand` when given, else the built-in the plan names. The name
+/// in a file is never read as a path (a grasps file could name any file on the machine).
+///
+/// # Errors
+/// The plan names a hand that is not built in, and no `--hand` was given.
+pub fn hand_of_plan(
+    hand_arg: Option<&str>,
+    plan: &boxgrasp::output::PlanFile,
+) -> anyhow::Result<boxgrasp::hand::HandModel> {
+    if let Some(name_or_path) = hand_arg {
+        return Ok(boxgrasp::hand::load_hand(name_or_path)?);
+    }
+    let name = &plan.hand.name;
+    if boxgrasp::hand::preset_toml(name).is_none() {
+        let shown: String = name.chars().take(80).flat_map(char::escape_default).collect();
+        anyhow::bail!(
+            "the grasps were planned with the hand `{shown}`, which is not built in ({}): pass \
+             its hand file with --hand FILE",
+            boxgrasp::hand::PRESET_NAMES.join(", ")
+        );
+    }
+    Ok(boxgrasp::hand::load_hand(name)?)
+}
+
 /// A pool of `threads` workers (`None`: one per core).
 pub fn pool(threads: Option<usize>) -> anyhow::Result<rayon::ThreadPool> {
     if threads == Some(0) {
