@@ -209,8 +209,25 @@ impl SimulationConfig {
                 self.flexion.preload_n_m
             ));
         }
-        if self.time_step_s > 0.05 {
-            return Err(format!("time_step_s {} is too coarse (at most 0.05 s)", self.time_step_s));
+        // Ranges that keep one trial bounded in time and memory (and parry's VHACD from
+        // panicking on huge voxel grids): a value outside is a typo, not a setting.
+        let bounded = [
+            ("time_step_s", self.time_step_s, 1e-4, 0.05),
+            ("closing_s", self.closing_s, 0.0, 60.0),
+            ("hold_s", self.hold_s, 0.0, 60.0),
+            ("early_contact_s", self.early_contact_s, 0.0, 60.0),
+            ("solver_iterations", self.solver_iterations as f64, 1.0, 64.0),
+            ("vhacd_resolution", f64::from(self.vhacd_resolution), 8.0, 256.0),
+            ("vhacd_max_parts", self.vhacd_max_parts as f64, 1.0, 1024.0),
+            ("vhacd_concavity", self.vhacd_concavity, 0.0, 1.0),
+            ("contact_distance_m", self.contact_distance_m, 0.0, 0.05),
+            ("lift_gravity_m_s2", self.lift_gravity_m_s2, 0.0, 100.0),
+            ("lift_min_links", self.lift_min_links as f64, 0.0, 100.0),
+        ];
+        for (name, v, lo, hi) in bounded {
+            if !(v.is_finite() && (lo..=hi).contains(&v)) {
+                return Err(format!("{name} must be within [{lo}, {hi}], got {v}"));
+            }
         }
         if !(self.early_contact_distance_m.is_finite() && self.early_contact_distance_m >= 0.0) {
             return Err(format!(
@@ -224,9 +241,6 @@ impl SimulationConfig {
                 "invalid_reruns {} is too many (at most {MAX_INVALID_RERUNS})",
                 self.invalid_reruns
             ));
-        }
-        if self.solver_iterations == 0 {
-            return Err("solver_iterations must be at least 1".into());
         }
         if self.palm.size_mm.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
             return Err("palm.size_mm must be positive".into());
@@ -338,6 +352,14 @@ mod tests {
             ("fixed_contact_natural_frequency_hz", toml::Value::Float(-240.0)),
             ("early_contact_distance_m", toml::Value::Float(-0.001)),
             ("invalid_reruns", toml::Value::Integer(40)),
+            ("vhacd_resolution", toml::Value::Integer(4_000_000_000)),
+            ("vhacd_resolution", toml::Value::Integer(2000)),
+            ("solver_iterations", toml::Value::Integer(0)),
+            ("time_step_s", toml::Value::Float(1e-9)),
+            ("closing_s", toml::Value::Float(f64::INFINITY)),
+            ("hold_s", toml::Value::Float(1e6)),
+            ("hand_object_friction", toml::Value::Float(f64::NAN)),
+            ("object_table_friction", toml::Value::Float(f64::INFINITY)),
         ] {
             let mut table = base.clone();
             table.insert(field.into(), value);
