@@ -106,8 +106,11 @@ pub fn hand_of_plan(
 
 /// A pool of `threads` workers (`None`: one per core).
 pub fn pool(threads: Option<usize>) -> anyhow::Result<rayon::ThreadPool> {
-    if threads == Some(0) {
-        anyhow::bail!("--threads must be at least 1");
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if let Some(n) = threads
+        && !(1..=4 * cores).contains(&n)
+    {
+        anyhow::bail!("--threads {n}: give 1 to {} (4 per core of this machine)", 4 * cores);
     }
     Ok(rayon::ThreadPoolBuilder::new().num_threads(threads.unwrap_or(0)).build()?)
 }

@@ -215,13 +215,22 @@ pub fn plan_on_decomposition(
     plan_on_boxes(object, hand, params, standoff_m, decomposition, checker)
 }
 
+/// The most boxes, and poses per box, a plan takes (both well past any real use).
+pub const MAX_BOXES: usize = 10_000;
+pub const MAX_PER_BOX: usize = 100_000;
+/// The largest object planned on, metres.
+pub const MAX_OBJECT_SIZE_M: f64 = 100.0;
+
 fn validate(object: &Object, hand: &HandModel, params: &PlanParams) -> Result<()> {
     let parameter = |name, message: String| Err(Error::Parameter { name, message });
-    if params.boxes == 0 {
-        return parameter("boxes", "must be at least 1".into());
+    if !(1..=MAX_BOXES).contains(&params.boxes) {
+        return parameter("boxes", format!("{} must be within 1 to {MAX_BOXES}", params.boxes));
     }
-    if params.per_box == 0 {
-        return parameter("per_box", "must be at least 1".into());
+    if !(1..=MAX_PER_BOX).contains(&params.per_box) {
+        return parameter(
+            "per_box",
+            format!("{} must be within 1 to {MAX_PER_BOX}", params.per_box),
+        );
     }
     if let Some(d) = params.standoff_m
         && !(d.is_finite() && d >= 0.0)
@@ -234,8 +243,13 @@ fn validate(object: &Object, hand: &HandModel, params: &PlanParams) -> Result<()
     if params.tries_per_pose == 0 {
         return parameter("tries_per_pose", "must be at least 1".into());
     }
-    if params.surface_points == 0 || params.surface_rotations == 0 {
-        return parameter("surface_points", "points and rotations must be at least 1".into());
+    if !(1..=MAX_PER_BOX).contains(&params.surface_points)
+        || !(1..=360).contains(&params.surface_rotations)
+    {
+        return parameter(
+            "surface_points",
+            format!("points must be within 1 to {MAX_PER_BOX} and rotations within 1 to 360"),
+        );
     }
     if object.points.is_empty() {
         return Err(Error::Object {
@@ -245,6 +259,16 @@ fn validate(object: &Object, hand: &HandModel, params: &PlanParams) -> Result<()
     }
     let (lo, hi) = object.bounds();
     let size_m = (hi - lo).max_element();
+    // The x_t sweep goes in 1 mm steps along a box: past this, it would not end.
+    if size_m > MAX_OBJECT_SIZE_M {
+        return Err(Error::Planning {
+            message: format!(
+                "{} is {size_m:.3e} m across, larger than any object a hand grasps (at most \
+                 {MAX_OBJECT_SIZE_M} m): check the object's units (--units)",
+                object.source
+            ),
+        });
+    }
     if size_m < hand.finger_width_m {
         return Err(Error::Planning {
             message: format!(

@@ -305,3 +305,21 @@ fn thin_walls_standing_on_edge_are_taken_over_their_top_edge_fingers_inward() {
     let side = super::plan(&object, &plain, &PlanParams { boxes: 2, ..PlanParams::default() });
     assert!(side.unwrap().box_reports.iter().all(|r| r.alignment.upright));
 }
+
+#[test]
+fn counts_past_any_real_use_and_objects_kilometres_across_are_refused() {
+    let hand = load_hand("softhand-paper").unwrap();
+    let object = lying_box();
+    for params in [
+        PlanParams { boxes: usize::MAX, ..PlanParams::default() },
+        PlanParams { boxes: 1 << 63, ..PlanParams::default() },
+        PlanParams { per_box: 1_000_000_000, ..PlanParams::default() },
+        PlanParams { method: Method::Surface, surface_points: usize::MAX, ..PlanParams::default() },
+    ] {
+        let e = plan(&object, &hand, &params).unwrap_err().to_string();
+        assert!(e.contains("must be within"), "{e}");
+    }
+    let huge = object_of(lying_box().points.iter().map(|p| *p * 1e4).collect());
+    let e = plan(&huge, &hand, &PlanParams::default()).unwrap_err().to_string();
+    assert!(e.contains("larger than any object") && e.contains("--units"), "{e}");
+}
