@@ -66,3 +66,24 @@ fn an_unknown_criterion_or_object_is_refused_with_exit_code_1() {
     let o = boxgrasp(&["evaluate", "builtin:box", "--protocol", "theirs"]);
     assert_eq!(o.status.code(), Some(2), "a flag value clap refuses is a usage error");
 }
+
+#[test]
+fn a_bad_object_or_output_fails_before_the_first_trial() {
+    // The second object cannot be read: nothing is simulated for the first.
+    let o = boxgrasp(&["evaluate", "builtin:pot", "builtin:nothing"]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains("poses simulated"), "{err}");
+    assert!(err.contains("nothing"), "{err}");
+    let o = boxgrasp(&[
+        "simulate",
+        "builtin:mug",
+        "--grasps",
+        "/nonexistent/grasps.json",
+        "--out",
+        "/nonexistent-folder/results.json",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("does not exist"), "{err}");
+}

@@ -169,10 +169,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         decompose: decompose.clone(),
         ..TrialSettings::default()
     };
-    let mut rows = Vec::new();
+    // Every object read and prepared before the first trial: a bad file fails at once.
+    let mut objects = Vec::new();
     for text in &args.objects {
         let (name, source) = named_source(text);
-        let source = &source;
         let object_args = ObjectArgs {
             object: source.clone(),
             units: args.units,
@@ -180,14 +180,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             sample: None,
             sample_seed: 0,
         };
-        let loaded = object_args.load()?;
-        let object = &loaded.object;
+        let object = object_args.load()?.object;
         let prepared = engine
-            .prepare(object, &hand, &settings)
+            .prepare(&object, &hand, &settings)
             .with_context(|| format!("preparing the physics trial of {source}"))?;
         for w in &prepared.warnings {
             eprintln!("warning: {w}");
         }
+        objects.push((name, source, object, prepared.scene));
+    }
+    let mut rows = Vec::new();
+    for (name, source, object, scene) in &objects {
         let paper_boxes = if name == "colander" { 3 } else { 2 };
         let boxes = args.boxes.unwrap_or(if paper { paper_boxes } else { 5 });
         let per_box = args.per_box.unwrap_or(if paper { 20 } else { 40 });
@@ -204,14 +207,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 .with_context(|| format!("planning {} grasps of {source}", method.as_str()))?;
             let poses: Vec<_> = plan.grasps.iter().map(|g| g.object_from_hand).collect();
             let bar = trials::progress(poses.len(), &format!("{name} {}", method.as_str()));
-            let results = trials::run_all(&engine, &prepared.scene, &poses, &pool, &bar);
+            let results = trials::run_all(&engine, scene, &poses, &pool, &bar);
             for &criterion in &criteria {
                 let tally = Tally::of(&results, criterion);
                 rows.push(Row {
                     object: name.clone(),
                     source: source.clone(),
-                    body: prepared.scene.object.kind,
-                    object_mass_kg: prepared.scene.object.mass_kg,
+                    body: scene.object.kind,
+                    object_mass_kg: scene.object.mass_kg,
                     method: method.as_str(),
                     criterion,
                     poses: tally.poses,

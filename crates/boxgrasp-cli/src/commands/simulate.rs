@@ -120,8 +120,13 @@ pub fn check_same_object(plan: &PlanFile, object: &Object) -> anyhow::Result<()>
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
+    // Refused now, not after every trial.
     if let Some(path) = &args.scene {
         boxgrasp_render::check_scene_path(path)?;
+        output::check_writable(path)?;
+    }
+    if let Some(path) = &args.out {
+        output::check_writable(path)?;
     }
     let text = std::fs::read_to_string(&args.grasps)
         .with_context(|| format!("{}: cannot read the grasps file", args.grasps.display()))?;

@@ -58,6 +58,31 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     Ok(())
 }
 
+/// Check, before long work, that [`write_atomic`] can write `path`: its folder exists and it is
+/// a regular file or does not exist yet.
+///
+/// # Errors
+/// As [`write_atomic`] would, after the work.
+pub fn check_writable(path: &Path) -> Result<()> {
+    let fail = |message: String| Error::Io { path: path.to_path_buf(), message };
+    if let Ok(meta) = std::fs::metadata(path)
+        && !meta.is_file()
+    {
+        return Err(fail("is not a regular file: give the path of a file to write".into()));
+    }
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    if !dir.is_dir() {
+        return Err(fail(format!(
+            "cannot be written: its folder {} does not exist (create it first)",
+            dir.display()
+        )));
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -100,7 +125,11 @@ mod tests {
             let e = write_atomic(&fifo, b"x").unwrap_err().to_string();
             assert!(e.contains("not a regular file"), "{e}");
         }
-        // A folder that does not exist: nothing written, nothing left.
+        // A folder that does not exist: said before the work, and nothing written or left.
+        let e = check_writable(&dir.join("missing/out.json")).unwrap_err().to_string();
+        assert!(e.contains("does not exist"), "{e}");
+        assert!(check_writable(&dir).is_err());
+        check_writable(&dir.join("new.json")).unwrap();
         let e = write_atomic(&dir.join("missing/out.json"), b"x").unwrap_err().to_string();
         assert!(e.contains("cannot write"), "{e}");
         assert!(leftovers(&dir).is_empty());
