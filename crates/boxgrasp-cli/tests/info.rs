@@ -86,3 +86,20 @@ fn help_and_version() {
         assert!(help.contains(flag), "{flag} missing in info --help");
     }
 }
+
+#[test]
+fn up_takes_an_axis_with_its_sign_as_written_or_any_vector() {
+    let up = |value: &str| {
+        let o = boxgrasp(&["info", "builtin:box", "--json", "--up", value]);
+        assert_eq!(o.status.code(), Some(0), "{value}: {}", String::from_utf8_lossy(&o.stderr));
+        let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        json["up"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect::<Vec<_>>()
+    };
+    assert_eq!(up("-y"), [0.0, -1.0, 0.0]);
+    let v = up("0,-0.92,0.40");
+    assert!((v[1] - -0.92 / 0.92f64.hypot(0.4)).abs() < 1e-9, "{v:?}");
+    for bad in ["0,0,0", "1,2", "up"] {
+        let o = boxgrasp(&["info", "builtin:box", "--up", bad]);
+        assert_eq!(o.status.code(), Some(2), "{bad}");
+    }
+}

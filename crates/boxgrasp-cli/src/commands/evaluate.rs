@@ -58,7 +58,7 @@ pub struct Args {
     #[arg(long, value_enum)]
     pub units: Option<UnitsArg>,
     /// Up direction of the objects; `auto` finds the pose each rests in.
-    #[arg(long, default_value = "auto", value_parser = parse_up)]
+    #[arg(long, default_value = "auto", value_parser = parse_up, allow_hyphen_values = true)]
     pub up: UpAxis,
     /// Worker threads (default: one per core). Results do not depend on it.
     #[arg(long)]

@@ -11,8 +11,9 @@ pub struct ObjectArgs {
     /// Length unit of the file; default: guessed from its size (over 3 across: mm).
     #[arg(long, value_enum)]
     pub units: Option<UnitsArg>,
-    /// The object's up direction in the file's frame; `auto` finds the pose it rests in.
-    #[arg(long, default_value = "auto", value_parser = parse_up)]
+    /// The object's up direction in the file's frame: an axis (`-y`), a vector (`0,-0.92,0.40`),
+    /// or `auto` (the pose it rests in).
+    #[arg(long, default_value = "auto", value_parser = parse_up, allow_hyphen_values = true)]
     pub up: UpAxis,
     /// For a mesh: use this many area-weighted surface samples instead of its vertices.
     #[arg(long, value_name = "N")]

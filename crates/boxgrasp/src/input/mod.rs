@@ -39,8 +39,23 @@ pub enum UpAxis {
 impl std::str::FromStr for UpAxis {
     type Err = String;
 
-    /// `x`, `y`, `z`, `-x`, `-y`, `-z` or `auto`.
+    /// `x`, `y`, `z`, `-x`, `-y`, `-z`, `auto`, or any vector `X,Y,Z` (normalised).
     fn from_str(s: &str) -> std::result::Result<Self, String> {
+        if s.contains(',') {
+            let parts: Vec<f64> = s
+                .split(',')
+                .map(|p| p.trim().parse::<f64>())
+                .collect::<std::result::Result<_, _>>()
+                .map_err(|_| format!("`{s}` is not a vector X,Y,Z of three numbers"))?;
+            let v = match parts[..] {
+                [x, y, z] => Vec3::new(x, y, z),
+                _ => return Err(format!("`{s}` is not a vector X,Y,Z of three numbers")),
+            };
+            if !(v.is_finite() && v.length() > 1e-9) {
+                return Err(format!("`{s}` is not a direction: give a finite, non-zero vector"));
+            }
+            return Ok(UpAxis::Given(v.normalize()));
+        }
         Ok(match s.trim().to_ascii_lowercase().as_str() {
             "auto" => UpAxis::Auto,
             "x" | "+x" => UpAxis::Given(Vec3::X),
@@ -51,7 +66,7 @@ impl std::str::FromStr for UpAxis {
             "-z" => UpAxis::Given(Vec3::NEG_Z),
             other => {
                 return Err(format!(
-                    "`{other}` is not an up axis: use x, y, z, -x, -y, -z or auto"
+                    "`{other}` is not an up axis: use x, y, z, -x, -y, -z, auto or a vector X,Y,Z"
                 ));
             }
         })
