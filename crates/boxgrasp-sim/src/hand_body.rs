@@ -72,6 +72,16 @@ fn link_groups(config: &SimulationConfig, finger: usize, role: LinkRole) -> Inte
     InteractionGroups::new(member, filter, InteractionTestMode::And)
 }
 
+/// The friction hook runs on the links that have self-contacts (every one of their contacts
+/// passes through it, so the others skip it).
+fn self_contact_hooks(config: &SimulationConfig, role: LinkRole) -> ActiveHooks {
+    if config.hand_self_contacts && role != LinkRole::Other {
+        ActiveHooks::MODIFY_SOLVER_CONTACTS
+    } else {
+        ActiveHooks::empty()
+    }
+}
+
 #[derive(Clone, Copy, PartialEq)]
 enum LinkRole {
     Palm,
@@ -149,7 +159,7 @@ pub fn build_hand(world: &mut PhysicsWorld, config: &SimulationConfig) -> HandBo
     let palm_collider = ColliderBuilder::cuboid(palm_half.x, palm_half.y, palm_half.z)
         .translation(mm(config.palm.center_mm))
         .collision_groups(link_groups(config, 0, LinkRole::Palm))
-        .active_hooks(ActiveHooks::MODIFY_SOLVER_CONTACTS)
+        .active_hooks(self_contact_hooks(config, LinkRole::Palm))
         .friction(friction)
         .friction_combine_rule(CoefficientCombineRule::Min);
     let palm_collider = world.insert_collider(palm_collider, Some(palm));
@@ -277,7 +287,7 @@ fn add_finger(
         .position(Pose::from_parts(Vector::ZERO, rotation))
         .mass(phalanx.mass_kg as f32)
         .collision_groups(link_groups(config, finger_index, role))
-        .active_hooks(ActiveHooks::MODIFY_SOLVER_CONTACTS)
+        .active_hooks(self_contact_hooks(config, role))
         .friction(config.hand_object_friction as f32)
         .friction_combine_rule(CoefficientCombineRule::Min);
         let name = format!("{}_{}", finger.name, phalanx.name);
