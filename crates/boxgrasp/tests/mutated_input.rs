@@ -80,12 +80,22 @@ fn truncated_real_files() {
         let extension = path.extension().and_then(|e| e.to_str()).unwrap_or("");
         let Some((_, read)) = readers.iter().find(|(e, _)| *e == extension) else { continue };
         let bytes = std::fs::read(&path).unwrap();
+        // A format that states its counts (every PLY and PCD, binary STL) must refuse a cut file;
+        // OBJ and ASCII STL state none, so a cut at a line end is a smaller valid file.
+        let ascii_stl = extension == "stl" && bytes.starts_with(b"solid");
+        let counted = extension != "obj" && !ascii_stl;
         for k in 1..12 {
             let length = bytes.len() * k / 12;
-            let _ = read(&bytes[..length]);
+            let result = read(&bytes[..length]);
+            if counted {
+                assert!(result.is_err(), "{} cut to {length} bytes was read", path.display());
+            }
         }
         for length in [10, 100, 300, 500] {
-            let _ = read(&bytes[..length.min(bytes.len())]);
+            let result = read(&bytes[..length.min(bytes.len())]);
+            if counted && length < bytes.len() {
+                assert!(result.is_err(), "{} cut to {length} bytes was read", path.display());
+            }
         }
     }
 }
