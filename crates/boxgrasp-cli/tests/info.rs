@@ -69,8 +69,9 @@ fn bad_input_is_one_line_and_a_failing_exit_code() {
         assert!(message.starts_with("error: ") && message.contains(path), "{message}");
         assert!(message.contains(expected), "{message}");
     }
+    // A flag value clap refuses is a usage error: exit code 2.
     let output = boxgrasp(&["info", "builtin:mug", "--up", "sideways"]);
-    assert!(!output.status.success());
+    assert_eq!(output.status.code(), Some(2));
     assert!(stderr(&output).contains("not an up axis"));
 }
 

@@ -74,7 +74,7 @@ fn grasps_of_another_object_are_refused() {
     let grasps = temp("box-grasps.json");
     plan("builtin:box", &grasps);
     let o = boxgrasp(&["simulate", "builtin:mug", "--grasps", grasps.to_str().unwrap()]);
-    assert!(!o.status.success());
+    assert_eq!(o.status.code(), Some(1));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("another object"), "{err}");
 }
@@ -152,7 +152,7 @@ fn a_point_cloud_is_simulated_as_the_hulls_of_its_boxes() {
         "--body",
         "mesh",
     ]);
-    assert!(!o.status.success());
+    assert_eq!(o.status.code(), Some(1));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("mesh") && err.contains("STL") && err.contains("--body hulls"), "{err}");
 }
@@ -163,14 +163,14 @@ fn bad_criteria_and_masses_are_clear_errors() {
     plan("builtin:mug", &grasps);
     let g = grasps.to_str().unwrap();
     let o = boxgrasp(&["simulate", "builtin:mug", "--grasps", g, "--criterion", "authors,grip"]);
-    assert!(!o.status.success());
+    assert_eq!(o.status.code(), Some(1));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
         err.contains("--criterion") && err.contains("grip") && err.contains("release"),
         "{err}"
     );
     let o = boxgrasp(&["simulate", "builtin:mug", "--grasps", g, "--mass", "0"]);
-    assert!(!o.status.success());
+    assert_eq!(o.status.code(), Some(1));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("mass must be positive"), "{err}");
     // The old name of `release` still runs, with a warning.
