@@ -31,8 +31,10 @@ fn main() {
         ..defaults
     };
     println!("settings: {search:?}");
-    println!("| object | fast (ms) | fast / exhaustive | pca / exhaustive | aabb / exhaustive |");
-    println!("|---|---|---|---|---|");
+    println!(
+        "| object | fast (ms) | fast (cm^3) | exhaustive (cm^3) | fast / exhaustive | pca / exhaustive | aabb / exhaustive |"
+    );
+    println!("|---|---|---|---|---|---|---|");
     let mut worst: f64 = 0.0;
     let mut total_ms = 0.0;
     for (name, path) in pacman::laser_objects() {
@@ -69,7 +71,9 @@ fn main() {
         worst = worst.max(fast / best);
         total_ms += fast_ms;
         println!(
-            "| {name} | {fast_ms:.1} | {:.4} | {:.3} | {:.3} |",
+            "| {name} | {fast_ms:.1} | {:.3} | {:.3} | {:.4} | {:.3} | {:.3} |",
+            fast * 1e6,
+            reference * 1e6,
             fast / best,
             pca / best,
             aabb / best
