@@ -82,6 +82,27 @@ proptest! {
             prop_assert!(rect.contains(*p, 1e-9 * 100.0));
         }
     }
+
+    #[test]
+    fn calipers_match_the_brute_force_rectangle_with_near_duplicate_vertices(raw in prop::collection::vec((-50i32..50, -50i32..50), 3..40), angle in 0.0f64..3.2, shift in 0usize..3) {
+        // Every hull vertex twice, the copy one ulp away: what projecting a CAD model's hull
+        // along one of its edges gives (issue 15). The exact 2D hull keeps many of the copies.
+        let rotation = Vec2::from_angle(angle);
+        let corners = convex_hull_2d(&raw.iter().map(|&(x, y)| rotation.rotate(Vec2::new(x as f64, y as f64) * 0.01)).collect::<Vec<_>>());
+        let mut points = corners.clone();
+        points.extend(corners.iter().map(|c| match shift {
+            0 => Vec2::new(c.x.next_up(), c.y),
+            1 => Vec2::new(c.x, c.y.next_down()),
+            _ => Vec2::new(c.x.next_down(), c.y.next_up()),
+        }));
+        let hull = convex_hull_2d(&points);
+        let rect = min_area_rectangle(&hull).unwrap();
+        let slow = min_area_rectangle_brute_force(&hull).unwrap();
+        prop_assert!((rect.area() - slow).abs() <= 1e-9 * (1.0 + slow), "{} vs {} on {} vertices", rect.area(), slow, hull.len());
+        for p in &points {
+            prop_assert!(rect.contains(*p, 1e-12));
+        }
+    }
 }
 
 proptest! {

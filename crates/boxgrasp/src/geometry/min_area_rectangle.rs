@@ -60,7 +60,10 @@ pub fn min_area_rectangle(hull: &[Vec2]) -> Option<Rectangle> {
     let origin = hull[0];
     let p: Vec<Vec2> = hull.iter().map(|v| *v - origin).collect();
     let next = |i: usize| if i + 1 == n { 0 } else { i + 1 };
-    let edge = |i: usize| (p[next(i)] - p[i]).normalize_or_zero();
+    // Edge vectors from the vertices as given: distinct vertices give a nonzero edge, with the
+    // direction it has on the polygon (`p` may round two close vertices onto one).
+    let edge_vector = |i: usize| hull[next(i)] - hull[i];
+    let edge = |i: usize| edge_vector(i).normalize_or_zero();
 
     // Caliper indices for edge 0: farthest along the edge (right), farthest from it (top),
     // farthest against it (left); the first of equal ones.
@@ -80,6 +83,21 @@ pub fn min_area_rectangle(hull: &[Vec2]) -> Option<Rectangle> {
             (left, best_left) = (i, l);
         }
     }
+    // Move a caliper on while the edge leaving it still heads `toward` (on a convex polygon the
+    // edges turn one way, so the first edge that does not marks the extreme vertex). The test is
+    // the sign of the edge's own component, exact up to rounding relative to the edge's length;
+    // comparing the two vertices' rounded projections instead ties on vertices a few ulps apart
+    // (an edge along the direction of projection, on CAD-like input) and stalls the caliper
+    // short of the extreme, giving a rectangle too small to hold the polygon (issue 15).
+    let advance = |caliper: &mut usize, toward: Vec2| {
+        for _ in 0..n {
+            if edge_vector(*caliper).dot(toward) > 0.0 {
+                *caliper = next(*caliper);
+            } else {
+                break;
+            }
+        }
+    };
 
     // The best edge so far: (area, edge direction, [lo u, hi u, lo v, hi v]).
     let mut best: Option<(Real, Vec2, [Real; 4])> = None;
@@ -89,34 +107,10 @@ pub fn min_area_rectangle(hull: &[Vec2]) -> Option<Rectangle> {
             continue;
         }
         let normal = e.perp();
-        // Advance each caliper while the next vertex is farther (unimodal on a convex polygon).
-        let mut hi_u = p[right].dot(e);
-        for _ in 0..n {
-            let ahead = p[next(right)].dot(e);
-            if ahead > hi_u {
-                (right, hi_u) = (next(right), ahead);
-            } else {
-                break;
-            }
-        }
-        let mut hi_v = p[top].dot(normal);
-        for _ in 0..n {
-            let ahead = p[next(top)].dot(normal);
-            if ahead > hi_v {
-                (top, hi_v) = (next(top), ahead);
-            } else {
-                break;
-            }
-        }
-        let mut lo_u = p[left].dot(e);
-        for _ in 0..n {
-            let ahead = p[next(left)].dot(e);
-            if ahead < lo_u {
-                (left, lo_u) = (next(left), ahead);
-            } else {
-                break;
-            }
-        }
+        advance(&mut right, e);
+        advance(&mut top, normal);
+        advance(&mut left, -e);
+        let (hi_u, hi_v, lo_u) = (p[right].dot(e), p[top].dot(normal), p[left].dot(e));
         let lo_v = p[i].dot(normal);
         let area = (hi_u - lo_u) * (hi_v - lo_v);
         if best.is_none_or(|(a, ..)| area < a) {
@@ -195,5 +189,59 @@ mod tests {
         let fast = min_area_rectangle(&polygon).unwrap().area();
         let slow = min_area_rectangle_brute_force(&polygon).unwrap();
         assert!((fast - slow).abs() <= 1e-12 * slow, "{fast} vs {slow}");
+    }
+
+    #[test]
+    fn issue_15_calipers_stall_on_a_near_duplicate_vertex() {
+        // The shadow outline of builtin:mug's hull along a wall normal, d = (-0.0654, 0.9979, 0)
+        // (normalised coordinates): vertices 1 and 2 are 5.6e-17 apart (two hull vertices on a
+        // line along d, projected). Comparing rounded projections, the left caliper tied on
+        // them and stalled for six edges, and the rectangle (0.710) left out 27 vertices.
+        let polygon: Vec<Vec2> = [
+            (-0.5236104788198866, 0.3602262957397133),
+            (-0.4721119518670187, -0.42548939184973833),
+            (-0.47211195186701865, -0.42548939184973833),
+            (-0.4667459402589979, -0.4251376848674419),
+            (-0.4198180751271546, -0.4220618700841745),
+            (-0.3947915203873292, -0.42042154302419127),
+            (-0.25952260007076644, -0.41155554957536533),
+            (0.10282089938486869, -0.38780630189245185),
+            (0.14974876451671199, -0.3847304871091844),
+            (0.15511477612473268, -0.3843787801268879),
+            (0.35410392510874944, -0.26855005645122537),
+            (0.37883995635243184, -0.2538045936003815),
+            (0.4019017089100372, -0.2365483569191157),
+            (0.42303651339456244, -0.21697040934760803),
+            (0.44201281246533275, -0.19528525097640073),
+            (0.4586226978186833, -0.17173046893851962),
+            (0.4726841880748404, -0.14656413435512694),
+            (0.48404322260400195, -0.12006197485431239),
+            (0.4925753494468354, -0.09251435364150032),
+            (0.49818708883618856, -0.06422308821940867),
+            (0.5008169573809793, -0.03549814361232986),
+            (0.5004361416910961, -0.006654236324460085),
+            (0.4970488140629275, 0.02199261375997929),
+            (0.49069208676681214, 0.0501285457567241),
+            (0.4814356054372367, 0.0774452965069958),
+            (0.4693807860206913, 0.103643577973177),
+            (0.45465970364133673, 0.12843635630118108),
+            (0.4374336455583057, 0.15155199662342428),
+            (0.41789134406874046, 0.17273723914727718),
+            (0.39624690871725005, 0.19175997392235156),
+            (0.1036162491718647, 0.40133690746256373),
+            (0.09825023756384392, 0.4009852004802673),
+            (-0.0027737746357799284, 0.3943637368932152),
+            (-0.271311325425991, 0.37676285591850206),
+            (-0.34900237976339527, 0.3716707151874618),
+            (-0.49187190794144814, 0.36230655157989305),
+        ]
+        .iter()
+        .map(|&(x, y)| Vec2::new(x, y))
+        .collect();
+        assert_eq!(convex_hull_2d(&polygon), polygon, "the input is its own exact hull");
+        let rect = min_area_rectangle(&polygon).unwrap();
+        let slow = min_area_rectangle_brute_force(&polygon).unwrap();
+        assert!((rect.area() - slow).abs() <= 1e-12 * slow, "{} vs {slow}", rect.area());
+        assert!(polygon.iter().all(|p| rect.contains(*p, 1e-12)));
     }
 }
