@@ -168,7 +168,32 @@ fn search_axes(
             let shadow = HullShadow::new(&hull.vertices, &hull.triangles);
             let coarse = shadow.search(search, pca_axes);
             // A reduced cloud is polished later, on a second reduction around the frame found.
-            Some(if polish { shadow.polish(coarse, search) } else { coarse })
+            if !polish {
+                return Some(coarse);
+            }
+            if hull.vertices.len() >= SMALL_HULL_VERTICES {
+                return Some(shadow.polish(coarse, search));
+            }
+            // A small hull's facets are few and can all miss the basin of the best box (a
+            // 5-point cloud came out 1.8% above the exhaustive search): polish also from the
+            // best boxes along directions spread over the sphere, cheap on so few vertices.
+            let mut scratch = Scratch::default();
+            let mut spread: Vec<(Real, Mat3)> = fibonacci_hemisphere(SMALL_HULL_DIRECTIONS)
+                .filter_map(|d| shadow.box_along(d, &mut scratch))
+                .collect();
+            spread.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let starts =
+                std::iter::once(coarse).chain(spread.iter().take(SMALL_HULL_STARTS).map(|s| s.1));
+            let mut best: Option<(Real, Mat3)> = None;
+            for start in starts {
+                let axes = shadow.polish(start, search);
+                let volume =
+                    shadow.box_along(axes.x_axis, &mut scratch).map_or(Real::INFINITY, |b| b.0);
+                if best.is_none_or(|(v, _)| volume < v) {
+                    best = Some((volume, axes));
+                }
+            }
+            best.map(|(_, axes)| axes)
         }
         // No 3D hull: the points are (nearly) coplanar or collinear. The thinnest direction is
         // the plane's normal; the best box is the minimum-area rectangle in that plane.
@@ -182,6 +207,24 @@ fn search_axes(
             Some(Mat3::from_cols(a, normal.cross(a), normal))
         }
     }
+}
+
+/// Hulls with fewer vertices than this are also searched from [`SMALL_HULL_DIRECTIONS`]
+/// directions spread over the sphere, polished from the best [`SMALL_HULL_STARTS`] of them.
+const SMALL_HULL_VERTICES: usize = 64;
+const SMALL_HULL_DIRECTIONS: usize = 128;
+const SMALL_HULL_STARTS: usize = 3;
+
+/// `n` unit directions spread evenly over the upper hemisphere (a Fibonacci lattice; a box
+/// axis and its opposite give the same box).
+fn fibonacci_hemisphere(n: usize) -> impl Iterator<Item = Vec3> {
+    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    (0..n).map(move |i| {
+        let z = 1.0 - (i as Real + 0.5) / n as Real;
+        let r = (1.0 - z * z).sqrt();
+        let phi = golden * i as Real;
+        Vec3::new(r * phi.cos(), r * phi.sin(), z)
+    })
 }
 
 /// Indices of the points the hull is built from: all of them for small clouds, else the lowest
