@@ -11,9 +11,10 @@
 //! let mug = input::load("builtin:mug", &input::LoadOptions::default())?.object;
 //! let softhand = hand::load_hand("softhand-paper")?;
 //! let plan = planning::plan(&mug, &softhand, &planning::PlanParams::default())?;
-//! // The mug is a handle and a body: 40 collision-free poses on each.
-//! assert_eq!(plan.decomposition.leaves.len(), 2);
-//! assert_eq!(plan.grasps.len(), 80);
+//! // The mug is a handle, a body and three slabs of the body's wall: 40 collision-free poses
+//! // on each.
+//! assert_eq!(plan.decomposition.leaves.len(), 5);
+//! assert_eq!(plan.grasps.len(), 200);
 //! # Ok::<(), boxgrasp::Error>(())
 //! ```
 
