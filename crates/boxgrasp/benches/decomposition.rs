@@ -1,6 +1,6 @@
 //! Criterion benchmarks of issue 3: the whole decomposition of the PaCMan kettle (its 8041
 //! vertices), of 100k and 1M surface samples of its mesh, and the min-volume root box of 100k
-//! points. Run: `cargo bench -p boxgrasp --bench decomposition -- --warm-up-time 1
+//! points, and the resting pose (`--up auto`) of 100k and 1M points. Run: `cargo bench -p boxgrasp --bench decomposition -- --warm-up-time 1
 //! --measurement-time 3`.
 
 #[path = "../tests/support/pacman.rs"]
@@ -10,6 +10,7 @@ use std::hint::black_box;
 
 use boxgrasp::decomposition::{DecomposeParams, decompose};
 use boxgrasp::geometry::{min_volume_box, pca_box};
+use boxgrasp::input::resting_pose::resting_pose;
 use criterion::{Criterion, criterion_group, criterion_main};
 
 fn kettle() -> Option<pacman::Mesh> {
@@ -42,6 +43,13 @@ fn benches(c: &mut Criterion) {
     group
         .bench_function("kettle-100k/min-volume", |b| b.iter(|| min_volume_box(black_box(points))));
     group.bench_function("kettle-100k/pca", |b| b.iter(|| pca_box(black_box(points))));
+    group.finish();
+    // `--up auto` on a point cloud (no mesh: the centre of mass is the points' mean).
+    let mut group = c.benchmark_group("resting-pose");
+    group.sample_size(10);
+    for (name, points) in &clouds[1..] {
+        group.bench_function(*name, |b| b.iter(|| resting_pose(black_box(points), None).unwrap()));
+    }
     group.finish();
 }
 

@@ -227,6 +227,22 @@ fn fibonacci_hemisphere(n: usize) -> impl Iterator<Item = Vec3> {
     })
 }
 
+/// The points a hull of a large cloud is built from: the lowest and highest point of every
+/// column of three `grid_columns`^2 grids over the world axis pairs (all points when there are
+/// at most `grid_columns`^2 of them). The hull of these misses the cloud's by a second-order
+/// amount on smooth surfaces, which is all a facet search (the resting pose) needs.
+pub(crate) fn hull_candidate_points(points: &[Vec3], grid_columns: usize) -> Vec<Vec3> {
+    let search = MinVolumeSearch {
+        exact_hull_points: grid_columns * grid_columns,
+        ..MinVolumeSearch::default()
+    };
+    let reference = points.first().copied().unwrap_or(Vec3::ZERO);
+    hull_candidates(points, reference, Mat3::IDENTITY, grid_columns, &search)
+        .into_iter()
+        .map(|i| points[i as usize])
+        .collect()
+}
+
 /// Indices of the points the hull is built from: all of them for small clouds, else the lowest
 /// and highest point of every column of three `grid_columns`^2 grids over the axis pairs of
 /// `frame` (columns: axes). Every point extreme along a frame axis is kept, and on a smooth

@@ -13,6 +13,7 @@ mod symmetric_eigen;
 pub use convex_hull::{ConvexHull, convex_hull};
 pub use convex_hull_2d::{check_convex_hull_2d, convex_hull_2d, orient2d};
 pub use min_area_rectangle::{Rectangle, min_area_rectangle, min_area_rectangle_brute_force};
+pub(crate) use min_volume_box::hull_candidate_points;
 pub use min_volume_box::{
     MinVolumeSearch, min_volume_box, min_volume_box_bound, min_volume_box_with,
 };

@@ -19,7 +19,7 @@
 
 use std::collections::HashMap;
 
-use crate::geometry::convex_hull;
+use crate::geometry::{convex_hull, hull_candidate_points};
 use crate::input::TriMesh;
 use crate::math::{Vec2, Vec3};
 
@@ -71,29 +71,29 @@ pub fn resting_pose(points: &[Vec3], mesh: Option<&TriMesh>) -> Result<RestingPo
     let facets = group_facets(&hull, FACET_PLANE_TOLERANCE * size);
     let edges = edge_triangles(&hull);
     // The steadiest facet (largest tipping angle) that does not span a cavity, else the
-    // steadiest of all.
-    let mut steadiest: Option<(f64, Vec3)> = None;
-    let mut steadiest_over_cavity: Option<(f64, Vec3)> = None;
-    for facet in &facets {
-        let height = facet.offset - facet.normal.dot(centre_of_mass);
-        let margin = edge_distance(&hull, facet, &edges, centre_of_mass, size);
-        if height.is_nan() || height <= 0.0 || margin <= 0.0 {
-            continue;
-        }
-        let tipping_angle = margin.atan2(height);
-        let extent = facet.offset - min_height(points, facet.normal);
+    // steadiest of all. The cavity test reads every point, so facets are tried steadiest first
+    // and it stops at the first that passes.
+    let mut candidates: Vec<(f64, &Facet)> = facets
+        .iter()
+        .filter_map(|facet| {
+            let height = facet.offset - facet.normal.dot(centre_of_mass);
+            let margin = edge_distance(&hull, facet, &edges, centre_of_mass, size);
+            (!height.is_nan() && height > 0.0 && margin > 0.0)
+                .then(|| (margin.atan2(height), facet))
+        })
+        .collect();
+    candidates.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let over_cavity = |facet: &Facet| {
+        // The hull's vertices hold the extremes of the points: no pass over every point.
+        let extent = facet.offset - min_height(&hull.vertices, facet.normal);
         let depth = surface_depth(points, facet, centre_of_mass, CENTRE_RADIUS * size);
-        let slot = if depth <= CAVITY_FRACTION * extent {
-            &mut steadiest
-        } else {
-            &mut steadiest_over_cavity
-        };
-        if slot.is_none_or(|(angle, _)| tipping_angle > angle) {
-            *slot = Some((tipping_angle, facet.normal));
-        }
-    }
-    let (_, normal) = steadiest
-        .or(steadiest_over_cavity)
+        depth > CAVITY_FRACTION * extent
+    };
+    let normal = candidates
+        .iter()
+        .find(|(_, facet)| !over_cavity(facet))
+        .or(candidates.first())
+        .map(|(_, facet)| facet.normal)
         .ok_or("no hull facet can hold the object: pass --up")?;
     let up = -normal;
     Ok(RestingPose { up, support_height_m: min_height(points, up), note: None })
@@ -130,6 +130,11 @@ fn surface_depth(points: &[Vec3], facet: &Facet, centre_of_mass: Vec3, radius_m:
         .fold(f64::INFINITY, f64::min)
 }
 
+/// Columns per side of the grids that reduce a large cloud before its hull (see
+/// [`joggled_hull`]).
+const HULL_GRID_COLUMNS: usize = 64;
+const REDUCED_ABOVE_POINTS: usize = 50_000;
+
 /// Relative size of the joggle applied before the hull (see [`joggled_hull`]).
 const JOGGLE: f64 = 1e-7;
 
@@ -138,8 +143,18 @@ const JOGGLE: f64 = 1e-7;
 /// 30% of the object's size outside, on exactly degenerate inputs such as the rings of
 /// coplanar, cocircular vertices of a lathed mesh seen in a rotated frame; a joggle (qhull's
 /// `QJ` option) makes the input general and the hull correct to within the joggle.
+///
+/// A cloud of more than `REDUCED_ABOVE_POINTS` is first reduced to the extremes of grid
+/// columns (parry's hull costs the cloud's size per hull vertex: 1.6 s on a million points).
 fn joggled_hull(points: &[Vec3]) -> Option<TriMesh> {
     use rand::{RngExt, SeedableRng};
+    let reduced;
+    let points = if points.len() > REDUCED_ABOVE_POINTS {
+        reduced = hull_candidate_points(points, HULL_GRID_COLUMNS);
+        &reduced[..]
+    } else {
+        points
+    };
     let (lo, hi) = bounds(points);
     let amplitude = JOGGLE * (hi - lo).length();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0x6a6f_6767_6c65);
@@ -352,6 +367,23 @@ mod tests {
             assert!(pose.up.dot(Vec3::Z) > 0.9999, "{name}: up {:?}", pose.up);
             assert!(pose.support_height_m.abs() < 1e-6, "{name}: {}", pose.support_height_m);
         }
+    }
+
+    #[test]
+    fn a_large_cloud_reduced_before_its_hull_rests_as_the_whole_one() {
+        // 200k points of the built-in mug's surface, turned: past REDUCED_ABOVE_POINTS.
+        let turn =
+            crate::math::Quat::from_rotation_x(1.1) * crate::math::Quat::from_rotation_z(0.4);
+        let options = crate::input::LoadOptions {
+            sample_points: Some(200_000),
+            up: crate::input::UpAxis::Given(Vec3::Z),
+            ..Default::default()
+        };
+        let sampled = crate::input::load("builtin:mug", &options).unwrap().object.points;
+        assert!(sampled.len() > REDUCED_ABOVE_POINTS);
+        let turned: Vec<Vec3> = sampled.iter().map(|p| turn * *p).collect();
+        let pose = resting_pose(&turned, None).unwrap();
+        assert!(pose.up.dot(turn * Vec3::Z) > 0.999, "up {:?}", pose.up);
     }
 
     /// Regression: parry's quickhull left 3532 of the mug's vertices outside its "hull" in this
