@@ -172,6 +172,35 @@ fn same_output_every_run_and_whatever_the_threads() {
     }
 }
 
+/// 100k points: past the parallel paths of the cut search and the min-volume fit, which 3000
+/// points never reach.
+#[test]
+fn decompose_and_plan_of_100k_points_do_not_depend_on_the_threads() {
+    let points = shapes::pot_with_handle(100_000, 5);
+    let object = boxgrasp::input::Object {
+        source: "pot-100k".into(),
+        points: points.clone(),
+        mesh: None,
+        units_assumed: boxgrasp::input::Units::Metres,
+        units_guessed: false,
+        up: boxgrasp::math::Vec3::Z,
+        support_height_m: points.iter().map(|p| p.z).fold(f64::INFINITY, f64::min),
+        dropped_non_finite: 0,
+    };
+    let hand = boxgrasp::hand::load_hand("softhand-paper").unwrap();
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| {
+            let d = decompose(&points, &DecomposeParams::default()).unwrap();
+            let plan = boxgrasp::planning::plan(&object, &hand, &Default::default()).unwrap();
+            (d, plan.grasps)
+        })
+    };
+    let one = run(1);
+    assert!(one.0.leaves.len() > 1 && !one.1.is_empty());
+    assert_eq!(one, run(2));
+    assert_eq!(one, run(4));
+}
+
 #[test]
 fn tree_fields_are_breadth_first() {
     let points = shapes::pot_with_handle(4000, 2);
