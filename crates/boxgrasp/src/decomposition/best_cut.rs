@@ -495,10 +495,20 @@ mod tests {
             rows.sort_by_key(|r| r.0);
             let value = |k: usize| from_sortable_bits(rows[k].0);
             let (lowest, highest) = (value(0), value(n - 1));
-            let range = |rows: &[(u64, Real, Real)]| {
-                rows.iter().fold(Extremes::EMPTY.other, |acc, r| extend(acc, r.1, r.2))
-            };
-            let whole = range(&rows);
+            // Extremes of rows[..=k] and of rows[k..], for every k, in one pass each.
+            let mut prefixes = Vec::with_capacity(n);
+            let mut acc = Extremes::EMPTY.other;
+            for r in &rows {
+                acc = extend(acc, r.1, r.2);
+                prefixes.push(acc);
+            }
+            let mut suffixes = vec![Extremes::EMPTY.other; n];
+            let mut acc = Extremes::EMPTY.other;
+            for (k, r) in rows.iter().enumerate().rev() {
+                acc = extend(acc, r.1, r.2);
+                suffixes[k] = acc;
+            }
+            let whole = prefixes[n - 1];
             let face_areas = [0, 1].map(|f| (highest - lowest) * (whole[2 * f + 1] - whole[2 * f]));
             for k in 0..n - 1 {
                 let first_count = k + 1;
@@ -508,7 +518,7 @@ mod tests {
                 {
                     continue;
                 }
-                let (prefix, rest) = (range(&rows[..=k]), range(&rows[k + 1..]));
+                let (prefix, rest) = (prefixes[k], suffixes[k + 1]);
                 for (f, &face_axis) in others.iter().enumerate() {
                     let cost = (value(k) - lowest) * (prefix[2 * f + 1] - prefix[2 * f])
                         + (highest - value(k + 1)) * (rest[2 * f + 1] - rest[2 * f]);
@@ -561,6 +571,37 @@ mod tests {
                         "seed {seed}, min_points {min_points}, {cut_cost:?}"
                     );
                 }
+            }
+        }
+    }
+
+    /// At 3k points the 256-bucket cap is reached; past 20k the search runs in parallel, as on
+    /// every real scan.
+    #[test]
+    fn bucket_bounds_find_the_cut_of_the_full_sweep_on_large_clouds() {
+        use rand::{RngExt, SeedableRng};
+        for (seed, n) in [(1u64, 3_000), (2, 3_000), (3, 25_000), (4, 25_000), (5, 25_000)] {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let kind = seed % 3;
+            let mut points: Vec<Vec3> = (0..n)
+                .map(|_| {
+                    let p = Vec3::new(rng.random(), rng.random::<f64>() * 0.3, rng.random());
+                    match kind {
+                        1 => (p * 16.0).round() / 16.0,
+                        2 if rng.random_bool(0.3) => p * 0.1 + Vec3::new(0.7, 0.1, 0.0),
+                        _ => p,
+                    }
+                })
+                .collect();
+            if seed == 5 {
+                points.push(Vec3::new(40.0, 0.0, 0.0));
+            }
+            for cut_cost in [CutCost::Relative, CutCost::Absolute] {
+                assert_eq!(
+                    best_cut(&points, 3, cut_cost),
+                    best_cut_by_full_sweep(&points, 3, cut_cost),
+                    "seed {seed}, {n} points, {cut_cost:?}"
+                );
             }
         }
     }
