@@ -377,6 +377,54 @@ mod tests {
         }
     }
 
+    mod shared_data {
+        include!(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/support/shared_data.rs"));
+    }
+
+    /// quickhull must build the hull of every scan itself: a fallback to parry would pass the
+    /// hull tests while quickhull did nothing.
+    #[test]
+    fn quickhull_builds_the_hull_of_every_pacman_scan_without_the_fallback() {
+        let Some(dir) = shared_data::shared_data("pacman/laser") else { return };
+        let mut scans = Vec::new();
+        let mut folders = vec![dir];
+        while let Some(folder) = folders.pop() {
+            for entry in std::fs::read_dir(&folder).unwrap().flatten() {
+                let path = entry.path();
+                if path.is_dir() {
+                    folders.push(path);
+                } else if path.extension().is_some_and(|e| e == "ply") {
+                    scans.push(path);
+                }
+            }
+        }
+        assert_eq!(scans.len(), 29);
+        let options = crate::input::LoadOptions {
+            units: Some(crate::input::Units::Millimetres),
+            up: crate::input::UpAxis::Given(Vec3::Z),
+            ..Default::default()
+        };
+        let mut failed = Vec::new();
+        for path in &scans {
+            let points =
+                crate::input::load(path.to_str().unwrap(), &options).unwrap().object.points;
+            let (lo, hi) =
+                points.iter().fold((points[0], points[0]), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+            let scale = (hi - lo).max_element();
+            let normalised: Vec<Vec3> =
+                points.iter().map(|p| (*p - (lo + hi) * 0.5) / scale).collect();
+            if quickhull(&normalised).is_none() {
+                failed.push(path.file_name().unwrap().to_string_lossy().into_owned());
+            }
+        }
+        assert!(
+            failed.is_empty(),
+            "quickhull fell back on {} of {} scans: {failed:?}",
+            failed.len(),
+            scans.len()
+        );
+    }
+
     #[test]
     fn flat_points_have_no_hull() {
         let flat: Vec<Vec3> =

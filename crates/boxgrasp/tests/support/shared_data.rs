@@ -1,13 +1,13 @@
-//! The one place tests and benchmarks find `../shared/data`: under `$BOXGRASP_DATA`, else beside
-//! the workspace, else beside the folder of worktrees that holds it. Included with `#[path]`
-//! where `support/mod.rs` is not.
-#![allow(dead_code)]
+// The one place tests and benchmarks find `../shared/data`: under `$BOXGRASP_DATA`, else beside
+// the workspace, else beside the folder of worktrees that holds it. Included with `#[path]`, or
+// with `include!` by the library's unit tests (so plain comments, no inner attributes).
 
 use std::path::PathBuf;
 
 /// `shared/data/SUB`, if it is there. When it is not: under `CI=true` the calling test fails,
 /// saying where it looked (CI has `shared/` beside its clone, so a miss there is a broken setup,
 /// not a pass); elsewhere it prints a `skipped:` line and returns `None`.
+#[allow(dead_code)]
 pub fn shared_data(sub: &str) -> Option<PathBuf> {
     let manifest = env!("CARGO_MANIFEST_DIR");
     let candidates: Vec<PathBuf> = match std::env::var_os("BOXGRASP_DATA") {
