@@ -334,3 +334,46 @@ fn every_pacman_scan_is_found_the_mugs_a_folder_deeper_included() {
     let mugs = objects.iter().filter(|(_, p)| p.to_string_lossy().contains("9_Mug")).count();
     assert_eq!((objects.len(), mugs), (29, 7), "{objects:?}");
 }
+
+/// The boxes of every PaCMan scan under both settings, pinned: `tests/golden/pacman_boxes.txt`
+/// holds, per scan and setting, the leaf count and the root and leaf volumes (cm^3). A change
+/// of the decomposition shows here and is reviewed; `BOXGRASP_BLESS=1` rewrites the file.
+#[test]
+fn the_boxes_of_every_pacman_scan_match_the_golden_file() {
+    if pacman::laser_dir().is_none() {
+        return;
+    }
+    let mut text = String::from("# scan setting leaves root_cm3 leaf_volumes_cm3...\n");
+    for (name, path) in pacman::laser_objects() {
+        let points = pacman::read_scan(&path).vertices;
+        for (label, params) in
+            [("min-volume", DecomposeParams::default()), ("paper", DecomposeParams::paper())]
+        {
+            let d = decompose(&points, &params).unwrap();
+            let volumes: Vec<String> =
+                d.leaves.iter().map(|l| format!("{:.3}", l.oriented_box.volume() * 1e6)).collect();
+            text += &format!(
+                "{name} {label} {} {:.3} {}\n",
+                d.leaves.len(),
+                d.root.volume() * 1e6,
+                volumes.join(" ")
+            );
+        }
+    }
+    let golden = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/golden/pacman_boxes.txt");
+    if std::env::var("BOXGRASP_BLESS").is_ok_and(|v| v == "1") {
+        std::fs::write(golden, &text).unwrap();
+        return;
+    }
+    let expected =
+        std::fs::read_to_string(golden).expect("the golden file (BOXGRASP_BLESS=1 writes it)");
+    for (line, (want, got)) in expected.lines().zip(text.lines()).enumerate() {
+        assert_eq!(
+            want,
+            got,
+            "line {}: the decomposition changed (BOXGRASP_BLESS=1 to accept)",
+            line + 1
+        );
+    }
+    assert_eq!(expected.lines().count(), text.lines().count());
+}
