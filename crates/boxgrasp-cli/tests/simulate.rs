@@ -204,3 +204,29 @@ fn a_grasps_file_naming_a_path_as_its_hand_is_refused_without_reading_it() {
         assert!(!err.contains("top secret"), "{command}: {err}");
     }
 }
+
+#[test]
+fn update_grasps_ranks_the_poses_by_their_measured_quality() {
+    let grasps = temp("mug-ranked-grasps.json");
+    plan("builtin:mug", &grasps);
+    let before: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&grasps).unwrap()).unwrap();
+    let g = grasps.to_str().unwrap();
+    let o = boxgrasp(&["simulate", "builtin:mug", "--grasps", g, "--update-grasps"]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let after: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&grasps).unwrap()).unwrap();
+    let ranked = after["grasps"].as_array().unwrap();
+    assert_eq!(ranked.len(), before["grasps"].as_array().unwrap().len());
+    let qualities: Vec<f64> =
+        ranked.iter().map(|g| g["trial"]["quality"].as_f64().unwrap()).collect();
+    assert!(qualities.windows(2).all(|w| w[0] >= w[1]), "best first: {qualities:?}");
+    assert!(qualities.iter().all(|q| (0.0..=1.0).contains(q)));
+    for g in ranked {
+        assert_eq!(g["moveit_grasp"]["grasp_quality"], g["trial"]["quality"]);
+        assert_eq!(g["trial"]["outcomes"].as_array().unwrap().len(), 3, "all three criteria");
+    }
+    // Still a grasps file of this object: it simulates again.
+    let o = boxgrasp(&["simulate", "builtin:mug", "--grasps", g, "--criterion", "authors"]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+}

@@ -316,6 +316,11 @@ impl SimulationConfig {
         Ok(())
     }
 
+    /// The `lift` criterion's limits: displacement (m) and rotation (rad) in the palm.
+    pub fn lift_limits(&self) -> (f64, f64) {
+        (self.lift_max_displacement_m, self.lift_max_rotation_deg.to_radians())
+    }
+
     /// The synergy torque at time `t_s`, N m (the preload not included).
     pub fn flexion_torque_n_m(&self, t_s: f64) -> f64 {
         self.flexion.torque_max_n_m * (1.0 - (-t_s / self.flexion.time_constant_s).exp())

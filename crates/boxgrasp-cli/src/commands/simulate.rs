@@ -40,6 +40,10 @@ pub struct Args {
     /// Write the results as JSON here (default: only the summary is printed).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Rewrite the grasps file with each pose's outcomes and measured quality (also as the
+    /// `moveit_grasp`'s `grasp_quality`), best first, so that a robot tries the best poses first.
+    #[arg(long)]
+    pub update_grasps: bool,
     /// Also write a 3D scene of the points, boxes and poses coloured by the first criterion's
     /// outcome (glTF binary).
     #[arg(long, value_name = "PATH.glb")]
@@ -194,6 +198,21 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         ))?;
         boxgrasp_render::write_scene_glb(path, &scene)?;
         println!("wrote {}", path.display());
+    }
+    if args.update_grasps {
+        let limits = prepared.scene.config.lift_limits();
+        let mut updated = plan.clone();
+        for (g, result) in updated.grasps.iter_mut().zip(&results) {
+            let trial = output::GraspTrial::of(result, limits);
+            g.moveit_grasp["grasp_quality"] = serde_json::json!(trial.quality);
+            g.trial = Some(trial);
+        }
+        // Best first; equal qualities keep the planner's order.
+        let quality = |g: &output::GraspRecord| g.trial.as_ref().map_or(0.0, |t| t.quality);
+        updated.grasps.sort_by(|a, b| quality(b).total_cmp(&quality(a)));
+        let json = serde_json::to_string_pretty(&updated)? + "\n";
+        output::write_atomic(&args.grasps, json.as_bytes())?;
+        println!("updated {} (best pose first)", args.grasps.display());
     }
     if let Some(path) = &args.out {
         let file = ResultsFile {

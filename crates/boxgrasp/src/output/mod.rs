@@ -159,4 +159,6 @@ mod tests {
 
 mod plan_file;
 
-pub use plan_file::{BoxRecord, GraspRecord, HandRecord, ObjectRecord, PlanFile};
+pub use plan_file::{
+    BoxRecord, CriterionOutcome, GraspRecord, GraspTrial, HandRecord, ObjectRecord, PlanFile,
+};

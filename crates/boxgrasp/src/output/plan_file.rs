@@ -9,6 +9,7 @@ use crate::decomposition::BoxNode;
 use crate::input::{Object, Units};
 use crate::math::{Real, mat3_rows};
 use crate::planning::Grasp;
+use crate::simulation::{Criterion, CriterionResult, Outcome, TrialResult};
 
 /// What identifies the object a file was made from.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -90,6 +91,57 @@ pub struct GraspRecord {
     pub alpha_t_rad: Real,
     /// The same pose as a ROS `moveit_msgs/Grasp` (its field names only).
     pub moveit_grasp: serde_json::Value,
+    /// What the physics trial made of this pose (written by `simulate --update-grasps`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trial: Option<GraspTrial>,
+}
+
+/// A pose's trial outcomes and the quality measured from them.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GraspTrial {
+    /// In [0, 1]: see [`GraspTrial::of`].
+    pub quality: Real,
+    pub outcomes: Vec<CriterionOutcome>,
+}
+
+/// One criterion's outcome of a trial.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CriterionOutcome {
+    pub criterion: Criterion,
+    pub outcome: Outcome,
+}
+
+impl GraspTrial {
+    /// The outcomes of `result`, and its quality: the mean over the criteria run of a score
+    /// per criterion: 0 for a failure or an invalid run; 1 for a success, except that an
+    /// `authors` success whose object was ejected scores 0, and a `lift` success scores
+    /// `1 - 0.5 max(d / d_max, r / r_max)` by how far (`d`) and how much (`r`) the object moved
+    /// in the palm, against the criterion's limits (a still object 1, one at a limit 0.5).
+    pub fn of(result: &TrialResult, lift_limits: (Real, Real)) -> Self {
+        let (max_displacement_m, max_rotation_rad) = lift_limits;
+        let score = |c: &CriterionResult| match (c.criterion, c.outcome) {
+            (_, Outcome::Failure | Outcome::Invalid) => 0.0,
+            (Criterion::Authors, Outcome::Success) if result.ejected() => 0.0,
+            (Criterion::Lift, Outcome::Success) => {
+                let moved = (c.displacement_m / max_displacement_m)
+                    .max(c.rotation_rad / max_rotation_rad)
+                    .clamp(0.0, 1.0);
+                1.0 - 0.5 * moved
+            }
+            (_, Outcome::Success) => 1.0,
+        };
+        let quality = if result.criteria.is_empty() {
+            0.0
+        } else {
+            result.criteria.iter().map(score).sum::<Real>() / result.criteria.len() as Real
+        };
+        let outcomes = result
+            .criteria
+            .iter()
+            .map(|c| CriterionOutcome { criterion: c.criterion, outcome: c.outcome })
+            .collect();
+        Self { quality, outcomes }
+    }
 }
 
 impl GraspRecord {
@@ -105,6 +157,7 @@ impl GraspRecord {
             x_t_m: grasp.x_t_m,
             alpha_t_rad: grasp.alpha_t_rad,
             moveit_grasp: moveit,
+            trial: None,
         }
     }
 }
@@ -130,4 +183,57 @@ pub struct PlanFile {
     pub grasps: Vec<GraspRecord>,
     /// Rejected poses, counted by reason.
     pub rejections: BTreeMap<String, u64>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn result(outcomes: &[(Criterion, Outcome, f64)], ejected: bool) -> TrialResult {
+        TrialResult {
+            early_contact: false,
+            after_closing: Some(crate::simulation::ClosingState {
+                origin_speed_m_s: 0.01,
+                com_speed_m_s: 0.02,
+                links_touching: Vec::new(),
+                ejected,
+            }),
+            invalid_reason: None,
+            criteria: outcomes
+                .iter()
+                .map(|&(criterion, outcome, displacement_m)| CriterionResult {
+                    criterion,
+                    outcome,
+                    displacement_m,
+                    rotation_rad: 0.0,
+                    speed_m_s: 0.0,
+                    links_in_contact: 2,
+                    reason: None,
+                })
+                .collect(),
+            simulated_s: 7.0,
+            time_step_s: 0.005,
+            solver_iterations: 4,
+        }
+    }
+
+    #[test]
+    fn quality_is_the_mean_score_of_the_criteria_run() {
+        use Criterion::{Authors, Lift, Release};
+        use Outcome::{Failure, Invalid, Success};
+        let limits = (0.02, 15f64.to_radians());
+        let q = |outcomes: &[(Criterion, Outcome, f64)], ejected| {
+            GraspTrial::of(&result(outcomes, ejected), limits).quality
+        };
+        let all = [(Authors, Success, 0.0), (Release, Success, 0.0), (Lift, Success, 0.0)];
+        assert_eq!(q(&all, false), 1.0);
+        // A lift success at the displacement limit scores a half.
+        let slid = [(Authors, Success, 0.0), (Release, Success, 0.0), (Lift, Success, 0.02)];
+        assert!((q(&slid, false) - 2.5 / 3.0).abs() < 1e-12);
+        // An ejected object is no authors success.
+        assert_eq!(q(&[(Authors, Success, 0.0)], true), 0.0);
+        assert_eq!(q(&[(Authors, Success, 0.0), (Lift, Invalid, 0.0)], false), 0.5);
+        assert_eq!(q(&[(Release, Failure, 0.0)], false), 0.0);
+        assert_eq!(q(&[], false), 0.0);
+    }
 }
