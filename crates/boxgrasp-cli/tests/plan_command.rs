@@ -75,3 +75,24 @@ fn bad_input_is_a_clear_error() {
     let out = error_of(&["plan", "builtin:mug", "--out", "/no/such/dir/plan.json"]);
     assert!(out.contains("/no/such/dir/plan.json"), "{out}");
 }
+
+#[path = "../../boxgrasp/tests/support/shared_data.rs"]
+mod shared_data;
+
+#[test]
+fn a_plan_that_keeps_no_pose_exits_3_and_still_writes_its_file() {
+    // The PaCMan cup with the paper's PCA settings: its first two boxes (its base and its
+    // handle) take no collision-free hand pose.
+    let Some(laser) = shared_data::shared_data("pacman/laser") else { return };
+    let cup = laser.join("9_Mug/9_a_Ceramic_mugs/cyl_w_closed_handle.ply");
+    let out = std::env::temp_dir().join(format!("boxgrasp-no-grasps-{}.json", std::process::id()));
+    let args =
+        ["plan", cup.to_str().unwrap(), "--units", "mm", "--fit", "pca", "--criterion", "area"];
+    let output = boxgrasp(&[&args[..], &["--boxes", "2", "--out", out.to_str().unwrap()]].concat());
+    assert_eq!(output.status.code(), Some(3), "{}", String::from_utf8_lossy(&output.stderr));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("no pose was kept"));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert!(json["grasps"].as_array().unwrap().is_empty());
+    std::fs::remove_file(&out).unwrap();
+}

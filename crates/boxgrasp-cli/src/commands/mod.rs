@@ -9,3 +9,22 @@ pub mod plan;
 pub mod render;
 pub mod simulate;
 pub mod trials;
+
+/// A run that finished its work but must not exit 0: `main` prints the message and exits with
+/// the code (documented in the README).
+#[derive(Debug)]
+pub struct Exit {
+    pub code: u8,
+    pub message: String,
+}
+
+impl std::fmt::Display for Exit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for Exit {}
+
+/// Exit code of a plan that kept no pose (its file is written all the same).
+pub const NO_GRASPS: u8 = 3;

@@ -100,13 +100,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     match &args.out {
         Some(path) => {
             output::write_atomic(path, json.as_bytes())?;
-            emit(&mut std::io::stdout(), &format!("{summary}wrote {}\n", path.display()))
+            emit(&mut std::io::stdout(), &format!("{summary}wrote {}\n", path.display()))?;
         }
         None => {
             emit(&mut std::io::stderr(), &summary)?;
-            emit(&mut std::io::stdout(), &json)
+            emit(&mut std::io::stdout(), &json)?;
         }
     }
+    if plan.grasps.is_empty() {
+        let message = "no pose was kept (the reasons are above; the file is written)".into();
+        return Err(super::Exit { code: super::NO_GRASPS, message }.into());
+    }
+    Ok(())
 }
 
 /// Write `text`; a reader that went away (`| head`) is not an error.

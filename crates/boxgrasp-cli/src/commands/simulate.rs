@@ -214,6 +214,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         output::write_atomic(&args.grasps, json.as_bytes())?;
         println!("updated {} (best pose first)", args.grasps.display());
     }
+    if args.out.is_none() {
+        println!("  the results were not written: pass --out PATH to keep them");
+    }
     if let Some(path) = &args.out {
         let file = ResultsFile {
             boxgrasp_version: env!("CARGO_PKG_VERSION"),
