@@ -75,6 +75,52 @@ fn bad_input_is_one_line_and_a_failing_exit_code() {
     assert!(stderr(&output).contains("not an up axis"));
 }
 
+/// Issue 15 part 2: `--max-points` on every command that reads an object, and paths that are
+/// not regular files, refused as one line naming the file, exit code 1, without blocking.
+#[cfg(unix)]
+#[test]
+fn max_points_and_non_regular_files_are_one_line_errors() {
+    let dir = std::env::temp_dir().join(format!("boxgrasp-cli-bounds-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cloud = dir.join("tetra.xyz");
+    std::fs::write(&cloud, "0 0 0\n0.1 0 0\n0 0.1 0\n0 0 0.1\n").unwrap();
+    let cloud = cloud.to_str().unwrap();
+    let svg = dir.join("out.svg");
+    for args in [
+        vec!["info", cloud],
+        vec!["decompose", cloud],
+        vec!["plan", cloud],
+        vec!["render", cloud, "--out", svg.to_str().unwrap()],
+        vec!["evaluate", cloud],
+    ] {
+        let output = boxgrasp(&[&args[..], &["--max-points", "3"]].concat());
+        assert_eq!(output.status.code(), Some(1), "{args:?}");
+        let message = stderr(&output);
+        assert_eq!(message.lines().count(), 1, "{args:?}: {message}");
+        let expected = format!("error: {cloud}: line 4: more than 3 points");
+        assert!(message.starts_with(&expected), "{args:?}: {message}");
+        assert!(message.contains("--max-points N"), "{args:?}: {message}");
+    }
+    assert!(boxgrasp(&["info", cloud, "--max-points", "4"]).status.success());
+
+    let folder = dir.join("folder.ply");
+    std::fs::create_dir_all(&folder).unwrap();
+    let fifo = dir.join("pipe.pcd");
+    let _ = std::fs::remove_file(&fifo);
+    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    for (path, expected) in [
+        (folder.to_str().unwrap(), "a folder, not a regular file"),
+        (fifo.to_str().unwrap(), "a FIFO (named pipe), not a regular file"),
+        ("/dev/zero", "a character device, not a regular file"),
+    ] {
+        let output = boxgrasp(&["info", path]);
+        assert_eq!(output.status.code(), Some(1), "{path}");
+        let message = stderr(&output);
+        assert_eq!(message.lines().count(), 1, "{message}");
+        assert!(message.starts_with(&format!("error: {path}: {expected}")), "{message}");
+    }
+}
+
 #[test]
 fn help_and_version() {
     assert!(boxgrasp(&["--version"]).status.success());

@@ -21,8 +21,12 @@ mod shared_data;
 
 fn kettle(sample_points: Option<usize>) -> Option<Object> {
     let path = shared_data::shared_data("formats/kettle_binary_le.ply")?;
-    let options =
-        LoadOptions { units: Some(Units::Millimetres), up: UpAxis::Auto, sample_points, seed: 0 };
+    let options = LoadOptions {
+        units: Some(Units::Millimetres),
+        up: UpAxis::Auto,
+        sample_points,
+        ..LoadOptions::default()
+    };
     Some(input::load(path.to_str()?, &options).expect("the kettle loads").object)
 }
 

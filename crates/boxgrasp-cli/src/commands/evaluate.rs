@@ -60,6 +60,10 @@ pub struct Args {
     /// Up direction of the objects; `auto` finds the pose each rests in.
     #[arg(long, default_value = "auto", value_parser = parse_up, allow_hyphen_values = true)]
     pub up: UpAxis,
+    /// Refuse an object file holding more points than this (PLY vertices, PCD points, STL
+    /// triangles, lines of points), before decoding it.
+    #[arg(long, value_name = "N", default_value_t = boxgrasp::input::DEFAULT_MAX_POINTS)]
+    pub max_points: u64,
     /// Worker threads (default: one per core). Results do not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
@@ -179,6 +183,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             up: args.up,
             sample: None,
             sample_seed: 0,
+            max_points: args.max_points,
         };
         let object = object_args.load()?.object;
         let prepared = engine

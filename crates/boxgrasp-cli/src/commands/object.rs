@@ -21,6 +21,10 @@ pub struct ObjectArgs {
     /// Seed of the surface sampling.
     #[arg(long, default_value_t = 0)]
     pub sample_seed: u64,
+    /// Refuse a file holding more points than this (PLY vertices, PCD points, STL triangles,
+    /// lines of points), before decoding it.
+    #[arg(long, value_name = "N", default_value_t = input::DEFAULT_MAX_POINTS)]
+    pub max_points: u64,
 }
 
 /// `--units`.
@@ -46,6 +50,7 @@ impl ObjectArgs {
             up: self.up,
             sample_points: self.sample,
             seed: self.sample_seed,
+            max_points: self.max_points,
         }
     }
 

@@ -14,7 +14,8 @@
 /// assert_eq!(boxgrasp::input::lzf::decompress(&data, 6).unwrap(), b"abcabc");
 /// ```
 pub fn decompress(input: &[u8], expected_len: usize) -> Result<Vec<u8>, String> {
-    let mut out: Vec<u8> = Vec::with_capacity(expected_len);
+    // Grown as the data expands (LZF at most 88x), not reserved up front from the claim.
+    let mut out: Vec<u8> = Vec::with_capacity(expected_len.min(input.len().saturating_mul(4)));
     let mut ip = 0usize;
     while ip < input.len() {
         let ctrl = usize::from(input[ip]);

@@ -20,7 +20,7 @@ pub mod xyz;
 
 pub use builtin::{BUILTINS, builtin, builtin_names};
 pub use object::{Object, TriMesh, Units};
-pub use records::{FormatError, Records};
+pub use records::{DEFAULT_MAX_LINE_BYTES, DEFAULT_MAX_POINTS, FormatError, Limits, Records};
 pub use sampling::sample_surface;
 
 use crate::error::Result;
@@ -83,11 +83,27 @@ pub struct LoadOptions {
     pub sample_points: Option<usize>,
     /// Seed of every random choice while loading.
     pub seed: u64,
+    /// The most points a file may hold (PLY vertices, PCD points, STL triangles, point lines
+    /// of a text format); more is an error before decoding. Default [`DEFAULT_MAX_POINTS`].
+    pub max_points: u64,
+}
+
+impl LoadOptions {
+    /// The bounds the readers work within.
+    pub fn limits(&self) -> Limits {
+        Limits { max_points: self.max_points, ..Limits::default() }
+    }
 }
 
 impl Default for LoadOptions {
     fn default() -> Self {
-        Self { units: None, up: UpAxis::Given(Vec3::Z), sample_points: None, seed: 0 }
+        Self {
+            units: None,
+            up: UpAxis::Given(Vec3::Z),
+            sample_points: None,
+            seed: 0,
+            max_points: DEFAULT_MAX_POINTS,
+        }
     }
 }
 
@@ -102,19 +118,23 @@ pub struct Loaded {
 /// The file extensions [`load`] reads.
 pub const EXTENSIONS: &[&str] = &["ply", "pcd", "stl", "obj", "xyz", "shl"];
 
-/// Read a file into records, choosing the reader by extension.
+/// Read a file into records, choosing the reader by extension, within `limits`.
 ///
 /// # Errors
-/// A missing or empty file, an unknown extension, a malformed file.
-pub fn read_records(path: &std::path::Path) -> Result<Records> {
+/// A missing or empty file, a path that is not a regular file (a folder, device, FIFO or
+/// socket), a file that grows while read, an unknown extension, a malformed file, more points
+/// than `limits` allow, a text line longer than they allow.
+pub fn read_records(path: &std::path::Path, limits: &Limits) -> Result<Records> {
+    // A device or FIFO is named as such, whatever its name.
+    records::regular_file(path)?;
     let extension = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
-    let reader: fn(&std::path::Path) -> Result<Records> = match extension.as_deref() {
-        Some("ply") => ply::read_path,
-        Some("pcd") => pcd::read_path,
-        Some("stl") => stl::read_path,
-        Some("obj") => obj::read_path,
-        Some("xyz" | "txt") => xyz::read_path,
-        Some("shl") => shl::read_path,
+    let reader: fn(&[u8], &Limits) -> records::ReadResult = match extension.as_deref() {
+        Some("ply") => ply::read_bytes_with,
+        Some("pcd") => pcd::read_bytes_with,
+        Some("stl") => stl::read_bytes_with,
+        Some("obj") => obj::read_bytes_with,
+        Some("xyz" | "txt") => xyz::read_bytes_with,
+        Some("shl") => shl::read_bytes_with,
         other => {
             return Err(crate::Error::Format {
                 path: path.to_path_buf(),
@@ -129,13 +149,14 @@ pub fn read_records(path: &std::path::Path) -> Result<Records> {
             });
         }
     };
-    reader(path)
+    records::read_path_with(path, limits, reader)
 }
 
 /// Read `source` (a file path, or `builtin:NAME`) into a clean, metric object.
 ///
 /// # Errors
-/// A missing, empty, truncated or malformed file; an unusable object (no finite points, fewer
+/// A missing, empty, truncated or malformed file; a path that is not a regular file; more points
+/// than [`LoadOptions::max_points`]; a text line over [`DEFAULT_MAX_LINE_BYTES`]; an unusable object (no finite points, fewer
 /// than 4 distinct points, all on a line, units that cannot be right, an up direction that
 /// cannot be found).
 ///
@@ -173,6 +194,6 @@ pub fn load(source: &str, options: &LoadOptions) -> Result<Loaded> {
         };
         return convert::to_object(source, records, &options);
     }
-    let records = read_records(std::path::Path::new(source))?;
+    let records = read_records(std::path::Path::new(source), &options.limits())?;
     convert::to_object(source, records, options)
 }

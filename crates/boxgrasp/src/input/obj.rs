@@ -7,14 +7,14 @@
 
 use std::path::Path;
 
-use crate::input::records::{self, FormatError, ReadResult, Records};
+use crate::input::records::{self, FormatError, Limits, ReadResult, Records};
 
 /// Read an OBJ file.
 ///
 /// # Errors
 /// A missing or empty file, a malformed `v` or `f` line, a face index out of range.
 pub fn read_path(path: &Path) -> crate::Result<Records> {
-    records::read_path_with(path, read_bytes)
+    records::read_path_with(path, &Limits::default(), read_bytes_with)
 }
 
 /// Parse OBJ bytes.
@@ -22,7 +22,15 @@ pub fn read_path(path: &Path) -> crate::Result<Records> {
 /// # Errors
 /// See [`read_str`].
 pub fn read_bytes(bytes: &[u8]) -> ReadResult {
-    read_str(records::as_text(bytes)?)
+    read_bytes_with(bytes, &Limits::default())
+}
+
+/// Parse OBJ bytes within `limits`.
+///
+/// # Errors
+/// See [`read_str_with`].
+pub fn read_bytes_with(bytes: &[u8], limits: &Limits) -> ReadResult {
+    read_str_with(records::as_text(bytes)?, limits)
 }
 
 /// Parse OBJ text.
@@ -37,11 +45,20 @@ pub fn read_bytes(bytes: &[u8]) -> ReadResult {
 /// assert_eq!(r.triangles, vec![[0, 1, 2], [0, 2, 3]]);
 /// ```
 pub fn read_str(text: &str) -> ReadResult {
+    read_str_with(text, &Limits::default())
+}
+
+/// Parse OBJ text within `limits`.
+///
+/// # Errors
+/// As [`read_str`], and more `v` lines than the point limit, a line longer than the limit.
+pub fn read_str_with(text: &str, limits: &Limits) -> ReadResult {
     let mut positions: Vec<[f64; 3]> = Vec::new();
     // Faces as (line, 0-based indices), checked against the vertex count at the end.
     let mut faces: Vec<(usize, [i64; 3])> = Vec::new();
     for (index, raw_line) in text.lines().enumerate() {
         let line_number = index + 1;
+        limits.check_line(raw_line.len(), line_number)?;
         let line = raw_line.trim();
         let mut tokens = line.split_whitespace();
         match tokens.next() {
@@ -53,6 +70,7 @@ pub fn read_str(text: &str) -> ReadResult {
                     })?;
                     *value = records::parse_number(token, line_number)?;
                 }
+                limits.check_points_read(positions.len(), line_number)?;
                 positions.push(p);
             }
             Some("f") => {

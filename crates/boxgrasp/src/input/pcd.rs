@@ -9,14 +9,14 @@
 use std::path::Path;
 
 use crate::input::lzf;
-use crate::input::records::{self, FormatError, ReadResult, Records};
+use crate::input::records::{self, FormatError, Limits, ReadResult, Records};
 
 /// Read a PCD file.
 ///
 /// # Errors
 /// A missing or empty file; see [`read_bytes`].
 pub fn read_path(path: &Path) -> crate::Result<Records> {
-    records::read_path_with(path, read_bytes)
+    records::read_path_with(path, &Limits::default(), read_bytes_with)
 }
 
 /// One field of a PCD header.
@@ -49,6 +49,8 @@ struct Header {
     points: usize,
     encoding: Encoding,
     data_start: usize,
+    /// Lines before the data, so data lines can be named by their line in the file.
+    header_lines: usize,
 }
 
 /// Parse PCD bytes.
@@ -58,7 +60,16 @@ struct Header {
 /// larger than the data present, text where numbers should be, a compressed block whose sizes
 /// do not match.
 pub fn read_bytes(bytes: &[u8]) -> ReadResult {
-    let header = parse_header(bytes)?;
+    read_bytes_with(bytes, &Limits::default())
+}
+
+/// Parse PCD bytes within `limits`.
+///
+/// # Errors
+/// As [`read_bytes`], and more points than the point limit (refused before decoding), a header
+/// line (or an ascii data line) longer than the limit.
+pub fn read_bytes_with(bytes: &[u8], limits: &Limits) -> ReadResult {
+    let header = parse_header(bytes, limits)?;
     let data = &bytes[header.data_start..];
     let axes = ["x", "y", "z"].map(|name| header.fields.iter().position(|f| f.name == name));
     let [Some(ix), Some(iy), Some(iz)] = axes else {
@@ -69,14 +80,14 @@ pub fn read_bytes(bytes: &[u8]) -> ReadResult {
         )));
     };
     let positions = match header.encoding {
-        Encoding::Ascii => read_ascii(data, &header, [ix, iy, iz])?,
+        Encoding::Ascii => read_ascii(data, &header, [ix, iy, iz], limits)?,
         Encoding::Binary => read_binary(data, &header, [ix, iy, iz])?,
         Encoding::BinaryCompressed => read_compressed(data, &header, [ix, iy, iz])?,
     };
     Ok(Records { positions, triangles: Vec::new(), units: None })
 }
 
-fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
+fn parse_header(bytes: &[u8], limits: &Limits) -> Result<Header, FormatError> {
     let mut fields: Vec<String> = Vec::new();
     let mut sizes: Vec<usize> = Vec::new();
     let mut kinds: Vec<u8> = Vec::new();
@@ -90,6 +101,7 @@ fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
         }
         let end =
             bytes[offset..].iter().position(|&b| b == b'\n').map_or(bytes.len(), |i| offset + i);
+        limits.check_line(end - offset, line_number + 1)?;
         let line = std::str::from_utf8(&bytes[offset..end])
             .map_err(|_| FormatError::new("not a PCD file: the header is not text"))?
             .trim();
@@ -161,15 +173,17 @@ fn parse_header(bytes: &[u8]) -> Result<Header, FormatError> {
                         ));
                     }
                 };
-                return finish_header(
+                let header = finish_header(
                     fields,
                     sizes,
                     kinds,
                     counts,
                     (width, height, points),
                     encoding,
-                    offset,
-                );
+                    (offset, line_number),
+                )?;
+                limits.check_points(header.points as u64, "points")?;
+                return Ok(header);
             }
             _ => {
                 return Err(FormatError::at_line(
@@ -188,7 +202,7 @@ fn finish_header(
     counts: Option<Vec<usize>>,
     (width, height, points): (Option<u64>, Option<u64>, Option<u64>),
     encoding: Encoding,
-    data_start: usize,
+    (data_start, header_lines): (usize, usize),
 ) -> Result<Header, FormatError> {
     if names.is_empty() {
         return Err(FormatError::new("the header has no FIELDS line"));
@@ -236,7 +250,7 @@ fn finish_header(
     };
     let points = usize::try_from(points)
         .map_err(|_| FormatError::new(format!("POINTS {points} is too large")))?;
-    Ok(Header { fields, points, encoding, data_start })
+    Ok(Header { fields, points, encoding, data_start, header_lines })
 }
 
 /// Bytes of one point, or an error when `points` of them cannot fit in `available` bytes.
@@ -354,6 +368,7 @@ fn read_ascii(
     data: &[u8],
     header: &Header,
     axes: [usize; 3],
+    limits: &Limits,
 ) -> Result<Vec<[f64; 3]>, FormatError> {
     let text = records::as_text(data)?;
     let lines = text.lines().count();
@@ -379,6 +394,7 @@ fn read_ascii(
         if positions.len() == header.points {
             break;
         }
+        limits.check_line(line.len(), header.header_lines + index + 1)?;
         let line = line.trim();
         if line.is_empty() {
             continue;

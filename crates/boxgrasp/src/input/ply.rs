@@ -13,14 +13,14 @@ use std::path::Path;
 use ply_rs_bw::parser::{Parser, Reader};
 use ply_rs_bw::ply::{PropertyAccess, PropertyAccessResult};
 
-use crate::input::records::{self, FormatError, ReadResult, Records};
+use crate::input::records::{self, FormatError, Limits, ReadResult, Records};
 
 /// Read a PLY file.
 ///
 /// # Errors
 /// A missing or empty file; see [`read_bytes`].
 pub fn read_path(path: &Path) -> crate::Result<Records> {
-    records::read_path_with(path, read_bytes)
+    records::read_path_with(path, &Limits::default(), read_bytes_with)
 }
 
 /// Parse PLY bytes.
@@ -29,7 +29,16 @@ pub fn read_path(path: &Path) -> crate::Result<Records> {
 /// A malformed header, counts larger than the data present, truncated binary data, text where
 /// numbers should be, no `vertex` element with x y z, face indices out of range.
 pub fn read_bytes(bytes: &[u8]) -> ReadResult {
-    check_header_against_data(bytes)?;
+    read_bytes_with(bytes, &Limits::default())
+}
+
+/// Parse PLY bytes within `limits`.
+///
+/// # Errors
+/// As [`read_bytes`], and more vertices than the point limit, a header line (or an ascii data
+/// line) longer than the limit.
+pub fn read_bytes_with(bytes: &[u8], limits: &Limits) -> ReadResult {
+    check_header_against_data(bytes, limits)?;
     let mut reader = Reader::new(BufReader::new(bytes));
     let vertex_parser = Parser::<VertexRecord>::new();
     let face_parser = Parser::<FaceRecord>::new();
@@ -197,8 +206,9 @@ fn scalar_bytes(name: &str) -> Option<u64> {
 }
 
 /// Check the header's element counts against the data present: each binary row needs at least
-/// its fixed-size properties plus one count per list, each ascii row at least one line.
-fn check_header_against_data(bytes: &[u8]) -> Result<(), FormatError> {
+/// its fixed-size properties plus one count per list, each ascii row at least one line; and
+/// against `limits`: the vertex count, the length of every header line and ascii data line.
+fn check_header_against_data(bytes: &[u8], limits: &Limits) -> Result<(), FormatError> {
     if !bytes.starts_with(b"ply") {
         return Err(FormatError::new("not a PLY file: it does not start with `ply`"));
     }
@@ -211,8 +221,10 @@ fn check_header_against_data(bytes: &[u8]) -> Result<(), FormatError> {
         .iter()
         .position(|&b| b == b'\n')
         .map_or(bytes.len(), |i| header_end + i + 1);
+    limits.check_lines(&bytes[..header_end], 1)?;
     let header = std::str::from_utf8(&bytes[..header_end])
         .map_err(|_| FormatError::new("the PLY header is not text"))?;
+    let header_lines = header.lines().count();
     let mut ascii = true;
     // (name, count, minimum bytes per row, number of properties)
     let mut elements: Vec<(String, u64, u64, usize)> = Vec::new();
@@ -228,6 +240,9 @@ fn check_header_against_data(bytes: &[u8]) -> Result<(), FormatError> {
                         format!("element {name}: count `{count}` is not a whole number"),
                     )
                 })?;
+                if *name == "vertex" {
+                    limits.check_points(count, "vertices")?;
+                }
                 elements.push((name.to_string(), count, 0, 0));
             }
             ["property", "list", count_type, item_type, _name] => {
@@ -261,6 +276,7 @@ fn check_header_against_data(bytes: &[u8]) -> Result<(), FormatError> {
     let data = &bytes[data_start.min(bytes.len())..];
     let available = if ascii {
         // Every ascii row is a line; a last line may lack its newline.
+        limits.check_lines(data, header_lines + 2)?;
         data.iter().filter(|&&b| b == b'\n').count() as u64 + 1
     } else {
         data.len() as u64

@@ -42,21 +42,172 @@ impl std::error::Error for FormatError {}
 /// Result of a pure reader.
 pub type ReadResult = std::result::Result<Records, FormatError>;
 
-/// Read a whole file for a reader's `read_path`, mapping failures to the library error.
-pub(crate) fn read_file(path: &std::path::Path) -> crate::Result<Vec<u8>> {
-    std::fs::read(path).map_err(|e| crate::Error::Io {
+/// The bounds every reader works within, so a hostile file cannot make it allocate or loop
+/// without end.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Limits {
+    /// The most points (PLY vertices, PCD points, STL triangles, XYZ/OBJ/SHL point lines) a
+    /// file may hold; a header claiming more is refused before decoding (`--max-points`).
+    pub max_points: u64,
+    /// The longest line of a text format (or of a binary format's text header), bytes.
+    pub max_line_bytes: usize,
+}
+
+/// Default of [`Limits::max_points`] and of `--max-points`: 50 million.
+pub const DEFAULT_MAX_POINTS: u64 = 50_000_000;
+
+/// Default of [`Limits::max_line_bytes`]: 64 KiB, far more than any line of numbers needs.
+pub const DEFAULT_MAX_LINE_BYTES: usize = 64 * 1024;
+
+impl Default for Limits {
+    fn default() -> Self {
+        Self { max_points: DEFAULT_MAX_POINTS, max_line_bytes: DEFAULT_MAX_LINE_BYTES }
+    }
+}
+
+impl Limits {
+    /// An error unless the `count` points (or vertices, triangles: `noun`) a header claims fit
+    /// under [`Limits::max_points`].
+    pub(crate) fn check_points(&self, count: u64, noun: &str) -> Result<(), FormatError> {
+        if count > self.max_points {
+            return Err(FormatError::new(format!(
+                "the file claims {count} {noun}, more than the limit of {} (raise it with \
+                 --max-points N)",
+                self.max_points
+            )));
+        }
+        Ok(())
+    }
+
+    /// An error when a point is pushed past [`Limits::max_points`] (text formats without a
+    /// count): `count` is the number read so far, `line` the 1-based line number.
+    pub(crate) fn check_points_read(&self, count: usize, line: usize) -> Result<(), FormatError> {
+        if count as u64 >= self.max_points {
+            return Err(FormatError::at_line(
+                line,
+                format!(
+                    "more than {} points, the limit (raise it with --max-points N)",
+                    self.max_points
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// An error for a line longer than [`Limits::max_line_bytes`] (`line` is 1-based).
+    pub(crate) fn check_line(&self, length: usize, line: usize) -> Result<(), FormatError> {
+        if length > self.max_line_bytes {
+            return Err(FormatError::at_line(
+                line,
+                format!(
+                    "longer than {} bytes, the limit for a line (a corrupt or binary file?)",
+                    self.max_line_bytes
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Check every line of `bytes` against [`Limits::max_line_bytes`], lines numbered from
+    /// `first_line`.
+    pub(crate) fn check_lines(&self, bytes: &[u8], first_line: usize) -> Result<(), FormatError> {
+        for (index, line) in bytes.split(|&b| b == b'\n').enumerate() {
+            self.check_line(line.len(), first_line + index)?;
+        }
+        Ok(())
+    }
+}
+
+/// What a path that is not a regular file is, for the error refusing it.
+fn kind_of(file_type: std::fs::FileType) -> &'static str {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if file_type.is_fifo() {
+            return "a FIFO (named pipe)";
+        }
+        if file_type.is_socket() {
+            return "a socket";
+        }
+        if file_type.is_char_device() {
+            return "a character device";
+        }
+        if file_type.is_block_device() {
+            return "a block device";
+        }
+    }
+    if file_type.is_dir() { "a folder" } else { "not a regular file" }
+}
+
+fn io_error(path: &std::path::Path, e: &std::io::Error) -> crate::Error {
+    crate::Error::Io {
         path: path.to_path_buf(),
         message: match e.kind() {
             std::io::ErrorKind::NotFound => "no such file (check the path)".to_string(),
             _ => format!("cannot read the file: {e}"),
         },
-    })
+    }
+}
+
+fn refuse(path: &std::path::Path, file_type: std::fs::FileType) -> crate::Error {
+    crate::Error::Io {
+        path: path.to_path_buf(),
+        message: format!("{}, not a regular file: give an object file", kind_of(file_type)),
+    }
+}
+
+/// The metadata of `path` (symlinks followed), or an error unless it is a regular file: a
+/// folder, device, FIFO or socket is refused without being opened.
+pub(crate) fn regular_file(path: &std::path::Path) -> crate::Result<std::fs::Metadata> {
+    let metadata = std::fs::metadata(path).map_err(|e| io_error(path, &e))?;
+    if !metadata.file_type().is_file() {
+        return Err(refuse(path, metadata.file_type()));
+    }
+    Ok(metadata)
+}
+
+/// Read a whole file for a reader's `read_path`, mapping failures to the library error.
+///
+/// Bounded: the path must be a regular file (checked before opening, so a FIFO is never opened
+/// and a device never read), and at most its size as reported then, plus one byte, is read: a
+/// file that grew while being read is refused rather than followed.
+pub(crate) fn read_file(path: &std::path::Path) -> crate::Result<Vec<u8>> {
+    use std::io::Read;
+    let io_error = |e: std::io::Error| io_error(path, &e);
+    let before = regular_file(path)?;
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true);
+    #[cfg(unix)]
+    {
+        // Should the path be swapped for a FIFO after the check, opening it does not block.
+        use std::os::unix::fs::OpenOptionsExt;
+        options.custom_flags(libc::O_NONBLOCK);
+    }
+    let file = options.open(path).map_err(io_error)?;
+    let opened = file.metadata().map_err(io_error)?;
+    if !opened.file_type().is_file() {
+        return Err(refuse(path, opened.file_type()));
+    }
+    let size = before.len().min(opened.len());
+    let mut bytes = Vec::with_capacity(usize::try_from(size).unwrap_or(0).min(1 << 30));
+    file.take(size.saturating_add(1)).read_to_end(&mut bytes).map_err(io_error)?;
+    if bytes.len() as u64 > size {
+        return Err(crate::Error::Io {
+            path: path.to_path_buf(),
+            message: format!(
+                "the file grew past its size of {size} bytes while being read (is something \
+                 still writing it?)"
+            ),
+        });
+    }
+    Ok(bytes)
 }
 
 /// Run a pure reader on a file, naming the file in its error.
 pub(crate) fn read_path_with(
     path: &std::path::Path,
-    read_bytes: fn(&[u8]) -> ReadResult,
+    limits: &Limits,
+    read_bytes: fn(&[u8], &Limits) -> ReadResult,
 ) -> crate::Result<Records> {
     let bytes = read_file(path)?;
     if bytes.is_empty() {
@@ -65,7 +216,7 @@ pub(crate) fn read_path_with(
             message: "the file is empty".into(),
         });
     }
-    read_bytes(&bytes).map_err(|e| crate::Error::Format {
+    read_bytes(&bytes, limits).map_err(|e| crate::Error::Format {
         path: path.to_path_buf(),
         message: one_line(&e.message),
     })

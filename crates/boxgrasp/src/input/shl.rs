@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use crate::input::records::{self, FormatError, ReadResult, Records};
+use crate::input::records::{self, FormatError, Limits, ReadResult, Records};
 use crate::input::{Units, xyz};
 
 /// Read a `.shl` file.
@@ -11,7 +11,7 @@ use crate::input::{Units, xyz};
 /// # Errors
 /// A missing or empty file, a bad count line, a count that does not match the points.
 pub fn read_path(path: &Path) -> crate::Result<Records> {
-    records::read_path_with(path, read_bytes)
+    records::read_path_with(path, &Limits::default(), read_bytes_with)
 }
 
 /// Parse `.shl` bytes.
@@ -19,7 +19,15 @@ pub fn read_path(path: &Path) -> crate::Result<Records> {
 /// # Errors
 /// See [`read_str`].
 pub fn read_bytes(bytes: &[u8]) -> ReadResult {
-    read_str(records::as_text(bytes)?)
+    read_bytes_with(bytes, &Limits::default())
+}
+
+/// Parse `.shl` bytes within `limits`.
+///
+/// # Errors
+/// See [`read_str_with`].
+pub fn read_bytes_with(bytes: &[u8], limits: &Limits) -> ReadResult {
+    read_str_with(records::as_text(bytes)?, limits)
 }
 
 /// Parse `.shl` text.
@@ -34,6 +42,18 @@ pub fn read_bytes(bytes: &[u8]) -> ReadResult {
 /// assert_eq!(r.units, Some(boxgrasp::input::Units::Metres));
 /// ```
 pub fn read_str(text: &str) -> ReadResult {
+    read_str_with(text, &Limits::default())
+}
+
+/// Parse `.shl` text within `limits`.
+///
+/// # Errors
+/// As [`read_str`], and a count or a number of point lines over the limit, a line longer
+/// than the limit.
+pub fn read_str_with(text: &str, limits: &Limits) -> ReadResult {
+    for (index, line) in text.lines().enumerate() {
+        limits.check_line(line.len(), index + 1)?;
+    }
     let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
     let (count_index, count_line) =
         lines.next().ok_or_else(|| FormatError::new("no content: expected a point count"))?;
@@ -43,9 +63,11 @@ pub fn read_str(text: &str) -> ReadResult {
             format!("expected the point count, found `{}`", count_line.trim()),
         )
     })?;
+    limits.check_points(count, "points")?;
     let mut positions = Vec::new();
     for (index, line) in lines {
         if let Some(p) = xyz::parse_point_line(line, index + 1)? {
+            limits.check_points_read(positions.len(), index + 1)?;
             positions.push(p);
         }
     }

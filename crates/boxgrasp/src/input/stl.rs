@@ -7,14 +7,14 @@
 use std::io::Cursor;
 use std::path::Path;
 
-use crate::input::records::{self, FormatError, ReadResult, Records};
+use crate::input::records::{self, FormatError, Limits, ReadResult, Records};
 
 /// Read an STL file.
 ///
 /// # Errors
 /// A missing or empty file; see [`read_bytes`].
 pub fn read_path(path: &Path) -> crate::Result<Records> {
-    records::read_path_with(path, read_bytes)
+    records::read_path_with(path, &Limits::default(), read_bytes_with)
 }
 
 /// Whether the bytes look like ascii STL: `solid` then text with a `facet` or `endsolid`.
@@ -36,8 +36,35 @@ fn contains(haystack: &[u8], needle: &[u8]) -> bool {
 /// A binary file whose triangle count does not match its length, malformed ascii, or triangle
 /// indices beyond what boxgrasp stores.
 pub fn read_bytes(bytes: &[u8]) -> ReadResult {
+    read_bytes_with(bytes, &Limits::default())
+}
+
+/// Parse STL bytes (ascii or binary) within `limits`.
+///
+/// # Errors
+/// As [`read_bytes`], and more triangles than the point limit (binary: refused from the header's
+/// count; ascii: counted before parsing), an ascii line longer than the limit.
+pub fn read_bytes_with(bytes: &[u8], limits: &Limits) -> ReadResult {
     let ascii = looks_ascii(bytes);
-    if !ascii {
+    if ascii {
+        // Before `stl_io` holds anything: line lengths, and the facets counted.
+        let mut facets = 0u64;
+        for (index, line) in bytes.split(|&b| b == b'\n').enumerate() {
+            limits.check_line(line.len(), index + 1)?;
+            if line.trim_ascii_start().starts_with(b"facet") {
+                facets += 1;
+                if facets > limits.max_points {
+                    return Err(FormatError::at_line(
+                        index + 1,
+                        format!(
+                            "more than {} triangles, the limit (raise it with --max-points N)",
+                            limits.max_points
+                        ),
+                    ));
+                }
+            }
+        }
+    } else {
         if bytes.len() < 84 {
             return Err(FormatError::new(format!(
                 "{} bytes is too short for binary STL (84-byte header) and it is not ascii STL",
@@ -45,6 +72,7 @@ pub fn read_bytes(bytes: &[u8]) -> ReadResult {
             )));
         }
         let count = u64::from(u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]));
+        limits.check_points(count, "triangles")?;
         let needed = 84 + 50 * count;
         if needed > bytes.len() as u64 {
             return Err(FormatError::new(format!(

@@ -3,14 +3,14 @@
 
 use std::path::Path;
 
-use crate::input::records::{self, FormatError, ReadResult, Records};
+use crate::input::records::{self, FormatError, Limits, ReadResult, Records};
 
 /// Read an XYZ file.
 ///
 /// # Errors
 /// A missing or empty file, or a line without three numbers.
 pub fn read_path(path: &Path) -> crate::Result<Records> {
-    records::read_path_with(path, read_bytes)
+    records::read_path_with(path, &Limits::default(), read_bytes_with)
 }
 
 /// Parse XYZ text from bytes.
@@ -18,7 +18,15 @@ pub fn read_path(path: &Path) -> crate::Result<Records> {
 /// # Errors
 /// Bytes that are not text, or a line without three numbers.
 pub fn read_bytes(bytes: &[u8]) -> ReadResult {
-    read_str(records::as_text(bytes)?)
+    read_bytes_with(bytes, &Limits::default())
+}
+
+/// Parse XYZ text from bytes within `limits`.
+///
+/// # Errors
+/// See [`read_str_with`].
+pub fn read_bytes_with(bytes: &[u8], limits: &Limits) -> ReadResult {
+    read_str_with(records::as_text(bytes)?, limits)
 }
 
 /// Parse XYZ text.
@@ -31,9 +39,19 @@ pub fn read_bytes(bytes: &[u8]) -> ReadResult {
 /// assert_eq!(r.positions, vec![[1.0, 2.0, 3.0], [4.0, 5.0, 6.0]]);
 /// ```
 pub fn read_str(text: &str) -> ReadResult {
+    read_str_with(text, &Limits::default())
+}
+
+/// Parse XYZ text within `limits`.
+///
+/// # Errors
+/// A line without three numbers, a line longer than the limit, more points than the limit.
+pub fn read_str_with(text: &str, limits: &Limits) -> ReadResult {
     let mut positions = Vec::new();
     for (index, line) in text.lines().enumerate() {
+        limits.check_line(line.len(), index + 1)?;
         if let Some(p) = parse_point_line(line, index + 1)? {
+            limits.check_points_read(positions.len(), index + 1)?;
             positions.push(p);
         }
     }
