@@ -204,3 +204,47 @@ fn a_grasps_file_naming_a_path_as_its_hand_is_refused_without_reading_it() {
         assert!(!err.contains("top secret"), "{command}: {err}");
     }
 }
+
+/// Issue 15 part 2: a grasps or results file that is a FIFO or a device is refused as one line
+/// naming it, exit code 1, without blocking or growing.
+#[cfg(unix)]
+#[test]
+fn grasps_and_results_that_are_not_regular_files_are_refused() {
+    let fifo = temp("pipe.json");
+    let _ = std::fs::remove_file(&fifo);
+    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    let fifo = fifo.to_str().unwrap();
+    let grasps = temp("bounds_grasps.json");
+    plan("builtin:mug", &grasps);
+    let svg = temp("bounds.svg");
+    let svg = svg.to_str().unwrap();
+    for (args, path, expected) in [
+        (vec!["simulate", "builtin:mug", "--grasps", fifo], fifo, "a FIFO (named pipe)"),
+        (
+            vec!["render", "builtin:mug", "--grasps", "/dev/zero", "--out", svg],
+            "/dev/zero",
+            "a character device",
+        ),
+        (
+            vec![
+                "render",
+                "builtin:mug",
+                "--grasps",
+                grasps.to_str().unwrap(),
+                "--results",
+                fifo,
+                "--out",
+                svg,
+            ],
+            fifo,
+            "a FIFO (named pipe)",
+        ),
+    ] {
+        let o = boxgrasp(&args);
+        assert_eq!(o.status.code(), Some(1), "{args:?}");
+        let message = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert_eq!(message.lines().count(), 1, "{args:?}: {message}");
+        let start = format!("error: {path}: {expected}, not a regular file");
+        assert!(message.starts_with(&start), "{args:?}: {message}");
+    }
+}

@@ -155,7 +155,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 
 /// Read a grasps file of `boxgrasp plan`.
 fn read_plan_file(path: &Path) -> anyhow::Result<PlanFile> {
-    let text = std::fs::read_to_string(path)
+    let text = String::from_utf8(boxgrasp::input::read_file(path)?)
         .with_context(|| format!("{}: cannot read the grasps file", path.display()))?;
     serde_json::from_str(&text).with_context(|| {
         format!(

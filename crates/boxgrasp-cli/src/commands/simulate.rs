@@ -128,7 +128,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(path) = &args.out {
         output::check_writable(path)?;
     }
-    let text = std::fs::read_to_string(&args.grasps)
+    let text = String::from_utf8(boxgrasp::input::read_file(&args.grasps)?)
         .with_context(|| format!("{}: cannot read the grasps file", args.grasps.display()))?;
     let plan: PlanFile = serde_json::from_str(&text).with_context(|| {
         format!("{}: not a grasps file written by `boxgrasp plan`", args.grasps.display())

@@ -20,6 +20,7 @@ pub mod xyz;
 
 pub use builtin::{BUILTINS, builtin, builtin_names};
 pub use object::{Object, TriMesh, Units};
+pub use records::read_file;
 pub use records::{DEFAULT_MAX_LINE_BYTES, DEFAULT_MAX_POINTS, FormatError, Limits, Records};
 pub use sampling::sample_surface;
 

@@ -152,7 +152,7 @@ fn io_error(path: &std::path::Path, e: &std::io::Error) -> crate::Error {
 fn refuse(path: &std::path::Path, file_type: std::fs::FileType) -> crate::Error {
     crate::Error::Io {
         path: path.to_path_buf(),
-        message: format!("{}, not a regular file: give an object file", kind_of(file_type)),
+        message: format!("{}, not a regular file", kind_of(file_type)),
     }
 }
 
@@ -166,12 +166,16 @@ pub(crate) fn regular_file(path: &std::path::Path) -> crate::Result<std::fs::Met
     Ok(metadata)
 }
 
-/// Read a whole file for a reader's `read_path`, mapping failures to the library error.
+/// Read a whole file (an object, a grasps or results file), mapping failures to the library
+/// error.
+///
+/// # Errors
+/// A missing or unreadable file, a path that is not a regular file, a file that grew while read.
 ///
 /// Bounded: the path must be a regular file (checked before opening, so a FIFO is never opened
 /// and a device never read), and at most its size as reported then, plus one byte, is read: a
 /// file that grew while being read is refused rather than followed.
-pub(crate) fn read_file(path: &std::path::Path) -> crate::Result<Vec<u8>> {
+pub fn read_file(path: &std::path::Path) -> crate::Result<Vec<u8>> {
     use std::io::Read;
     let io_error = |e: std::io::Error| io_error(path, &e);
     let before = regular_file(path)?;

@@ -20,7 +20,8 @@ pub fn read_pose_outcomes(
     criterion: Option<&str>,
 ) -> anyhow::Result<PoseOutcomes> {
     let shown = path.display();
-    let text = std::fs::read_to_string(path)
+    let bytes = boxgrasp::input::read_file(path)?;
+    let text = String::from_utf8(bytes)
         .with_context(|| format!("{shown}: cannot read the results file"))?;
     let json: Value = serde_json::from_str(&text).with_context(|| format!("{shown}: not JSON"))?;
     if let Some(fingerprint) = json.pointer("/object/fingerprint").and_then(Value::as_str)
