@@ -66,11 +66,15 @@ pub fn load_hand(name_or_path: &str) -> Result<HandModel> {
         return parse_hand_toml(text, name_or_path);
     }
     let path = std::path::Path::new(name_or_path);
-    if path.is_file() {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::Hand {
-            hand: name_or_path.into(),
-            message: format!("cannot read the hand file: {e}"),
+    if path.exists() {
+        // Bounded as object files are: a folder, device or FIFO is refused, never read.
+        let hand_error = |message: String| Error::Hand { hand: name_or_path.into(), message };
+        let bytes = crate::input::read_file(path).map_err(|e| match e {
+            Error::Io { message, .. } => hand_error(message),
+            other => other,
         })?;
+        let text = String::from_utf8(bytes)
+            .map_err(|e| hand_error(format!("cannot read the hand file: not UTF-8 text ({e})")))?;
         return parse_hand_toml(&text, name_or_path);
     }
     let presets = PRESET_NAMES.join(", ");

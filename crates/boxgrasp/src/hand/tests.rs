@@ -122,6 +122,26 @@ fn an_unknown_name_lists_the_presets() {
     assert!(hand_error(load_hand("/no/such/hand.toml")).contains("no such file"));
 }
 
+/// Issue 15 part 2: a hand "file" that is a folder, a device or a FIFO is refused, never read.
+#[cfg(unix)]
+#[test]
+fn a_hand_path_that_is_not_a_regular_file_is_refused() {
+    let dir = std::env::temp_dir().join(format!("boxgrasp-hand-bounds-{}", std::process::id()));
+    let folder = dir.join("folder.toml");
+    std::fs::create_dir_all(&folder).unwrap();
+    let fifo = dir.join("pipe.toml");
+    let _ = std::fs::remove_file(&fifo);
+    assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    for (path, expected) in [
+        (folder.to_str().unwrap(), "a folder, not a regular file"),
+        (fifo.to_str().unwrap(), "a FIFO (named pipe), not a regular file"),
+        ("/dev/zero", "a character device, not a regular file"),
+    ] {
+        let message = hand_error(load_hand(path));
+        assert_eq!(message, format!("hand {path}: {expected}"));
+    }
+}
+
 #[test]
 fn a_missing_field_is_named() {
     let text = GOOD.replace("standoff_m = 0.004\n", "");
