@@ -166,7 +166,7 @@ pub(crate) fn regular_file(path: &std::path::Path) -> crate::Result<std::fs::Met
     Ok(metadata)
 }
 
-/// Read a whole file (an object, a grasps or results file), mapping failures to the library
+/// Read a whole file (an object, hand, grasps or results file), mapping failures to the library
 /// error.
 ///
 /// # Errors
