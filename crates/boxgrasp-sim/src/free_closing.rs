@@ -1,19 +1,13 @@
 //! The hand closing in air, with no object: how fast and how far its fingers close (the check of
 //! the hand model against the ADAMS run, method.md section 8).
 
-use rapier3d::prelude::*;
-
 use crate::config::SimulationConfig;
 use crate::hand_body::{HandHandFriction, actuate, build_hand, rolling_angles_rad};
 
 /// The rolling joints' angles per axis (radians; by finger in the hand file's order, proximal
 /// first) at each of `times_s` (ascending) of a free closing at the configured time step.
 pub fn free_closing(config: &SimulationConfig, times_s: &[f64]) -> Vec<Vec<Vec<f64>>> {
-    let mut world = PhysicsWorld::new();
-    world.gravity = Vector::ZERO;
-    world.integration_parameters.dt = config.time_step_s as f32;
-    world.integration_parameters.num_solver_iterations = config.solver_iterations;
-    world.integration_parameters.length_unit = 0.1;
+    let mut world = crate::trial::hand_world(config, config.time_step_s, config.solver_iterations);
     let hand = build_hand(&mut world, config);
     let hooks = HandHandFriction { friction: config.hand_hand_friction as f32 };
     let mut t_s = 0.0;

@@ -8,6 +8,7 @@ use rapier3d::prelude::*;
 use boxgrasp::math::{Pose as PoseF64, Quat as QuatF64, Vec3 as Vec3F64};
 use boxgrasp::simulation::{ClosingState, Criterion, CriterionResult, Outcome, TrialResult};
 
+use crate::config::SimulationConfig;
 use crate::hand_body::{
     HAND_GROUP, HandBodies, HandHandFriction, OBJECT_GROUP, TABLE_GROUP, actuate, build_hand,
 };
@@ -29,6 +30,28 @@ fn to_f32(v: Vec3F64) -> Vector {
     Vector::new(v.x as f32, v.y as f32, v.z as f32)
 }
 
+/// An empty world without gravity set up for a hand-sized scene, at step `dt` (s): what every
+/// trial and the free closing run in.
+pub(crate) fn hand_world(config: &SimulationConfig, dt: f64, iterations: usize) -> PhysicsWorld {
+    let mut world = PhysicsWorld::new();
+    world.gravity = Vector::ZERO;
+    world.integration_parameters.dt = dt as f32;
+    world.integration_parameters.num_solver_iterations = iterations;
+    // Hand-sized scene: rapier's tolerances are tuned for metre-sized bodies (5 mm slop, 2 cm
+    // prediction, 5 cm contact recycling); scale them to a decimetre, and never recycle
+    // contacts (a finger moves millimetres per step: recycled contacts go stale and sink in).
+    world.integration_parameters.length_unit = 0.1;
+    world.integration_parameters.contact_recycling = false;
+    // Clustering merges the manifolds of the object's convex parts; unclustered, fewer
+    // trials meet the false deep contacts described at `deepest_overlap`.
+    world.integration_parameters.contact_clustering = false;
+    world.integration_parameters.contact_softness.natural_frequency =
+        config.contact_natural_frequency_hz as f32;
+    world.integration_parameters.static_contact_softness.natural_frequency =
+        config.fixed_contact_natural_frequency_hz as f32;
+    world
+}
+
 /// A world being simulated, with the handles a trial needs.
 struct TrialWorld {
     world: PhysicsWorld,
@@ -46,22 +69,7 @@ struct TrialWorld {
 impl TrialWorld {
     fn new(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> Self {
         let config = &scene.config;
-        let mut world = PhysicsWorld::new();
-        world.gravity = Vector::ZERO;
-        world.integration_parameters.dt = solver.dt as f32;
-        world.integration_parameters.num_solver_iterations = solver.iterations;
-        // Hand-sized scene: rapier's tolerances are tuned for metre-sized bodies (5 mm slop, 2 cm
-        // prediction, 5 cm contact recycling); scale them to a decimetre, and never recycle
-        // contacts (a finger moves millimetres per step: recycled contacts go stale and sink in).
-        world.integration_parameters.length_unit = 0.1;
-        world.integration_parameters.contact_recycling = false;
-        // Clustering merges the manifolds of the object's convex parts; unclustered, fewer
-        // trials meet the false deep contacts described at `deepest_overlap`.
-        world.integration_parameters.contact_clustering = false;
-        world.integration_parameters.contact_softness.natural_frequency =
-            config.contact_natural_frequency_hz as f32;
-        world.integration_parameters.static_contact_softness.natural_frequency =
-            config.fixed_contact_natural_frequency_hz as f32;
+        let mut world = hand_world(config, solver.dt, solver.iterations);
         let hand = build_hand(&mut world, config);
         let hand_from_object = object_from_hand.inverse();
         let object = world.insert_body(
@@ -146,13 +154,21 @@ impl TrialWorld {
 
     /// Hand links touching the object, and the deepest contact (m, positive = penetration).
     fn contacts(&self, contact_distance_m: f32) -> (usize, f32) {
-        let (links, deepest) = self.touching_links(contact_distance_m);
-        (links.len(), deepest)
+        let mut touching = 0;
+        let deepest = self.each_touching_link(contact_distance_m, |_| touching += 1);
+        (touching, deepest)
     }
 
-    /// The names of the hand links touching the object, and the deepest contact.
-    fn touching_links(&self, contact_distance_m: f32) -> (Vec<&str>, f32) {
-        let mut touching = Vec::new();
+    /// The names of the hand links touching the object.
+    fn touching_links(&self, contact_distance_m: f32) -> Vec<String> {
+        let mut links = Vec::new();
+        self.each_touching_link(contact_distance_m, |name| links.push(name.to_string()));
+        links
+    }
+
+    /// Call `touching` with the name of every hand link closer to the object than
+    /// `contact_distance_m`; returns the deepest contact. Checked every step: no allocation.
+    fn each_touching_link(&self, contact_distance_m: f32, mut touching: impl FnMut(&str)) -> f32 {
         let mut deepest = 0.0_f32;
         for (collider, name) in &self.hand.link_colliders {
             let Some(pair) = self.world.narrow_phase.contact_pair(*collider, self.object_collider)
@@ -167,10 +183,10 @@ impl TrialWorld {
                 }
             }
             if touches {
-                touching.push(name.as_str());
+                touching(name);
             }
         }
-        (touching, deepest)
+        deepest
     }
 
     /// Why the state is not a trustworthy simulation, if it is not.
@@ -341,13 +357,13 @@ fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialR
             return result;
         }
     }
-    let (links, _) = w.touching_links(touch);
+    let links = w.touching_links(touch);
     let com_speed = f64::from(w.object_speed());
     let closing = ClosingState {
         origin_speed_m_s: f64::from(w.origin_speed()),
         com_speed_m_s: com_speed,
         ejected: is_ejected(config, links.len(), com_speed),
-        links_touching: links.iter().map(|s| s.to_string()).collect(),
+        links_touching: links,
     };
     let closed_pose = w.object_pose();
     if let Some(c) = w.world.colliders.get_mut(w.table_collider) {
@@ -420,16 +436,13 @@ fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialR
 }
 
 /// No link touches the object and it still moves: the hand knocked it away.
-fn is_ejected(config: &crate::config::SimulationConfig, links: usize, com_speed_m_s: f64) -> bool {
+fn is_ejected(config: &SimulationConfig, links: usize, com_speed_m_s: f64) -> bool {
     links == 0 && com_speed_m_s > config.ejected_min_speed_m_s
 }
 
 /// The authors' rule: the origin's speed strictly between 0 and the limit (an object the hand
 /// never touched stays at exactly 0 without gravity, and fails).
-fn judge_authors(
-    config: &crate::config::SimulationConfig,
-    origin_speed_m_s: f64,
-) -> (Outcome, Option<String>) {
+fn judge_authors(config: &SimulationConfig, origin_speed_m_s: f64) -> (Outcome, Option<String>) {
     if origin_speed_m_s == 0.0 {
         (Outcome::Failure, Some("the object never moved: the hand did not touch it".into()))
     } else if origin_speed_m_s >= config.authors_max_speed_m_s {
@@ -446,7 +459,7 @@ fn judge_authors(
 
 fn judge(
     criterion: Criterion,
-    config: &crate::config::SimulationConfig,
+    config: &SimulationConfig,
     displacement_m: f64,
     rotation_rad: f64,
     speed_m_s: f64,
@@ -495,7 +508,6 @@ fn judge(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::config::SimulationConfig;
 
     #[test]
     fn each_criterion_fails_for_its_own_reason() {
