@@ -167,8 +167,8 @@ impl SimulationConfig {
     }
 
     fn check(&self) -> std::result::Result<(), String> {
+        // time_step_s has its range below, with the other bounded values.
         let positive = [
-            ("time_step_s", self.time_step_s),
             ("closing_s", self.closing_s),
             ("hold_s", self.hold_s),
             ("object_density_kg_m3", self.object_density_kg_m3),

@@ -22,17 +22,8 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 
     let fail = |message: String| Error::Io { path: path.to_path_buf(), message };
     let name = path.file_name().ok_or_else(|| fail("is not a file path".into()))?;
-    if let Ok(meta) = std::fs::metadata(path)
-        && !meta.is_file()
-    {
-        let kind =
-            if meta.is_dir() { "a folder" } else { "not a regular file (a device or FIFO?)" };
-        return Err(fail(format!("is {kind}: give the path of a file to write")));
-    }
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
+    refuse_non_regular(path)?;
+    let dir = folder_of(path);
     let nanos = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map_or(0, |d| d.subsec_nanos());
@@ -65,15 +56,8 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 /// As [`write_atomic`] would, after the work.
 pub fn check_writable(path: &Path) -> Result<()> {
     let fail = |message: String| Error::Io { path: path.to_path_buf(), message };
-    if let Ok(meta) = std::fs::metadata(path)
-        && !meta.is_file()
-    {
-        return Err(fail("is not a regular file: give the path of a file to write".into()));
-    }
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
+    refuse_non_regular(path)?;
+    let dir = folder_of(path);
     if !dir.is_dir() {
         return Err(fail(format!(
             "cannot be written: its folder {} does not exist (create it first)",
@@ -81,6 +65,29 @@ pub fn check_writable(path: &Path) -> Result<()> {
         )));
     }
     Ok(())
+}
+
+/// An existing output path must be a regular file: a folder, device or FIFO is refused.
+fn refuse_non_regular(path: &Path) -> Result<()> {
+    match std::fs::metadata(path) {
+        Ok(meta) if !meta.is_file() => {
+            let kind =
+                if meta.is_dir() { "a folder" } else { "not a regular file (a device or FIFO?)" };
+            Err(Error::Io {
+                path: path.to_path_buf(),
+                message: format!("is {kind}: give the path of a file to write"),
+            })
+        }
+        _ => Ok(()),
+    }
+}
+
+/// The folder a file path is written in (`.` for a bare name).
+fn folder_of(path: &Path) -> &Path {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    }
 }
 
 #[cfg(test)]
