@@ -386,18 +386,7 @@ mod tests {
     #[test]
     fn quickhull_builds_the_hull_of_every_pacman_scan_without_the_fallback() {
         let Some(dir) = shared_data::shared_data("pacman/laser") else { return };
-        let mut scans = Vec::new();
-        let mut folders = vec![dir];
-        while let Some(folder) = folders.pop() {
-            for entry in std::fs::read_dir(&folder).unwrap().flatten() {
-                let path = entry.path();
-                if path.is_dir() {
-                    folders.push(path);
-                } else if path.extension().is_some_and(|e| e == "ply") {
-                    scans.push(path);
-                }
-            }
-        }
+        let scans = shared_data::ply_files_under(&dir);
         assert_eq!(scans.len(), 29);
         let options = crate::input::LoadOptions {
             units: Some(crate::input::Units::Millimetres),

@@ -22,21 +22,10 @@ pub fn laser_dir() -> Option<PathBuf> {
 /// rest), sorted by path, as (name, path).
 pub fn laser_objects() -> Vec<(String, PathBuf)> {
     let Some(dir) = laser_dir() else { return Vec::new() };
-    let mut found = Vec::new();
-    let mut folders = vec![dir];
-    while let Some(folder) = folders.pop() {
-        for entry in std::fs::read_dir(&folder).into_iter().flatten().flatten() {
-            let path = entry.path();
-            if path.is_dir() {
-                folders.push(path);
-            } else if path.extension().is_some_and(|e| e == "ply") {
-                let name = path.file_stem().unwrap().to_string_lossy().into_owned();
-                found.push((name, path));
-            }
-        }
-    }
-    found.sort_by(|a, b| a.1.cmp(&b.1));
-    found
+    shared_data::ply_files_under(&dir)
+        .into_iter()
+        .map(|path| (path.file_stem().unwrap().to_string_lossy().into_owned(), path))
+        .collect()
 }
 
 /// A mesh in metres.

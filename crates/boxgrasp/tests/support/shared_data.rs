@@ -31,3 +31,22 @@ pub fn shared_data(sub: &str) -> Option<PathBuf> {
     eprintln!("skipped: {} not found", looked.join(" nor "));
     None
 }
+
+/// Every `.ply` file under `dir` at any depth, sorted by path.
+#[allow(dead_code)]
+pub fn ply_files_under(dir: &std::path::Path) -> Vec<PathBuf> {
+    let mut found = Vec::new();
+    let mut folders = vec![dir.to_path_buf()];
+    while let Some(folder) = folders.pop() {
+        for entry in std::fs::read_dir(&folder).into_iter().flatten().flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                folders.push(path);
+            } else if path.extension().is_some_and(|e| e == "ply") {
+                found.push(path);
+            }
+        }
+    }
+    found.sort();
+    found
+}
