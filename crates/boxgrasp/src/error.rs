@@ -20,6 +20,10 @@ pub enum Error {
     #[error("{object}: {message}")]
     Object { object: String, message: String },
 
+    /// A sensor scene is unusable (no support plane, nothing on it, a bad camera pose...).
+    #[error("{scene}: {message}")]
+    Scene { scene: String, message: String },
+
     // --- decomposition --------------------------------------------------------------------
     /// A parameter is outside its valid range.
     #[error("invalid parameter {name}: {message}")]

@@ -1,7 +1,8 @@
 //! boxgrasp: grasp planning for soft, underactuated hands by minimum-volume bounding-box
 //! decomposition (Bonilla, Resasco, Gabiccini, Bicchi).
 //!
-//! The pipeline, one module per stage: [`input`] reads an object, [`geometry`] fits boxes,
+//! The pipeline, one module per stage: [`input`] reads an object ([`perception`] takes one out
+//! of a depth camera's scene), [`geometry`] fits boxes,
 //! [`decomposition`] splits the object into boxes and orders them, [`hand`] describes the hand,
 //! [`planning`] proposes collision-free hand poses, [`simulation`] defines the physics-trial
 //! interface that `boxgrasp-sim` implements, and [`output`] writes the results.
@@ -25,6 +26,7 @@ pub mod hand;
 pub mod input;
 pub mod math;
 pub mod output;
+pub mod perception;
 pub mod planning;
 pub mod simulation;
 

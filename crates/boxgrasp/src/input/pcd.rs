@@ -51,6 +51,50 @@ struct Header {
     data_start: usize,
     /// Lines before the data, so data lines can be named by their line in the file.
     header_lines: usize,
+    sensor: SensorInfo,
+}
+
+/// What a PCD header says about the sensor: the image layout of an organised cloud and the
+/// sensor's pose in the cloud's frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SensorInfo {
+    /// `(WIDTH, HEIGHT)` when HEIGHT > 1: point `v * WIDTH + u` is pixel `(u, v)`.
+    pub organised: Option<(usize, usize)>,
+    /// `VIEWPOINT tx ty tz qw qx qy qz`: the sensor's pose in the cloud's frame (PCL's
+    /// `sensor_origin_` and `sensor_orientation_`), identity when absent.
+    pub cloud_from_sensor: crate::math::Pose,
+}
+
+/// The sensor facts of a PCD file's header, within `limits`.
+///
+/// # Errors
+/// As [`read_bytes_with`] for the header; a VIEWPOINT that is not seven finite numbers with a
+/// unit quaternion.
+pub fn sensor_info(bytes: &[u8], limits: &Limits) -> Result<SensorInfo, FormatError> {
+    Ok(parse_header(bytes, limits)?.sensor)
+}
+
+/// `tx ty tz qw qx qy qz` as a pose; the quaternion must be of unit length (within 1e-3, then
+/// normalised: files print it with few digits).
+fn parse_viewpoint(values: &[&str], line: usize) -> Result<crate::math::Pose, FormatError> {
+    let numbers: Vec<f64> = values.iter().filter_map(|v| v.parse::<f64>().ok()).collect();
+    let [tx, ty, tz, qw, qx, qy, qz] = numbers[..] else {
+        return Err(FormatError::at_line(
+            line,
+            "VIEWPOINT needs seven numbers: tx ty tz qw qx qy qz",
+        ));
+    };
+    let q = crate::math::Quat::from_xyzw(qx, qy, qz, qw);
+    if !(numbers.iter().all(|n| n.is_finite()) && (q.length() - 1.0).abs() < 1e-3) {
+        return Err(FormatError::at_line(
+            line,
+            format!(
+                "VIEWPOINT: the quaternion (w x y z) {qw} {qx} {qy} {qz} is not a rotation (its length is {:.4}, not 1)",
+                q.length()
+            ),
+        ));
+    }
+    Ok(crate::math::Pose::new(q.normalize(), crate::math::Vec3::new(tx, ty, tz)))
 }
 
 /// Parse PCD bytes.
@@ -93,6 +137,7 @@ fn parse_header(bytes: &[u8], limits: &Limits) -> Result<Header, FormatError> {
     let mut kinds: Vec<u8> = Vec::new();
     let mut counts: Option<Vec<usize>> = None;
     let (mut width, mut height, mut points) = (None::<u64>, None::<u64>, None::<u64>);
+    let mut viewpoint = crate::math::Pose::IDENTITY;
     let mut offset = 0usize;
     let mut line_number = 0usize;
     loop {
@@ -125,7 +170,8 @@ fn parse_header(bytes: &[u8], limits: &Limits) -> Result<Header, FormatError> {
             }
         };
         match key.as_str() {
-            "VERSION" | "VIEWPOINT" => {}
+            "VERSION" => {}
+            "VIEWPOINT" => viewpoint = parse_viewpoint(&values, line_number)?,
             "FIELDS" | "COLUMNS" => fields = values.iter().map(|s| s.to_string()).collect(),
             "SIZE" => {
                 sizes = values
@@ -173,7 +219,7 @@ fn parse_header(bytes: &[u8], limits: &Limits) -> Result<Header, FormatError> {
                         ));
                     }
                 };
-                let header = finish_header(
+                let mut header = finish_header(
                     fields,
                     sizes,
                     kinds,
@@ -183,6 +229,7 @@ fn parse_header(bytes: &[u8], limits: &Limits) -> Result<Header, FormatError> {
                     (offset, line_number),
                 )?;
                 limits.check_points(header.points as u64, "points")?;
+                header.sensor.cloud_from_sensor = viewpoint;
                 return Ok(header);
             }
             _ => {
@@ -250,7 +297,12 @@ fn finish_header(
     };
     let points = usize::try_from(points)
         .map_err(|_| FormatError::new(format!("POINTS {points} is too large")))?;
-    Ok(Header { fields, points, encoding, data_start, header_lines })
+    let organised = match (width, height) {
+        (Some(w), Some(h)) if h > 1 => Some((w as usize, h as usize)),
+        _ => None,
+    };
+    let sensor = SensorInfo { organised, cloud_from_sensor: crate::math::Pose::IDENTITY };
+    Ok(Header { fields, points, encoding, data_start, header_lines, sensor })
 }
 
 /// Bytes of one point, or an error when `points` of them cannot fit in `available` bytes.

@@ -1,11 +1,22 @@
 //! The collision check of method.md section 7: a pose is rejected when any object point lies
-//! inside any hand box, or any hand box corner lies below the support plane.
+//! inside any hand box, or any hand box corner lies below the support plane; in a sensor scene
+//! also when a hand box enters space the camera did not see.
+
+use std::sync::Arc;
 
 use super::point_tree::{BoxQuery, PointTree};
 use super::rejection::Rejection;
 use crate::hand::HandModel;
 use crate::input::Object;
 use crate::math::{Pose, Vec3};
+
+/// The space a sensor saw to be free. Object points only say where the surface is; from one
+/// viewpoint the space behind it is unknown, and a hand placed there may hit what was not seen.
+pub trait SeenSpace: std::fmt::Debug + Send + Sync {
+    /// Whether every point of the closed box lies in space seen to be free (or on the seen
+    /// surface, within the model's tolerance).
+    fn contains_box(&self, query: &BoxQuery) -> bool;
+}
 
 /// Checks hand poses against one object: its points indexed once, its support plane, and the
 /// hand's boxes.
@@ -16,6 +27,7 @@ pub struct CollisionChecker {
     support_height_m: f64,
     /// `hand_from_box` and half extents of every hand box.
     boxes: Vec<(Pose, Vec3)>,
+    seen_space: Option<Arc<dyn SeenSpace>>,
 }
 
 impl CollisionChecker {
@@ -27,7 +39,23 @@ impl CollisionChecker {
             up,
             support_height_m,
             boxes: hand.boxes.iter().map(|b| (b.hand_from_box, b.half_extents)).collect(),
+            seen_space: None,
         }
+    }
+
+    /// Also reject poses whose hand boxes leave `seen_space` ([`Rejection::UnseenSpace`]).
+    pub fn with_seen_space(mut self, seen_space: Arc<dyn SeenSpace>) -> Self {
+        self.seen_space = Some(seen_space);
+        self
+    }
+
+    /// The same checker without the seen-space test: what the object and the table alone allow.
+    pub(crate) fn without_seen_space(&self) -> Self {
+        Self { seen_space: None, ..self.clone() }
+    }
+
+    pub(crate) fn has_seen_space(&self) -> bool {
+        self.seen_space.is_some()
     }
 
     /// The checker for an object's points and support plane.
@@ -41,7 +69,7 @@ impl CollisionChecker {
     }
 
     /// `None` when the hand at `object_from_hand` is collision-free, else why not. The support
-    /// plane is tested first (it is cheap).
+    /// plane is tested first (it is cheap), the seen space last (it is the dearest).
     pub fn check(&self, object_from_hand: &Pose) -> Option<Rejection> {
         let hand_axes = object_from_hand.rotation_matrix();
         let queries = self.boxes.iter().map(|(hand_from_box, half)| {
@@ -60,6 +88,11 @@ impl CollisionChecker {
         }
         if queries.iter().any(|q| self.tree.any_inside(q)) {
             return Some(Rejection::ObjectContact);
+        }
+        if let Some(seen) = &self.seen_space
+            && !queries.iter().all(|q| seen.contains_box(q))
+        {
+            return Some(Rejection::UnseenSpace);
         }
         None
     }

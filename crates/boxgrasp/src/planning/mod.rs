@@ -13,7 +13,7 @@ mod variations;
 mod tests;
 
 pub use alignment::{Alignment, align_hand, align_over_edges, varied_pose};
-pub use collision::{CollisionChecker, brute_force_check};
+pub use collision::{CollisionChecker, SeenSpace, brute_force_check};
 pub use plan_record::{moveit_grasp, plan_file};
 pub use point_tree::{BoxQuery, PointTree};
 pub use rejection::Rejection;
@@ -21,6 +21,7 @@ pub use surface::{mesh_vertex_normals, surface_poses};
 pub use variations::{BoxDraws, SWEEP_STEP_M, XRange, collision_free_x_range, draw_poses};
 
 use std::collections::BTreeMap;
+use std::sync::Arc;
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -141,9 +142,9 @@ pub struct Plan {
     /// One report per box that was given poses to find (mvbb only).
     pub box_reports: Vec<BoxReport>,
     /// Rejected or missing poses by reason ([`Rejection::as_str`]), every reason present:
-    /// `object_contact` and `support_plane` count drawn poses that collided;
-    /// `no_collision_free_range`, `tries_exhausted` and `too_few_boxes` count wanted poses that
-    /// were never made, so for mvbb `grasps + those three = poses_wanted`.
+    /// `object_contact`, `support_plane` and `unseen_space` count drawn poses that collided;
+    /// `no_collision_free_range`, `no_seen_range`, `tries_exhausted` and `too_few_boxes` count
+    /// wanted poses that were never made, so for mvbb `grasps + those four = poses_wanted`.
     pub rejections: BTreeMap<String, u64>,
 }
 
@@ -212,6 +213,25 @@ pub fn plan_on_decomposition(
     validate(object, hand, params)?;
     let standoff_m = params.standoff_m.unwrap_or(hand.standoff_m);
     let checker = CollisionChecker::for_object(object, hand);
+    plan_on_boxes(object, hand, params, standoff_m, decomposition, checker)
+}
+
+/// [`plan_on_decomposition`] for an object seen by a sensor: poses whose hand boxes leave
+/// `seen_space` are rejected as [`Rejection::UnseenSpace`]; a box whose collision-free positions
+/// all leave it gets none ([`Rejection::NoSeenRange`]).
+///
+/// # Errors
+/// As [`plan`].
+pub fn plan_in_seen_space(
+    object: &Object,
+    hand: &HandModel,
+    params: &PlanParams,
+    decomposition: Decomposition,
+    seen_space: Arc<dyn SeenSpace>,
+) -> Result<Plan> {
+    validate(object, hand, params)?;
+    let standoff_m = params.standoff_m.unwrap_or(hand.standoff_m);
+    let checker = CollisionChecker::for_object(object, hand).with_seen_space(seen_space);
     plan_on_boxes(object, hand, params, standoff_m, decomposition, checker)
 }
 
@@ -369,7 +389,18 @@ fn plan_on_boxes(
             tries: 0,
             kept: 0,
         };
+        // In a scene, say whether the sweep failed on the object and table or only on what the
+        // camera did not see.
+        let unseen_only = range.is_err()
+            && checker.has_seen_space()
+            && collision_free_x_range(
+                &checker.without_seen_space(),
+                &aligned,
+                alignment.half_length_m,
+            )
+            .is_ok();
         match range {
+            Err(_) if unseen_only => count(Rejection::NoSeenRange, per_box as u64),
             Err(_) => count(Rejection::NoCollisionFreeRange, per_box as u64),
             Ok(range) => {
                 report.x_range_m = Some((range.min_m, range.max_m));
@@ -388,6 +419,7 @@ fn plan_on_boxes(
                 );
                 count(Rejection::ObjectContact, draws.object_contact);
                 count(Rejection::SupportPlane, draws.support_plane);
+                count(Rejection::UnseenSpace, draws.unseen_space);
                 count(Rejection::TriesExhausted, (per_box - draws.poses.len()) as u64);
                 report.tries = draws.tries;
                 report.kept = draws.poses.len();

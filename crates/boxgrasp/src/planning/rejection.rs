@@ -7,8 +7,13 @@ pub enum Rejection {
     ObjectContact,
     /// A hand box reaches below the support plane.
     SupportPlane,
+    /// A hand box enters space the camera could not see (behind a surface, out of view): only
+    /// in sensor scenes.
+    UnseenSpace,
     /// The box's x_t sweep found no collision-free position: its poses were never drawn.
     NoCollisionFreeRange,
+    /// The box's collision-free positions all enter unseen space: its poses were never drawn.
+    NoSeenRange,
     /// The bounded number of tries ran out before the box got all its poses.
     TriesExhausted,
     /// The decomposition has fewer boxes than asked for.
@@ -21,7 +26,9 @@ impl Rejection {
         match self {
             Rejection::ObjectContact => "object_contact",
             Rejection::SupportPlane => "support_plane",
+            Rejection::UnseenSpace => "unseen_space",
             Rejection::NoCollisionFreeRange => "no_collision_free_range",
+            Rejection::NoSeenRange => "no_seen_range",
             Rejection::TriesExhausted => "tries_exhausted",
             Rejection::TooFewBoxes => "too_few_boxes",
         }
@@ -32,18 +39,26 @@ impl Rejection {
         match self {
             Rejection::ObjectContact => "drawn poses where the hand hits the object",
             Rejection::SupportPlane => "drawn poses where the hand goes below the support plane",
+            Rejection::UnseenSpace => {
+                "drawn poses where the hand enters space the camera did not see"
+            }
             Rejection::NoCollisionFreeRange => {
                 "poses not drawn: their box has no collision-free position along its length"
+            }
+            Rejection::NoSeenRange => {
+                "poses not drawn: every collision-free position of their box enters unseen space"
             }
             Rejection::TriesExhausted => "poses missing: the box ran out of tries",
             Rejection::TooFewBoxes => "poses missing: the decomposition has fewer boxes than asked",
         }
     }
 
-    pub const ALL: [Rejection; 5] = [
+    pub const ALL: [Rejection; 7] = [
         Rejection::ObjectContact,
         Rejection::SupportPlane,
+        Rejection::UnseenSpace,
         Rejection::NoCollisionFreeRange,
+        Rejection::NoSeenRange,
         Rejection::TriesExhausted,
         Rejection::TooFewBoxes,
     ];

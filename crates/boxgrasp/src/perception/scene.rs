@@ -1,0 +1,436 @@
+//! The scene pipeline: a sensor cloud in, the support plane, the clusters on it and the seen
+//! space out; then, per chosen cluster, an object and a plan that stays in seen space.
+
+use std::sync::Arc;
+
+use crate::decomposition;
+use crate::error::{Error, Result};
+use crate::hand::HandModel;
+use crate::input::Object;
+use crate::math::{Pose, Vec3};
+use crate::perception::{
+    DepthImage, Plane, PlaneSearch, SensorCloud, SupportPlane, clean, euclidean_clusters,
+    extend_away_from_camera, find_support_plane,
+};
+use crate::planning::{self, Plan, PlanParams, SeenSpace};
+
+/// How a scene is cleaned and split. Lengths in metres, in the cloud's frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneParams {
+    /// Keep only the points in this axis-aligned box `(min, max)`.
+    pub crop: Option<(Vec3, Vec3)>,
+    /// Keep only the points at these depths (camera z).
+    pub depth_range_m: Option<(f64, f64)>,
+    /// Voxel side of the downsampling (0: none).
+    pub voxel_m: f64,
+    /// Statistical outlier removal: neighbours looked at, and standard deviations allowed.
+    pub outlier_neighbours: usize,
+    pub outlier_std_ratio: f64,
+    /// Distance within which points belong to the support plane.
+    pub plane_threshold_m: f64,
+    pub plane_iterations: usize,
+    /// The expected up direction; `None`: the world's +z when the world is known, else the
+    /// camera's -y (an optical frame's y points down the image).
+    pub up_hint: Option<Vec3>,
+    /// The most the support may tilt from the expected up, radians.
+    pub max_tilt_rad: f64,
+    /// Points closer than this are in one cluster.
+    pub cluster_tolerance_m: f64,
+    /// Smaller clusters are noise.
+    pub min_cluster_points: usize,
+    /// Larger clusters (a wall, a shelf) are not objects to grasp.
+    pub max_object_size_m: f64,
+    /// A cluster whose lowest point is higher above the support does not stand on it.
+    pub max_gap_to_support_m: f64,
+    /// A hand box may reach this far behind the seen surface (depth noise).
+    pub unseen_margin_m: f64,
+    pub seed: u64,
+}
+
+impl Default for SceneParams {
+    fn default() -> Self {
+        Self {
+            crop: None,
+            depth_range_m: None,
+            voxel_m: 0.005,
+            outlier_neighbours: 8,
+            outlier_std_ratio: 2.0,
+            plane_threshold_m: 0.01,
+            plane_iterations: 300,
+            up_hint: None,
+            max_tilt_rad: 45f64.to_radians(),
+            cluster_tolerance_m: 0.015,
+            min_cluster_points: 30,
+            max_object_size_m: 0.5,
+            max_gap_to_support_m: 0.03,
+            unseen_margin_m: 0.01,
+            seed: 0,
+        }
+    }
+}
+
+/// What a cluster is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ClusterKind {
+    /// An object standing on the support: planned on.
+    Object,
+    /// Larger than [`SceneParams::max_object_size_m`]: structure, not an object.
+    TooLarge,
+    /// Its lowest point is above [`SceneParams::max_gap_to_support_m`]: it does not stand on
+    /// the support (a shelf above, a hanging cable).
+    NotOnSupport,
+}
+
+/// A group of points standing on the support.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Cluster {
+    /// Its index in [`Scene::clusters`] (nearest to the camera first).
+    pub id: usize,
+    /// Its points, cloud frame, metres (downsampled and cleaned).
+    pub points: Vec<Vec3>,
+    pub centroid: Vec3,
+    /// Axis-aligned extent in the cloud's frame, metres.
+    pub size_m: Vec3,
+    /// Height of its highest point above the support, metres.
+    pub height_m: f64,
+    /// From the camera to its centroid, metres.
+    pub distance_m: f64,
+    pub kind: ClusterKind,
+}
+
+/// How many points each step kept.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct SceneCounts {
+    pub points: usize,
+    pub finite: usize,
+    pub cropped: usize,
+    pub downsampled: usize,
+    pub support_inliers: usize,
+    pub above_support: usize,
+    pub outliers_removed: usize,
+}
+
+/// A scene taken apart.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    pub source: String,
+    pub counts: SceneCounts,
+    pub support: SupportPlane,
+    /// Nearest to the camera first.
+    pub clusters: Vec<Cluster>,
+    pub seen_space: Arc<DepthImage>,
+    /// Whether the seen space came from the organised image (else a projection of the points).
+    pub seen_space_organised: bool,
+    pub cloud_from_camera: Pose,
+    pub cloud_from_world: Option<Pose>,
+}
+
+/// Which clusters to plan on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ObjectChoice {
+    /// The object nearest the camera (the default: what a robot reaches first).
+    Nearest,
+    /// The object with the most points.
+    Largest,
+    /// Every object.
+    All,
+    /// The cluster with this id.
+    Id(usize),
+}
+
+impl std::str::FromStr for ObjectChoice {
+    type Err = String;
+
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        match s.trim() {
+            "nearest" => Ok(Self::Nearest),
+            "largest" => Ok(Self::Largest),
+            "all" => Ok(Self::All),
+            n => n.parse().map(Self::Id).map_err(|_| {
+                format!("`{s}` is not an object choice: use nearest, largest, all or a cluster id")
+            }),
+        }
+    }
+}
+
+/// How the boxes of one-sided views are treated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum OneSided {
+    /// Grown away from the camera ([`extend_away_from_camera`]).
+    #[default]
+    Extend,
+    /// As fitted to the seen points.
+    AsSeen,
+}
+
+/// Clean `cloud`, find its support plane, cluster what stands on it and model its seen space.
+///
+/// # Errors
+/// A crop that leaves nothing, no support plane near the expected up, nothing on the support,
+/// no cluster of [`SceneParams::min_cluster_points`].
+pub fn analyse_scene(cloud: &SensorCloud, params: &SceneParams) -> Result<Scene> {
+    let fail = |message: String| Error::Scene { scene: cloud.source.clone(), message };
+    check_params(params).map_err(fail)?;
+    let mut counts = SceneCounts {
+        points: cloud.points.len(),
+        finite: cloud.finite_count(),
+        ..SceneCounts::default()
+    };
+    let camera_from_cloud = cloud.cloud_from_camera.inverse();
+    let eye = cloud.camera_center();
+    let cropped = clean::crop(&cloud.points, params.crop, params.depth_range_m, |p| {
+        camera_from_cloud.transform_point(p).z
+    });
+    counts.cropped = cropped.len();
+    if cropped.is_empty() {
+        return Err(fail(format!(
+            "the crop leaves no point of the {} finite ones: check --crop (cloud frame, metres) \
+             and --depth-range (camera z, metres)",
+            counts.finite
+        )));
+    }
+    // The seen space from every point the camera returned, before any is dropped.
+    let (seen_space, seen_space_organised) = match cloud
+        .organised
+        .and_then(|size| DepthImage::from_organised(&cloud.points, size, &cloud.cloud_from_camera))
+    {
+        Some(image) => (image, true),
+        None => (
+            DepthImage::from_unorganised(&cloud.points, &cloud.cloud_from_camera, &cloud.source)?,
+            false,
+        ),
+    };
+    let seen_space = DepthImage { margin_m: params.unseen_margin_m, ..seen_space };
+
+    let points = clean::voxel_downsample(&cropped, params.voxel_m);
+    counts.downsampled = points.len();
+    let up_hint = params.up_hint.unwrap_or_else(|| match cloud.cloud_from_world {
+        Some(cloud_from_world) => cloud_from_world.transform_vector(Vec3::Z),
+        None => cloud.cloud_from_camera.transform_vector(Vec3::NEG_Y),
+    });
+    let search = PlaneSearch {
+        threshold_m: params.plane_threshold_m,
+        iterations: params.plane_iterations,
+        up_hint,
+        max_tilt_rad: params.max_tilt_rad,
+        seed: params.seed,
+    };
+    let min_inliers = (points.len() / 10).max(50);
+    let no_plane = || {
+        fail(format!(
+            "no support plane: no plane within {:.0} degrees of up ({:.2}, {:.2}, {:.2}, cloud \
+             frame) holds {min_inliers} of the {} points; give the table's up direction with \
+             --up X,Y,Z, or --crop to the table",
+            params.max_tilt_rad.to_degrees(),
+            up_hint.x,
+            up_hint.y,
+            up_hint.z,
+            points.len()
+        ))
+    };
+    let support = find_support_plane(&points, eye, &search).ok_or_else(no_plane)?;
+    if support.inliers < min_inliers {
+        return Err(no_plane());
+    }
+    counts.support_inliers = support.inliers;
+    let plane = support.plane;
+    let above: Vec<Vec3> =
+        points.iter().copied().filter(|p| plane.height(*p) > params.plane_threshold_m).collect();
+    counts.above_support = above.len();
+    if above.is_empty() {
+        return Err(fail(format!(
+            "nothing stands on the support plane: all {} points lie on or below it",
+            points.len()
+        )));
+    }
+    let kept = clean::remove_statistical_outliers(
+        &above,
+        params.outlier_neighbours,
+        params.outlier_std_ratio,
+    );
+    counts.outliers_removed = above.len() - kept.len();
+    let groups = euclidean_clusters(&kept, params.cluster_tolerance_m, params.min_cluster_points);
+    if groups.is_empty() {
+        return Err(fail(format!(
+            "no object on the support: the {} points on it form no cluster of {} points or more \
+             (points closer than {} m joined); lower --min-cluster-points or check the crop",
+            kept.len(),
+            params.min_cluster_points,
+            params.cluster_tolerance_m
+        )));
+    }
+    let mut clusters: Vec<Cluster> = groups
+        .iter()
+        .map(|g| cluster(g.iter().map(|&i| kept[i as usize]).collect(), eye, &plane, params))
+        .collect();
+    clusters.sort_by(|a, b| a.distance_m.total_cmp(&b.distance_m));
+    for (id, c) in clusters.iter_mut().enumerate() {
+        c.id = id;
+    }
+    Ok(Scene {
+        source: cloud.source.clone(),
+        counts,
+        support,
+        clusters,
+        seen_space: Arc::new(seen_space),
+        seen_space_organised,
+        cloud_from_camera: cloud.cloud_from_camera,
+        cloud_from_world: cloud.cloud_from_world,
+    })
+}
+
+fn check_params(p: &SceneParams) -> std::result::Result<(), String> {
+    let positive = [
+        ("plane threshold", p.plane_threshold_m),
+        ("cluster tolerance", p.cluster_tolerance_m),
+        ("largest object size", p.max_object_size_m),
+    ];
+    for (name, value) in positive {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(format!("the {name} must be a positive length in metres, not {value}"));
+        }
+    }
+    if !(p.voxel_m.is_finite() && p.voxel_m >= 0.0)
+        || !(p.unseen_margin_m.is_finite() && p.unseen_margin_m >= 0.0)
+    {
+        return Err("the voxel size and the unseen margin must be lengths >= 0 in metres".into());
+    }
+    if p.plane_iterations == 0 || p.plane_iterations > 1_000_000 {
+        return Err(format!(
+            "plane iterations must be within 1 to 1000000, not {}",
+            p.plane_iterations
+        ));
+    }
+    if let Some((lo, hi)) = p.crop
+        && !(lo.is_finite() && hi.is_finite() && lo.cmple(hi).all())
+    {
+        return Err("the crop box needs finite corners with min <= max on every axis".into());
+    }
+    if let Some((near, far)) = p.depth_range_m
+        && !(near.is_finite() && far.is_finite() && near <= far)
+    {
+        return Err("the depth range needs finite NEAR <= FAR".into());
+    }
+    Ok(())
+}
+
+fn cluster(points: Vec<Vec3>, eye: Vec3, plane: &Plane, params: &SceneParams) -> Cluster {
+    let centroid = points.iter().copied().sum::<Vec3>() / points.len() as f64;
+    let (lo, hi) =
+        points.iter().fold((points[0], points[0]), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+    let (low, high) = points.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
+        let z = plane.height(*p);
+        (l.min(z), h.max(z))
+    });
+    let size_m = hi - lo;
+    let kind = if size_m.max_element() > params.max_object_size_m {
+        ClusterKind::TooLarge
+    } else if low > params.max_gap_to_support_m {
+        ClusterKind::NotOnSupport
+    } else {
+        ClusterKind::Object
+    };
+    Cluster {
+        id: 0,
+        points,
+        centroid,
+        size_m,
+        height_m: high,
+        distance_m: (centroid - eye).length(),
+        kind,
+    }
+}
+
+impl Scene {
+    /// The ids of the clusters `choice` names.
+    ///
+    /// # Errors
+    /// No cluster is an object; an id that is not a cluster's, or names one that is not an
+    /// object.
+    pub fn choose(&self, choice: ObjectChoice) -> Result<Vec<usize>> {
+        let fail = |message: String| Error::Scene { scene: self.source.clone(), message };
+        let objects: Vec<&Cluster> =
+            self.clusters.iter().filter(|c| c.kind == ClusterKind::Object).collect();
+        if objects.is_empty() && !matches!(choice, ObjectChoice::Id(_)) {
+            return Err(fail(format!(
+                "none of the {} clusters is an object to grasp (each is larger than the largest \
+                 object size or does not stand on the support)",
+                self.clusters.len()
+            )));
+        }
+        Ok(match choice {
+            ObjectChoice::Nearest => vec![objects[0].id],
+            ObjectChoice::Largest => {
+                vec![
+                    objects
+                        .iter()
+                        .max_by_key(|c| (c.points.len(), std::cmp::Reverse(c.id)))
+                        .map_or(0, |c| c.id),
+                ]
+            }
+            ObjectChoice::All => objects.iter().map(|c| c.id).collect(),
+            ObjectChoice::Id(id) => match self.clusters.get(id) {
+                None => {
+                    return Err(fail(format!(
+                        "there is no cluster {id}: the scene has clusters 0 to {}",
+                        self.clusters.len() - 1
+                    )));
+                }
+                Some(c) if c.kind != ClusterKind::Object => {
+                    return Err(fail(format!(
+                        "cluster {id} is not an object to grasp ({:?})",
+                        c.kind
+                    )));
+                }
+                Some(_) => vec![id],
+            },
+        })
+    }
+
+    /// Cluster `id` as an object: its points, the support's normal as up and the support plane.
+    pub fn object(&self, id: usize) -> Object {
+        let plane = self.support.plane;
+        Object {
+            source: format!("{}#cluster{id}", self.source),
+            points: self.clusters[id].points.clone(),
+            mesh: None,
+            units_assumed: crate::input::Units::Metres,
+            units_guessed: false,
+            up: plane.normal,
+            support_height_m: plane.offset_m,
+            dropped_non_finite: 0,
+        }
+    }
+
+    /// Plan grasps of cluster `id`: decompose it, deepen its boxes as `one_sided` says, and keep
+    /// only poses in seen space unless `allow_unseen`.
+    ///
+    /// # Errors
+    /// As [`planning::plan`].
+    pub fn plan(
+        &self,
+        id: usize,
+        hand: &HandModel,
+        params: &PlanParams,
+        one_sided: OneSided,
+        allow_unseen: bool,
+    ) -> Result<(Object, Plan)> {
+        let object = self.object(id);
+        let mut boxes = decomposition::decompose(&object.points, &params.decompose)?;
+        if one_sided == OneSided::Extend {
+            let eye = self.cloud_from_camera.translation;
+            for leaf in &mut boxes.leaves {
+                leaf.oriented_box =
+                    extend_away_from_camera(&leaf.oriented_box, eye, &self.support.plane);
+            }
+        }
+        let plan = if allow_unseen {
+            planning::plan_on_decomposition(&object, hand, params, boxes)?
+        } else {
+            let seen: Arc<dyn SeenSpace> = self.seen_space.clone();
+            planning::plan_in_seen_space(&object, hand, params, boxes, seen)?
+        };
+        Ok((object, plan))
+    }
+}
