@@ -135,32 +135,42 @@ impl DepthImage {
             margin_m: 0.01,
             sample_spacing_m: 0.01,
         };
-        image.fill_holes(2);
+        image.fill_holes();
         image
     }
 
-    /// Fill pixels with no return from the nearest depth within `radius` pixels (the nearest:
-    /// the smaller depth claims less free space). Isolated dropouts are not a reason to call the
-    /// space behind them unseen; larger holes stay unknown.
-    fn fill_holes(&mut self, radius: usize) {
-        let source = self.depth_m.clone();
-        for v in 0..self.height {
-            for u in 0..self.width {
-                if !source[v * self.width + u].is_nan() {
-                    continue;
+    /// Every pixel takes the nearest depth within one pixel, and a pixel with no return the
+    /// nearest within two (a separable min filter; NaN counts as no depth). Nearer is safer: it
+    /// claims less free space. A flying pixel at an object's edge reads deeper than the object,
+    /// and a projected sample can round onto the pixel beside the silhouette; the filter takes
+    /// the object's depth for both. Isolated dropouts are no reason to call the space behind them
+    /// unseen; larger holes stay unknown.
+    fn fill_holes(&mut self) {
+        let (w, h) = (self.width, self.height);
+        let min_filter = |source: &[f32], radius: usize| -> Vec<f32> {
+            let nearer = |a: f32, b: f32| if b < a || a.is_nan() { b } else { a };
+            let mut rows = vec![f32::NAN; w * h];
+            for v in 0..h {
+                for u in 0..w {
+                    let row =
+                        &source[v * w + u.saturating_sub(radius)..v * w + (u + radius + 1).min(w)];
+                    rows[v * w + u] = row.iter().copied().fold(f32::NAN, nearer);
                 }
-                let mut nearest = f32::NAN;
-                for y in v.saturating_sub(radius)..(v + radius + 1).min(self.height) {
-                    for x in u.saturating_sub(radius)..(u + radius + 1).min(self.width) {
-                        let d = source[y * self.width + x];
-                        if !(nearest <= d) {
-                            nearest = if nearest.is_nan() { d } else { nearest.min(d) };
-                        }
-                    }
-                }
-                self.depth_m[v * self.width + u] = nearest;
             }
-        }
+            let mut out = vec![f32::NAN; w * h];
+            for v in 0..h {
+                for u in 0..w {
+                    out[v * w + u] = (v.saturating_sub(radius)..(v + radius + 1).min(h))
+                        .map(|y| rows[y * w + u])
+                        .fold(f32::NAN, nearer);
+                }
+            }
+            out
+        };
+        let eroded = min_filter(&self.depth_m, 1);
+        let wide = min_filter(&self.depth_m, 2);
+        self.depth_m =
+            eroded.iter().zip(&wide).map(|(e, w)| if e.is_nan() { *w } else { *e }).collect();
     }
 
     /// Whether the point (cloud frame) lies in seen free space: in view, and no deeper than the

@@ -62,6 +62,8 @@ pub struct RenderedScene {
     pub cloud: SensorCloud,
     /// The object as placed in the world frame.
     pub object: TriMesh,
+    /// The table, clutter box and wall, world frame.
+    pub surroundings: Vec<[Vec3; 3]>,
     pub world_from_camera: Pose,
 }
 
@@ -84,16 +86,8 @@ pub fn render_scene(spec: &SceneSpec) -> RenderedScene {
 
     let mut triangles: Vec<[Vec3; 3]> =
         object.triangles.iter().map(|t| t.map(|i| object.vertices[i as usize])).collect();
-    // The table: 1.6 m square; beyond it the camera gets no return.
-    triangles.extend(quad(Vec3::new(-0.8, -0.8, 0.0), Vec3::X * 1.6, Vec3::Y * 1.6));
-    if spec.clutter {
-        let side = Vec3::new(-forward.y, forward.x, 0.0).normalize();
-        let away = Vec3::new(forward.x, forward.y, 0.0).normalize();
-        let radius = 0.5 * (hi - lo).truncate().max_element();
-        triangles.extend(cuboid(side * (radius + 0.12), Vec3::new(0.03, 0.03, 0.05), away));
-        let wall_base = away * (radius + 0.45) - side * 0.8;
-        triangles.extend(quad(wall_base, side * 1.6, Vec3::Z * 0.8));
-    }
+    let surroundings = surroundings(&object, forward, spec.clutter);
+    triangles.extend_from_slice(&surroundings);
 
     let camera = spec.camera;
     let camera_from_world = world_from_camera.inverse();
@@ -149,8 +143,39 @@ pub fn render_scene(spec: &SceneSpec) -> RenderedScene {
             units_given: true,
         },
         object,
+        surroundings,
         world_from_camera,
     }
+}
+
+/// The table (1.6 m square; beyond it the camera gets no return) and, with `clutter`, a box
+/// beside the object and a wall behind it, as seen along `forward`.
+fn surroundings(object: &TriMesh, forward: Vec3, clutter: bool) -> Vec<[Vec3; 3]> {
+    let mut triangles = tiles(Vec3::new(-0.8, -0.8, 0.0), Vec3::X * 1.6, Vec3::Y * 1.6);
+    if clutter {
+        let (lo, hi) = bounds(&object.vertices);
+        let side = Vec3::new(-forward.y, forward.x, 0.0).normalize();
+        let away = Vec3::new(forward.x, forward.y, 0.0).normalize();
+        let radius = 0.5 * (hi - lo).truncate().max_element();
+        triangles.extend(cuboid(side * (radius + 0.12), Vec3::new(0.03, 0.03, 0.05), away));
+        let wall_base = away * (radius + 0.45) - side * 0.8;
+        triangles.extend(tiles(wall_base, side * 1.6, Vec3::Z * 0.8));
+    }
+    triangles
+}
+
+/// [`quad`] as 10 cm tiles: the rasterizer drops a triangle that reaches behind the camera, and
+/// must drop only the tiles that do, not the whole table.
+fn tiles(corner: Vec3, a: Vec3, b: Vec3) -> Vec<[Vec3; 3]> {
+    let (na, nb) = ((a.length() / 0.1).ceil().max(1.0), (b.length() / 0.1).ceil().max(1.0));
+    let (da, db) = (a / na, b / nb);
+    let mut triangles = Vec::new();
+    for i in 0..na as usize {
+        for j in 0..nb as usize {
+            triangles.extend(quad(corner + da * i as f64 + db * j as f64, da, db));
+        }
+    }
+    triangles
 }
 
 /// A standard normal draw (Box-Muller).
