@@ -26,6 +26,10 @@ enum Command {
     Evaluate(commands::evaluate::Args),
     /// Draw an object, its boxes and hand poses.
     Render(commands::render::Args),
+    /// Grasps from a depth camera's cloud of objects on a table (support plane, clusters, seen space).
+    Scene(commands::scene::Args),
+    /// Render a synthetic depth frame of an object on a table (an organised PCD), to try `scene` on.
+    MakeScene(commands::make_scene::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -37,6 +41,8 @@ fn main() -> std::process::ExitCode {
         Command::Simulate(args) => commands::simulate::run(args),
         Command::Evaluate(args) => commands::evaluate::run(args),
         Command::Render(args) => commands::render::run(args),
+        Command::Scene(args) => commands::scene::run(args),
+        Command::MakeScene(args) => commands::make_scene::run(args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -4,9 +4,11 @@ pub mod decompose;
 pub mod decomposition_args;
 pub mod evaluate;
 pub mod info;
+pub mod make_scene;
 pub mod object;
 pub mod plan;
 pub mod render;
+pub mod scene;
 pub mod simulate;
 pub mod trials;
 
@@ -28,3 +30,11 @@ impl std::error::Error for Exit {}
 
 /// Exit code of a plan that kept no pose (its file is written all the same).
 pub const NO_GRASPS: u8 = 3;
+
+/// Write `text`; a reader that went away (`| head`) is not an error.
+pub fn emit(to: &mut impl std::io::Write, text: &str) -> anyhow::Result<()> {
+    match to.write_all(text.as_bytes()).and_then(|()| to.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
+        _ => Ok(()),
+    }
+}

@@ -100,11 +100,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     match &args.out {
         Some(path) => {
             output::write_atomic(path, json.as_bytes())?;
-            emit(&mut std::io::stdout(), &format!("{summary}wrote {}\n", path.display()))?;
+            super::emit(&mut std::io::stdout(), &format!("{summary}wrote {}\n", path.display()))?;
         }
         None => {
-            emit(&mut std::io::stderr(), &summary)?;
-            emit(&mut std::io::stdout(), &json)?;
+            super::emit(&mut std::io::stderr(), &summary)?;
+            super::emit(&mut std::io::stdout(), &json)?;
         }
     }
     if plan.grasps.is_empty() {
@@ -112,14 +112,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         return Err(super::Exit { code: super::NO_GRASPS, message }.into());
     }
     Ok(())
-}
-
-/// Write `text`; a reader that went away (`| head`) is not an error.
-fn emit(to: &mut impl std::io::Write, text: &str) -> anyhow::Result<()> {
-    match to.write_all(text.as_bytes()).and_then(|()| to.flush()) {
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
-        _ => Ok(()),
-    }
 }
 
 /// What a person wants to know: how many poses, from which boxes, and why not more.

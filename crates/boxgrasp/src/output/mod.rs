@@ -164,8 +164,14 @@ mod tests {
     }
 }
 
+pub mod pcd;
 mod plan_file;
+mod scene_file;
 
 pub use plan_file::{
     BoxRecord, CriterionOutcome, GraspRecord, GraspTrial, HandRecord, ObjectRecord, PlanFile,
+};
+pub use scene_file::{
+    ClusterRecord, PlaneRecord, PlannedObject, PoseRecord, SceneFile, SceneGraspRecord,
+    SceneObjectRecord,
 };

@@ -14,7 +14,7 @@ mod tests;
 
 pub use alignment::{Alignment, align_hand, align_over_edges, varied_pose};
 pub use collision::{CollisionChecker, SeenSpace, brute_force_check};
-pub use plan_record::{moveit_grasp, plan_file};
+pub use plan_record::{moveit_grasp, moveit_grasp_in, plan_file};
 pub use point_tree::{BoxQuery, PointTree};
 pub use rejection::Rejection;
 pub use surface::{mesh_vertex_normals, surface_poses};

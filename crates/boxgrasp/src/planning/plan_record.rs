@@ -6,6 +6,7 @@ use serde_json::json;
 use super::{Grasp, Plan, PlanParams};
 use crate::hand::HandModel;
 use crate::input::Object;
+use crate::math::Pose;
 use crate::output::{BoxRecord, GraspRecord, HandRecord, ObjectRecord, PlanFile};
 
 /// The frame every pose is expressed in (`header.frame_id`).
@@ -41,11 +42,22 @@ pub fn plan_file(object: &Object, hand: &HandModel, params: &PlanParams, plan: &
 /// hand's z (the palm normal, towards the object). `grasp_quality` carries the planner's order
 /// (the first pose of the first box is best): `1 - id / count`, in (0, 1].
 pub fn moveit_grasp(grasp: &Grasp, count: usize) -> serde_json::Value {
-    let pose = &grasp.object_from_hand;
+    moveit_grasp_in(OBJECT_FRAME_ID, &grasp.object_from_hand, grasp, count)
+}
+
+/// [`moveit_grasp`] with the pose `frame_from_hand` in the frame named `frame_id` (a scene's
+/// grasps are in the camera frame).
+pub fn moveit_grasp_in(
+    frame_id: &str,
+    frame_from_hand: &Pose,
+    grasp: &Grasp,
+    count: usize,
+) -> serde_json::Value {
+    let pose = frame_from_hand;
     let [qx, qy, qz, qw] = pose.quat_xyzw();
     let p = pose.translation;
     let approach = pose.rotation_matrix().z_axis;
-    let header = json!({ "frame_id": OBJECT_FRAME_ID });
+    let header = json!({ "frame_id": frame_id });
     json!({
         "id": format!("grasp_{}", grasp.id),
         "grasp_pose": {
