@@ -4,7 +4,7 @@
 use rayon::prelude::*;
 
 use crate::math::Vec3;
-use crate::planning::PointTree;
+use crate::perception::cell_grid::CellGrid;
 
 /// The finite points inside the closed axis-aligned box `[lo, hi]` (when given) whose depth
 /// `depth_of(p)` lies in `depth_range_m` (when given).
@@ -55,25 +55,49 @@ pub fn voxel_downsample(points: &[Vec3], voxel_m: f64) -> Vec<Vec3> {
 
 /// The points whose mean distance to their `neighbours` nearest others is at most the mean of
 /// that distance over all points plus `std_ratio` standard deviations (PCL's
-/// StatisticalOutlierRemoval): isolated points, such as flying pixels, go.
+/// StatisticalOutlierRemoval): isolated points, such as flying pixels, go. Neighbours are
+/// searched within `radius_m` (a grid, linear in the points); a point with fewer there counts
+/// them at `radius_m`, so it is at least as far out as it really is.
 pub fn remove_statistical_outliers(
     points: &[Vec3],
     neighbours: usize,
     std_ratio: f64,
+    radius_m: f64,
 ) -> Vec<Vec3> {
-    if points.len() <= neighbours || neighbours == 0 {
+    if points.len() <= neighbours || neighbours == 0 || !(radius_m > 0.0) {
         return points.to_vec();
     }
-    let tree = PointTree::new(points);
-    let mean_distance: Vec<f64> = points
-        .par_iter()
-        .map(|p| {
-            // The nearest is the point itself.
-            let near = tree.k_nearest(*p, neighbours + 1);
-            near.iter().map(|&i| (points[i as usize] - *p).length()).sum::<f64>()
-                / neighbours as f64
+    let grid = CellGrid::new(points, radius_m, 1);
+    let per_cell: Vec<Vec<(u32, f64)>> = (0..grid.cell_count())
+        .into_par_iter()
+        .map(|c| {
+            let own = grid.points_in(c);
+            let around: Vec<&[u32]> = grid.neighbours(c).map(|d| grid.points_in(d)).collect();
+            let mut near = Vec::new();
+            own.iter()
+                .map(|&i| {
+                    let p = points[i as usize];
+                    near.clear();
+                    for &j in around.iter().flat_map(|cell| cell.iter()) {
+                        let d = (points[j as usize] - p).length();
+                        if j != i && d <= radius_m {
+                            near.push(d);
+                        }
+                    }
+                    let k = neighbours.min(near.len());
+                    if k > 0 {
+                        near.select_nth_unstable_by(k - 1, f64::total_cmp);
+                    }
+                    let found: f64 = near[..k].iter().sum();
+                    (i, (found + (neighbours - k) as f64 * radius_m) / neighbours as f64)
+                })
+                .collect()
         })
         .collect();
+    let mut mean_distance = vec![0.0; points.len()];
+    for (i, d) in per_cell.into_iter().flatten() {
+        mean_distance[i as usize] = d;
+    }
     let n = mean_distance.len() as f64;
     let mean = mean_distance.iter().sum::<f64>() / n;
     let std = (mean_distance.iter().map(|d| (d - mean).powi(2)).sum::<f64>() / n).sqrt();
@@ -105,8 +129,9 @@ mod tests {
             .map(|i| Vec3::new((i % 20) as f64 * 0.01, (i / 20) as f64 * 0.01, 0.0))
             .collect();
         points.push(Vec3::new(0.1, 0.1, 0.3));
-        let kept = remove_statistical_outliers(&points, 8, 2.0);
-        assert_eq!(kept.len(), 400);
+        let kept = remove_statistical_outliers(&points, 8, 2.0, 0.05);
+        // The far point goes; of the grid at most its four corners (fewest neighbours).
+        assert!(kept.len() >= 396, "{}", kept.len());
         assert!(kept.iter().all(|p| p.z == 0.0));
     }
 

@@ -3,25 +3,20 @@
 //! the 27 cells around a point, so the cost is linear in the points for a bounded density,
 //! where a k-d tree would add a log factor per query.
 
-use std::collections::HashMap;
-
 use crate::math::Vec3;
+use crate::perception::cell_grid::CellGrid;
 
 /// The clusters of `points` (each a list of indices into `points`, ascending) with at least
 /// `min_points` points, largest first (ties: by first index).
 pub fn euclidean_clusters(points: &[Vec3], tolerance_m: f64, min_points: usize) -> Vec<Vec<u32>> {
-    if points.is_empty() || tolerance_m <= 0.0 {
+    if points.is_empty() || !(tolerance_m > 0.0) {
         return Vec::new();
     }
-    let cell = |p: &Vec3| {
-        let c = (*p / tolerance_m).floor();
-        (c.x as i64, c.y as i64, c.z as i64)
-    };
-    let mut cells: HashMap<(i64, i64, i64), Vec<u32>> = HashMap::new();
-    for (i, p) in points.iter().enumerate() {
-        cells.entry(cell(p)).or_default().push(i as u32);
-    }
-    let mut parent: Vec<u32> = (0..points.len() as u32).collect();
+    // Cells whose diagonal is the tolerance: the points of one cell are all joined, and only
+    // pairs of cells not yet in one cluster are compared point by point.
+    let grid = CellGrid::new(points, tolerance_m / 3f64.sqrt() * (1.0 - 1e-9), 2);
+    let cells = grid.cell_count();
+    let mut parent: Vec<u32> = (0..cells as u32).collect();
     fn root(parent: &mut [u32], mut i: u32) -> u32 {
         while parent[i as usize] != i {
             parent[i as usize] = parent[parent[i as usize] as usize];
@@ -30,36 +25,38 @@ pub fn euclidean_clusters(points: &[Vec3], tolerance_m: f64, min_points: usize) 
         i
     }
     let tolerance_sq = tolerance_m * tolerance_m;
-    for (i, p) in points.iter().enumerate() {
-        let (x, y, z) = cell(p);
-        for dx in -1..=1 {
-            for dy in -1..=1 {
-                for dz in -1..=1 {
-                    let Some(others) = cells.get(&(x + dx, y + dy, z + dz)) else { continue };
-                    for &j in others {
-                        // Each pair once: the higher index joins the lower.
-                        if (j as usize) <= i
-                            || (points[j as usize] - *p).length_squared() > tolerance_sq
-                        {
-                            continue;
-                        }
-                        let (a, b) = (root(&mut parent, i as u32), root(&mut parent, j));
-                        if a != b {
-                            parent[a.max(b) as usize] = a.min(b);
-                        }
-                    }
-                }
+    for c in 0..cells {
+        let own = grid.points_in(c);
+        for d in grid.later_neighbours(c) {
+            let (a, b) = (root(&mut parent, c as u32), root(&mut parent, d as u32));
+            if a == b {
+                continue;
+            }
+            let others = grid.points_in(d);
+            let touch = own.iter().any(|&i| {
+                others.iter().any(|&j| {
+                    (points[i as usize] - points[j as usize]).length_squared() <= tolerance_sq
+                })
+            });
+            if touch {
+                parent[a.max(b) as usize] = a.min(b);
             }
         }
     }
-    // Roots are the smallest index of their set, so grouping in index order is deterministic.
-    let mut groups: HashMap<u32, Vec<u32>> = HashMap::new();
-    for i in 0..points.len() as u32 {
-        let r = root(&mut parent, i);
-        groups.entry(r).or_default().push(i);
+    // Number the clusters by their smallest point index, so the output does not depend on the
+    // cell order.
+    let mut cluster_of_root = vec![u32::MAX; cells];
+    let mut clusters: Vec<Vec<u32>> = Vec::new();
+    let cell_of = grid.cell_of_points(points.len());
+    for i in 0..points.len() {
+        let r = root(&mut parent, cell_of[i]) as usize;
+        if cluster_of_root[r] == u32::MAX {
+            cluster_of_root[r] = clusters.len() as u32;
+            clusters.push(Vec::new());
+        }
+        clusters[cluster_of_root[r] as usize].push(i as u32);
     }
-    let mut clusters: Vec<Vec<u32>> =
-        groups.into_values().filter(|g| g.len() >= min_points.max(1)).collect();
+    clusters.retain(|g| g.len() >= min_points.max(1));
     clusters.sort_by(|a, b| b.len().cmp(&a.len()).then(a[0].cmp(&b[0])));
     clusters
 }

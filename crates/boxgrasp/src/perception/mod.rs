@@ -5,6 +5,7 @@
 //! ([`DepthImage`]), and deepen the one-sided boxes ([`extend_away_from_camera`]). [`synthetic`]
 //! renders such scenes from meshes, for tests and benchmarks.
 
+mod cell_grid;
 pub mod clean;
 mod clusters;
 mod one_sided;

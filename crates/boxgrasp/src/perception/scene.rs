@@ -248,6 +248,7 @@ pub fn analyse_scene(cloud: &SensorCloud, params: &SceneParams) -> Result<Scene>
         &above,
         params.outlier_neighbours,
         params.outlier_std_ratio,
+        outlier_radius(params),
     );
     counts.outliers_removed = above.len() - kept.len();
     let groups = euclidean_clusters(&kept, params.cluster_tolerance_m, params.min_cluster_points);
@@ -278,6 +279,12 @@ pub fn analyse_scene(cloud: &SensorCloud, params: &SceneParams) -> Result<Scene>
         cloud_from_camera: cloud.cloud_from_camera,
         cloud_from_world: cloud.cloud_from_world,
     })
+}
+
+/// Neighbours for the outlier statistic are searched within two voxels (where a surface's
+/// nearest 8 lie), or the cluster tolerance when there is no downsampling.
+fn outlier_radius(params: &SceneParams) -> f64 {
+    if params.voxel_m > 0.0 { 2.0 * params.voxel_m } else { params.cluster_tolerance_m }
 }
 
 fn check_params(p: &SceneParams) -> std::result::Result<(), String> {

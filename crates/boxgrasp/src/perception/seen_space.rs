@@ -4,6 +4,8 @@
 //! pinhole intrinsics fitted to the points; an unorganised one is projected into a virtual
 //! pinhole image of about one point per pixel.
 
+use rayon::prelude::*;
+
 use crate::error::{Error, Result};
 use crate::math::{Pose, Vec3};
 use crate::planning::{BoxQuery, SeenSpace};
@@ -44,7 +46,7 @@ impl DepthImage {
     ) -> Option<DepthImage> {
         let camera_from_cloud = cloud_from_camera.inverse();
         let in_camera: Vec<Vec3> =
-            points.iter().map(|p| camera_from_cloud.transform_point(*p)).collect();
+            points.par_iter().map(|p| camera_from_cloud.transform_point(*p)).collect();
         // u = fx x/z + cx and v = fy y/z + cy: two independent line fits.
         let (mut su, mut sv) = (LineFit::default(), LineFit::default());
         for (i, p) in in_camera.iter().enumerate() {
@@ -150,21 +152,21 @@ impl DepthImage {
         let min_filter = |source: &[f32], radius: usize| -> Vec<f32> {
             let nearer = |a: f32, b: f32| if b < a || a.is_nan() { b } else { a };
             let mut rows = vec![f32::NAN; w * h];
-            for v in 0..h {
-                for u in 0..w {
-                    let row =
-                        &source[v * w + u.saturating_sub(radius)..v * w + (u + radius + 1).min(w)];
-                    rows[v * w + u] = row.iter().copied().fold(f32::NAN, nearer);
+            rows.par_chunks_mut(w).enumerate().for_each(|(v, row)| {
+                let line = &source[v * w..(v + 1) * w];
+                for (u, out) in row.iter_mut().enumerate() {
+                    let window = &line[u.saturating_sub(radius)..(u + radius + 1).min(w)];
+                    *out = window.iter().copied().fold(f32::NAN, nearer);
                 }
-            }
+            });
             let mut out = vec![f32::NAN; w * h];
-            for v in 0..h {
-                for u in 0..w {
-                    out[v * w + u] = (v.saturating_sub(radius)..(v + radius + 1).min(h))
-                        .map(|y| rows[y * w + u])
-                        .fold(f32::NAN, nearer);
+            out.par_chunks_mut(w).enumerate().for_each(|(v, line)| {
+                for y in v.saturating_sub(radius)..(v + radius + 1).min(h) {
+                    for (o, r) in line.iter_mut().zip(&rows[y * w..(y + 1) * w]) {
+                        *o = nearer(*o, *r);
+                    }
                 }
-            }
+            });
             out
         };
         let eroded = min_filter(&self.depth_m, 1);
