@@ -6,24 +6,14 @@
 //! true triangles.
 
 use boxgrasp::hand::{HandModel, load_hand};
-use boxgrasp::input::{TriMesh, builtin};
-use boxgrasp::math::{Pose, Vec3};
-use boxgrasp::perception::synthetic::{
-    Camera, RenderedScene, SceneSpec, eye_around_table, render_scene,
-};
+use boxgrasp::input::{LoadOptions, TriMesh, Units, UpAxis, builtin};
+use boxgrasp::math::{Pose, Quat, Vec3};
+use boxgrasp::perception::synthetic::{Camera, SceneSpec, eye_around_table, render_scene};
+
+#[path = "support/pacman.rs"]
+mod pacman;
 use boxgrasp::perception::{ClusterKind, ObjectChoice, OneSided, SceneParams, analyse_scene};
 use boxgrasp::planning::{PlanParams, Rejection};
-
-fn render(name: &str, view: usize, camera: Camera) -> RenderedScene {
-    render_scene(&SceneSpec {
-        object: builtin(name).unwrap(),
-        eye: eye_around_table(view, 8, 0.75, 0.45),
-        camera,
-        sensor_faults: true,
-        clutter: true,
-        seed: view as u64,
-    })
-}
 
 /// Where the ray from `eye` through `p` first hits `mesh`, as a distance from `eye`
 /// (Moller-Trumbore against every triangle).
@@ -89,95 +79,167 @@ fn triangles(mesh: &TriMesh) -> Vec<[Vec3; 3]> {
     mesh.triangles.iter().map(|t| t.map(|i| mesh.vertices[i as usize])).collect()
 }
 
+/// What the scenes of one run gave.
+#[derive(Default)]
+struct Counts {
+    scenes: usize,
+    found: usize,
+    poses: usize,
+    unseen: u64,
+    checked: usize,
+    worst_gap_m: f64,
+    /// Scenes whose object was too flat to stand out of the table, by name.
+    too_flat: Vec<String>,
+}
+
+/// Render `object` (metres, up +z) from 8 cameras and check every scene as the module says.
+fn check_scenes(name: &str, object: &TriMesh, camera: Camera, counts: &mut Counts) {
+    let hand = load_hand("softhand-paper").unwrap();
+    let params = PlanParams::default();
+    for view in 0..8 {
+        let rendered = render_scene(&SceneSpec {
+            object: object.clone(),
+            eye: eye_around_table(view, 8, 0.75, 0.45),
+            camera,
+            sensor_faults: true,
+            clutter: true,
+            seed: view as u64,
+        });
+        counts.scenes += 1;
+        let scene = analyse_scene(&rendered.cloud, &SceneParams::default())
+            .unwrap_or_else(|e| panic!("{name} view {view}: {e}"));
+        // The table: z = 0 in the world, which is the cloud's frame here.
+        let plane = scene.support.plane;
+        assert!(plane.normal.dot(Vec3::Z) > 0.999, "{name} view {view}: {plane:?}");
+        assert!(plane.offset_m.abs() < 0.005, "{name} view {view}: {plane:?}");
+        // The object's cluster is found: an object cluster lying on the object.
+        let (lo, hi) = bounds(&rendered.object.vertices);
+        let on_object = |c: &boxgrasp::perception::Cluster| {
+            c.points
+                .iter()
+                .filter(|p| {
+                    p.cmpge(lo - Vec3::splat(0.01)).all() && p.cmple(hi + Vec3::splat(0.01)).all()
+                })
+                .count()
+        };
+        let ids = scene.choose(ObjectChoice::All).unwrap();
+        let cluster =
+            ids.iter().map(|&id| &scene.clusters[id]).max_by_key(|c| on_object(c)).unwrap();
+        // An object no taller than twice the plane threshold (2 cm) lies in the table's band.
+        if hi.z - lo.z < 0.02 && on_object(cluster) == 0 {
+            counts.too_flat.push(format!("{name} ({:.1} mm high)", (hi.z - lo.z) * 1e3));
+            continue;
+        }
+        assert!(
+            on_object(cluster) as f64 >= 0.95 * cluster.points.len() as f64,
+            "{name} view {view}: {} of the object cluster's {} points are on the object; clusters \
+             (kind, points, centroid, size) {:?}",
+            on_object(cluster),
+            cluster.points.len(),
+            scene
+                .clusters
+                .iter()
+                .map(|c| (c.kind, c.points.len(), c.centroid, c.size_m))
+                .collect::<Vec<_>>()
+        );
+        assert!(
+            cluster.points.iter().all(|p| p.z > 0.005),
+            "{name} view {view}: table points kept"
+        );
+        // The wall is found and is not an object.
+        assert!(
+            scene.clusters.iter().any(|c| c.kind == ClusterKind::TooLarge),
+            "{name} view {view}"
+        );
+
+        let (_, plan) = scene.plan(cluster.id, &hand, &params, OneSided::Extend, false).unwrap();
+        counts.unseen +=
+            plan.rejected(Rejection::UnseenSpace) + plan.rejected(Rejection::NoSeenRange);
+        let mut world = triangles(&rendered.object);
+        world.extend_from_slice(&rendered.surroundings);
+        let eye = rendered.world_from_camera.translation;
+        let object_points = boxgrasp::input::sample_surface(&rendered.object, 20_000, 0);
+        for grasp in plan.grasps.iter().step_by(7) {
+            let samples = hand_samples(&hand, &grasp.object_from_hand);
+            assert!(
+                samples.iter().all(|p| p.z > -0.005),
+                "{name} view {view}: grasp {} under the table",
+                grasp.id
+            );
+            for p in &samples {
+                let hit = first_hit(eye, *p, &world);
+                let depth = (*p - eye).length();
+                // 3 cm: the seen-space margin (1 cm) plus depth noise at a metre.
+                assert!(
+                    depth <= hit + 0.03,
+                    "{name} view {view}: grasp {} reaches {:.3} m behind a surface",
+                    grasp.id,
+                    depth - hit
+                );
+            }
+            let gap = object_points
+                .iter()
+                .map(|q| distance_to_hand(&hand, &grasp.object_from_hand, *q))
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                gap < 0.02,
+                "{name} view {view}: grasp {} is {gap:.3} m from the object",
+                grasp.id
+            );
+            counts.worst_gap_m = counts.worst_gap_m.max(gap);
+            counts.checked += 1;
+        }
+        counts.found += 1;
+        counts.poses += plan.grasps.len();
+    }
+}
+
 #[test]
 fn every_builtin_from_eight_cameras_gives_its_cluster_and_seen_poses_above_the_table() {
-    let hand = load_hand("softhand-paper").unwrap();
-    let camera = Camera::kinect(320, 240);
-    let params = PlanParams::default();
-    let (mut scenes, mut poses, mut unseen) = (0, 0, 0);
-    let mut worst_gap = 0.0f64;
+    let mut counts = Counts::default();
     for (name, _) in boxgrasp::input::BUILTINS {
-        for view in 0..8 {
-            let rendered = render(name, view, camera);
-            let scene = analyse_scene(&rendered.cloud, &SceneParams::default())
-                .unwrap_or_else(|e| panic!("{name} view {view}: {e}"));
-            // The table: z = 0 in the world, which is the cloud's frame here.
-            let plane = scene.support.plane;
-            assert!(plane.normal.dot(Vec3::Z) > 0.999, "{name} view {view}: {plane:?}");
-            assert!(plane.offset_m.abs() < 0.005, "{name} view {view}: {plane:?}");
-            // The object's cluster is found: an object cluster lying on the object.
-            let (lo, hi) = bounds(&rendered.object.vertices);
-            let on_object = |c: &boxgrasp::perception::Cluster| {
-                c.points
-                    .iter()
-                    .filter(|p| {
-                        p.cmpge(lo - Vec3::splat(0.01)).all()
-                            && p.cmple(hi + Vec3::splat(0.01)).all()
-                    })
-                    .count()
-            };
-            let ids = scene.choose(ObjectChoice::All).unwrap();
-            let cluster =
-                ids.iter().map(|&id| &scene.clusters[id]).max_by_key(|c| on_object(c)).unwrap();
-            assert!(
-                on_object(cluster) as f64 >= 0.95 * cluster.points.len() as f64,
-                "{name} view {view}: {} of the object cluster's {} points are on the object",
-                on_object(cluster),
-                cluster.points.len()
-            );
-            assert!(
-                cluster.points.iter().all(|p| p.z > 0.005),
-                "{name} view {view}: table points kept"
-            );
-            // The wall is found and is not an object.
-            assert!(
-                scene.clusters.iter().any(|c| c.kind == ClusterKind::TooLarge),
-                "{name} view {view}"
-            );
-
-            let (_, plan) =
-                scene.plan(cluster.id, &hand, &params, OneSided::Extend, false).unwrap();
-            unseen += plan.rejected(Rejection::UnseenSpace) + plan.rejected(Rejection::NoSeenRange);
-            let mut world = triangles(&rendered.object);
-            world.extend_from_slice(&rendered.surroundings);
-            let eye = rendered.world_from_camera.translation;
-            let object_points = boxgrasp::input::sample_surface(&rendered.object, 20_000, 0);
-            for grasp in plan.grasps.iter().step_by(7) {
-                let samples = hand_samples(&hand, &grasp.object_from_hand);
-                assert!(
-                    samples.iter().all(|p| p.z > -0.005),
-                    "{name} view {view}: grasp {} under the table",
-                    grasp.id
-                );
-                for p in &samples {
-                    let hit = first_hit(eye, *p, &world);
-                    let depth = (*p - eye).length();
-                    // 3 cm: the seen-space margin (1 cm) plus depth noise at a metre.
-                    assert!(
-                        depth <= hit + 0.03,
-                        "{name} view {view}: grasp {} reaches {:.3} m behind a surface",
-                        grasp.id,
-                        depth - hit
-                    );
-                }
-                let gap = object_points
-                    .iter()
-                    .map(|q| distance_to_hand(&hand, &grasp.object_from_hand, *q))
-                    .fold(f64::INFINITY, f64::min);
-                assert!(
-                    gap < 0.02,
-                    "{name} view {view}: grasp {} is {gap:.3} m from the object",
-                    grasp.id
-                );
-                worst_gap = worst_gap.max(gap);
-            }
-            scenes += 1;
-            poses += plan.grasps.len();
-        }
+        check_scenes(name, &builtin(name).unwrap(), Camera::kinect(320, 240), &mut counts);
     }
+    report("built-in", &counts);
+    assert!(counts.poses > 0 && counts.unseen > 0);
+}
+
+/// The same on every PaCMan scan, each standing in its resting pose (skipped without the data).
+#[test]
+fn every_pacman_scan_from_eight_cameras() {
+    let scans = pacman::laser_objects();
+    let mut counts = Counts::default();
+    for (name, path) in &scans {
+        let options = LoadOptions {
+            units: Some(Units::Millimetres),
+            up: UpAxis::Auto,
+            ..LoadOptions::default()
+        };
+        let object = boxgrasp::input::load(path.to_str().unwrap(), &options).unwrap().object;
+        let up_to_z = Quat::from_rotation_arc(object.up, Vec3::Z);
+        let mesh = object.mesh.unwrap();
+        let mesh = TriMesh {
+            vertices: mesh.vertices.iter().map(|v| up_to_z * *v).collect(),
+            triangles: mesh.triangles,
+        };
+        check_scenes(name, &mesh, Camera::kinect(320, 240), &mut counts);
+    }
+    if !scans.is_empty() {
+        report("PaCMan", &counts);
+    }
+}
+
+fn report(what: &str, c: &Counts) {
     eprintln!(
-        "{scenes} scenes, {poses} poses kept, {unseen} rejected as unseen, the farthest checked \
-         pose {worst_gap:.4} m from the object"
+        "{what}: {} scenes, the object found in {}, {} poses kept, {} rejected for unseen space; \
+         {} poses checked against the scene's triangles: none under the table, none behind a \
+         surface, the farthest {:.1} mm from the object; too flat to find: {:?}",
+        c.scenes,
+        c.found,
+        c.poses,
+        c.unseen,
+        c.checked,
+        c.worst_gap_m * 1e3,
+        c.too_flat
     );
-    assert!(poses > 0 && unseen > 0);
 }

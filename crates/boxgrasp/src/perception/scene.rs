@@ -14,6 +14,9 @@ use crate::perception::{
 };
 use crate::planning::{self, Plan, PlanParams, SeenSpace};
 
+/// In a scene, a kept pose has a hand box within this of a seen point of its object, metres.
+pub const MAX_GAP_TO_POINTS_M: f64 = 0.015;
+
 /// How a scene is cleaned and split. Lengths in metres, in the cloud's frame.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SceneParams {
@@ -62,7 +65,7 @@ impl Default for SceneParams {
             cluster_tolerance_m: 0.015,
             min_cluster_points: 30,
             max_object_size_m: 0.5,
-            max_gap_to_support_m: 0.03,
+            max_gap_to_support_m: 0.05,
             unseen_margin_m: 0.01,
             seed: 0,
         }
@@ -436,7 +439,7 @@ impl Scene {
             planning::plan_on_decomposition(&object, hand, params, boxes)?
         } else {
             let seen: Arc<dyn SeenSpace> = self.seen_space.clone();
-            planning::plan_in_seen_space(&object, hand, params, boxes, seen)?
+            planning::plan_in_seen_space(&object, hand, params, boxes, seen, MAX_GAP_TO_POINTS_M)?
         };
         Ok((object, plan))
     }

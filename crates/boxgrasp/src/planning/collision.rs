@@ -28,6 +28,8 @@ pub struct CollisionChecker {
     /// `hand_from_box` and half extents of every hand box.
     boxes: Vec<(Pose, Vec3)>,
     seen_space: Option<Arc<dyn SeenSpace>>,
+    /// In a scene: some hand box, grown by this much, must hold an object point.
+    reach_m: Option<f64>,
 }
 
 impl CollisionChecker {
@@ -40,18 +42,21 @@ impl CollisionChecker {
             support_height_m,
             boxes: hand.boxes.iter().map(|b| (b.hand_from_box, b.half_extents)).collect(),
             seen_space: None,
+            reach_m: None,
         }
     }
 
-    /// Also reject poses whose hand boxes leave `seen_space` ([`Rejection::UnseenSpace`]).
-    pub fn with_seen_space(mut self, seen_space: Arc<dyn SeenSpace>) -> Self {
+    /// Also reject poses whose hand boxes leave `seen_space` ([`Rejection::UnseenSpace`]), and
+    /// poses with no object point within `reach_m` of a hand box ([`Rejection::AwayFromPoints`]).
+    pub fn with_seen_space(mut self, seen_space: Arc<dyn SeenSpace>, reach_m: f64) -> Self {
         self.seen_space = Some(seen_space);
+        self.reach_m = Some(reach_m);
         self
     }
 
     /// The same checker without the seen-space test: what the object and the table alone allow.
     pub(crate) fn without_seen_space(&self) -> Self {
-        Self { seen_space: None, ..self.clone() }
+        Self { seen_space: None, reach_m: None, ..self.clone() }
     }
 
     pub(crate) fn has_seen_space(&self) -> bool {
@@ -88,6 +93,13 @@ impl CollisionChecker {
         }
         if queries.iter().any(|q| self.tree.any_inside(q)) {
             return Some(Rejection::ObjectContact);
+        }
+        if let Some(reach) = self.reach_m {
+            let grown =
+                |q: &BoxQuery| BoxQuery::new(q.center, q.axes, q.half_extents + Vec3::splat(reach));
+            if !queries.iter().any(|q| self.tree.any_inside(&grown(q))) {
+                return Some(Rejection::AwayFromPoints);
+            }
         }
         if let Some(seen) = &self.seen_space
             && !queries.iter().all(|q| seen.contains_box(q))

@@ -142,7 +142,8 @@ pub struct Plan {
     /// One report per box that was given poses to find (mvbb only).
     pub box_reports: Vec<BoxReport>,
     /// Rejected or missing poses by reason ([`Rejection::as_str`]), every reason present:
-    /// `object_contact`, `support_plane` and `unseen_space` count drawn poses that collided;
+    /// `object_contact`, `support_plane`, `unseen_space` and `away_from_points` count drawn poses
+    /// that were rejected;
     /// `no_collision_free_range`, `no_seen_range`, `tries_exhausted` and `too_few_boxes` count
     /// wanted poses that were never made, so for mvbb `grasps + those four = poses_wanted`.
     pub rejections: BTreeMap<String, u64>,
@@ -218,7 +219,9 @@ pub fn plan_on_decomposition(
 
 /// [`plan_on_decomposition`] for an object seen by a sensor: poses whose hand boxes leave
 /// `seen_space` are rejected as [`Rejection::UnseenSpace`]; a box whose collision-free positions
-/// all leave it gets none ([`Rejection::NoSeenRange`]).
+/// all leave it gets none ([`Rejection::NoSeenRange`]); a pose none of whose hand boxes comes
+/// within `reach_m` of an object point is rejected as [`Rejection::AwayFromPoints`] (boxes of
+/// one-sided views are grown past the points, and a hand beside the grown part holds nothing).
 ///
 /// # Errors
 /// As [`plan`].
@@ -228,10 +231,11 @@ pub fn plan_in_seen_space(
     params: &PlanParams,
     decomposition: Decomposition,
     seen_space: Arc<dyn SeenSpace>,
+    reach_m: f64,
 ) -> Result<Plan> {
     validate(object, hand, params)?;
     let standoff_m = params.standoff_m.unwrap_or(hand.standoff_m);
-    let checker = CollisionChecker::for_object(object, hand).with_seen_space(seen_space);
+    let checker = CollisionChecker::for_object(object, hand).with_seen_space(seen_space, reach_m);
     plan_on_boxes(object, hand, params, standoff_m, decomposition, checker)
 }
 
@@ -420,6 +424,7 @@ fn plan_on_boxes(
                 count(Rejection::ObjectContact, draws.object_contact);
                 count(Rejection::SupportPlane, draws.support_plane);
                 count(Rejection::UnseenSpace, draws.unseen_space);
+                count(Rejection::AwayFromPoints, draws.away_from_points);
                 count(Rejection::TriesExhausted, (per_box - draws.poses.len()) as u64);
                 report.tries = draws.tries;
                 report.kept = draws.poses.len();

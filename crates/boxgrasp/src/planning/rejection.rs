@@ -10,6 +10,9 @@ pub enum Rejection {
     /// A hand box enters space the camera could not see (behind a surface, out of view): only
     /// in sensor scenes.
     UnseenSpace,
+    /// No hand box comes within the scene's reach of an object point: the pose grasps air
+    /// beside a box grown into unseen space (only in sensor scenes).
+    AwayFromPoints,
     /// The box's x_t sweep found no collision-free position: its poses were never drawn.
     NoCollisionFreeRange,
     /// The box's collision-free positions all enter unseen space: its poses were never drawn.
@@ -27,6 +30,7 @@ impl Rejection {
             Rejection::ObjectContact => "object_contact",
             Rejection::SupportPlane => "support_plane",
             Rejection::UnseenSpace => "unseen_space",
+            Rejection::AwayFromPoints => "away_from_points",
             Rejection::NoCollisionFreeRange => "no_collision_free_range",
             Rejection::NoSeenRange => "no_seen_range",
             Rejection::TriesExhausted => "tries_exhausted",
@@ -42,6 +46,9 @@ impl Rejection {
             Rejection::UnseenSpace => {
                 "drawn poses where the hand enters space the camera did not see"
             }
+            Rejection::AwayFromPoints => {
+                "drawn poses where the hand comes near no seen point of the object"
+            }
             Rejection::NoCollisionFreeRange => {
                 "poses not drawn: their box has no collision-free position along its length"
             }
@@ -53,10 +60,11 @@ impl Rejection {
         }
     }
 
-    pub const ALL: [Rejection; 7] = [
+    pub const ALL: [Rejection; 8] = [
         Rejection::ObjectContact,
         Rejection::SupportPlane,
         Rejection::UnseenSpace,
+        Rejection::AwayFromPoints,
         Rejection::NoCollisionFreeRange,
         Rejection::NoSeenRange,
         Rejection::TriesExhausted,

@@ -63,6 +63,7 @@ pub struct BoxDraws {
     pub object_contact: u64,
     pub support_plane: u64,
     pub unseen_space: u64,
+    pub away_from_points: u64,
 }
 
 /// Draw `x_t` uniformly in `range` and `alpha_t` uniformly in `[-max_alpha_rad, max_alpha_rad]`
@@ -94,6 +95,7 @@ pub fn draw_poses(
             None => draws.poses.push((pose, x_t, alpha_t)),
             Some(Rejection::SupportPlane) => draws.support_plane += 1,
             Some(Rejection::UnseenSpace) => draws.unseen_space += 1,
+            Some(Rejection::AwayFromPoints) => draws.away_from_points += 1,
             Some(_) => draws.object_contact += 1,
         }
     }
