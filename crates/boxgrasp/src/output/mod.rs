@@ -9,7 +9,9 @@ use crate::error::{Error, Result};
 /// file, if any, stays as it was).
 ///
 /// The temporary file is created exclusively (`O_EXCL`: never through a link planted at its
-/// name, never over another file) under a name of this process, the time and a counter. `path`
+/// name, never over another file) under a name of this process, the time and a counter, or was
+/// made by [`reserve`] before the work; a signal removes it (see
+/// [`remove_temporary_files_on_signal`]). `path`
 /// itself must be a regular file or not exist: a device, FIFO or folder is refused, so that
 /// `--out /dev/null` as root cannot replace the device with a file.
 ///
@@ -17,17 +19,65 @@ use crate::error::{Error, Result};
 /// The folder does not exist or is not writable, or `path` is not a regular file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     use std::io::Write;
+    let fail = |message: String| Error::Io { path: path.to_path_buf(), message };
+    let (tmp, mut file, slot) = match cleanup::take_reserved(path) {
+        Some(reserved) => reserved,
+        None => {
+            refuse_non_regular(path)?;
+            let (tmp, file) = create_temporary(path)?;
+            let slot = cleanup::Slot::register(&tmp);
+            (tmp, file, slot)
+        }
+    };
+    let written = file.write_all(bytes).and_then(|()| file.sync_all());
+    drop(file);
+    let result = written.and_then(|()| std::fs::rename(&tmp, path));
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    slot.clear();
+    result.map_err(|e| fail(format!("cannot write: {e}")))
+}
+
+/// Write `bytes` to stdout when `path` is `-`, else [`write_atomic`]. A reader of stdout that
+/// went away (`| head`) is not an error.
+///
+/// # Errors
+/// As [`write_atomic`], or stdout cannot be written.
+pub fn write_file_or_stdout(path: &Path, bytes: &[u8]) -> Result<()> {
+    use std::io::Write;
+    if !is_stdout(path) {
+        return write_atomic(path, bytes);
+    }
+    let mut out = std::io::stdout().lock();
+    match out.write_all(bytes).and_then(|()| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(Error::Io {
+            path: path.to_path_buf(),
+            message: format!("cannot write stdout: {e}"),
+        }),
+        _ => Ok(()),
+    }
+}
+
+/// `-`: the output flag's value that means stdout.
+pub fn is_stdout(path: &Path) -> bool {
+    path.as_os_str() == "-"
+}
+
+/// A new temporary file beside `path`, created exclusively (`O_EXCL`: never through a link
+/// planted at its name, never over another file) under a name of this process, the time and a
+/// counter.
+fn create_temporary(path: &Path) -> Result<(std::path::PathBuf, std::fs::File)> {
     use std::sync::atomic::{AtomicU64, Ordering};
     static COUNTER: AtomicU64 = AtomicU64::new(0);
 
     let fail = |message: String| Error::Io { path: path.to_path_buf(), message };
     let name = path.file_name().ok_or_else(|| fail("is not a file path".into()))?;
-    refuse_non_regular(path)?;
     let dir = folder_of(path);
     let nanos = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map_or(0, |d| d.subsec_nanos());
-    let (tmp, mut file) = loop {
+    loop {
         let n = COUNTER.fetch_add(1, Ordering::Relaxed);
         let tmp = dir.join(format!(
             ".{}.{}-{nanos:09}-{n}.tmp",
@@ -35,26 +85,22 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
             std::process::id()
         ));
         match std::fs::OpenOptions::new().write(true).create_new(true).open(&tmp) {
-            Ok(file) => break (tmp, file),
+            Ok(file) => return Ok((tmp, file)),
             Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && n < 1000 => continue,
             Err(e) => return Err(fail(format!("cannot write: {e}"))),
         }
-    };
-    let written = file.write_all(bytes).and_then(|()| file.sync_all());
-    drop(file);
-    if let Err(e) = written.and_then(|()| std::fs::rename(&tmp, path)) {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(fail(format!("cannot write: {e}")));
     }
-    Ok(())
 }
 
 /// Check, before long work, that [`write_atomic`] can write `path`: its folder exists and it is
-/// a regular file or does not exist yet.
+/// a regular file or does not exist yet. `-` (stdout) always can.
 ///
 /// # Errors
 /// As [`write_atomic`] would, after the work.
 pub fn check_writable(path: &Path) -> Result<()> {
+    if is_stdout(path) {
+        return Ok(());
+    }
     let fail = |message: String| Error::Io { path: path.to_path_buf(), message };
     refuse_non_regular(path)?;
     let dir = folder_of(path);
@@ -164,7 +210,12 @@ mod tests {
     }
 }
 
+mod cleanup;
+mod finite;
 mod plan_file;
+
+pub use cleanup::{discard_reserved, remove_temporary_files_on_signal, reserve};
+pub use finite::{check_finite, to_json_pretty};
 
 pub use plan_file::{
     BoxRecord, CriterionOutcome, GraspRecord, GraspTrial, HandRecord, ObjectRecord, PlanFile,
