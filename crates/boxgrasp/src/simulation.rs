@@ -140,16 +140,34 @@ pub enum Outcome {
     Invalid,
 }
 
+/// Serde of a measurement a diverged simulation leaves NaN or infinite.
+mod measured {
+    /// Not written: JSON would hold `null`.
+    pub fn absent(value: &f64) -> bool {
+        !value.is_finite()
+    }
+
+    /// What an absent measurement reads back as.
+    pub fn nan() -> f64 {
+        f64::NAN
+    }
+}
+
 /// The result of one criterion of one trial.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CriterionResult {
     pub criterion: Criterion,
     pub outcome: Outcome,
-    /// Object displacement in the palm frame from the end of closing to the end, metres.
+    /// Object displacement in the palm frame from the end of closing to the end, metres. This
+    /// and the next two are NaN when the simulation diverged (an invalid outcome), and absent
+    /// from the JSON then (JSON has no NaN; read back absent, they are NaN).
+    #[serde(default = "measured::nan", skip_serializing_if = "measured::absent")]
     pub displacement_m: f64,
     /// Object rotation in the palm frame over the same interval, radians.
+    #[serde(default = "measured::nan", skip_serializing_if = "measured::absent")]
     pub rotation_rad: f64,
     /// Object speed at the end, m/s.
+    #[serde(default = "measured::nan", skip_serializing_if = "measured::absent")]
     pub speed_m_s: f64,
     /// Hand links touching the object at the end.
     pub links_in_contact: usize,
@@ -329,6 +347,20 @@ mod tests {
         let json = serde_json::to_string(&trial(Outcome::Invalid)).unwrap();
         assert!(json.contains("\"criterion\":\"lift\""), "{json}");
         assert!(json.contains("\"outcome\":\"invalid\""), "{json}");
+    }
+
+    #[test]
+    fn a_diverged_trials_measurements_are_absent_not_null() {
+        let mut diverged = trial(Outcome::Invalid);
+        diverged.criteria[0].displacement_m = f64::NAN;
+        diverged.criteria[0].speed_m_s = f64::INFINITY;
+        crate::output::check_finite(&diverged).unwrap();
+        let json = serde_json::to_string(&diverged).unwrap();
+        assert!(!json.contains("null"), "{json}");
+        assert!(!json.contains("displacement_m") && json.contains("rotation_rad"), "{json}");
+        let back: TrialResult = serde_json::from_str(&json).unwrap();
+        assert!(back.criteria[0].displacement_m.is_nan());
+        assert!(back.criteria[0].speed_m_s.is_nan());
     }
 
     #[test]
