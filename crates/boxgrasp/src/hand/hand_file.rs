@@ -57,7 +57,12 @@ struct AxisAngleRecord {
 pub fn parse_hand_toml(text: &str, origin: &str) -> Result<HandModel> {
     let fail = |message: String| Error::Hand { hand: origin.to_string(), message };
     let record: HandRecord = toml::from_str(text).map_err(|e| {
-        fail(format!("{}; see docs/hand-format.md for the fields", e.to_string().trim_end()))
+        // The message and its line, not toml's snippet of the line (which can be any length).
+        let line = e.span().map_or(String::new(), |span| {
+            format!("line {}: ", text[..span.start.min(text.len())].matches('\n').count() + 1)
+        });
+        let message = crate::input::clip_message(e.message());
+        fail(format!("{line}{message}; see docs/hand-format.md for the fields"))
     })?;
     if !(record.standoff_m.is_finite() && record.standoff_m >= 0.0) {
         return Err(fail(format!(
@@ -69,14 +74,14 @@ pub fn parse_hand_toml(text: &str, origin: &str) -> Result<HandModel> {
         return Err(fail("the hand has no [[boxes]]: give at least one collision box".into()));
     }
     let mut boxes = Vec::with_capacity(record.boxes.len());
-    for (i, b) in record.boxes.iter().enumerate() {
-        if record.boxes[..i].iter().any(|other| other.name == b.name) {
-            return Err(fail(format!(
-                "two boxes are named `{}`: give each box its own name",
-                b.name
-            )));
+    // A set, not a search of the boxes before: a file of many boxes is read in linear time.
+    let mut names = std::collections::HashSet::with_capacity(record.boxes.len());
+    for b in &record.boxes {
+        let shown = crate::input::quote(&b.name);
+        if !names.insert(b.name.as_str()) {
+            return Err(fail(format!("two boxes are named `{shown}`: give each box its own name")));
         }
-        boxes.push(hand_box(b).map_err(|m| fail(format!("box `{}`: {m}", b.name)))?);
+        boxes.push(hand_box(b).map_err(|m| fail(format!("box `{shown}`: {m}")))?);
     }
     let smallest_side =
         boxes.iter().map(|b| 2.0 * b.half_extents.min_element()).fold(f64::MAX, f64::min);

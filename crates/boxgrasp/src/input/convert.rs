@@ -83,6 +83,12 @@ pub(crate) fn to_object(source: &str, records: Records, options: &LoadOptions) -
         if count < 4 {
             return Err(fail(format!("--sample {count}: ask for at least 4 points")));
         }
+        if count as u64 > options.max_points {
+            return Err(fail(format!(
+                "--sample {count}: more than {} points, the limit (raise it with --max-points N)",
+                options.max_points
+            )));
+        }
         points = sample_surface(mesh, count, options.seed);
         if points.is_empty() {
             return Err(fail("--sample: the mesh has no surface area".to_string()));

@@ -20,8 +20,8 @@ pub mod xyz;
 
 pub use builtin::{BUILTINS, builtin, builtin_names};
 pub use object::{Object, TriMesh, Units};
-pub use records::read_file;
 pub use records::{DEFAULT_MAX_LINE_BYTES, DEFAULT_MAX_POINTS, FormatError, Limits, Records};
+pub use records::{MAX_QUOTED_CHARS, clip_message, max_stdin_bytes, quote, read_file};
 pub use sampling::sample_surface;
 
 use crate::error::Result;
@@ -87,6 +87,8 @@ pub struct LoadOptions {
     /// The most points a file may hold (PLY vertices, PCD points, STL triangles, point lines
     /// of a text format); more is an error before decoding. Default [`DEFAULT_MAX_POINTS`].
     pub max_points: u64,
+    /// The file's format; `None`: by its extension, or for stdin by its content.
+    pub format: Option<Format>,
 }
 
 impl LoadOptions {
@@ -104,6 +106,7 @@ impl Default for LoadOptions {
             sample_points: None,
             seed: 0,
             max_points: DEFAULT_MAX_POINTS,
+            format: None,
         }
     }
 }
@@ -119,6 +122,88 @@ pub struct Loaded {
 /// The file extensions [`load`] reads.
 pub const EXTENSIONS: &[&str] = &["ply", "pcd", "stl", "obj", "xyz", "shl"];
 
+/// A file format [`load`] reads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    Ply,
+    Pcd,
+    /// Ascii or binary.
+    Stl,
+    Obj,
+    /// Also `.txt`.
+    Xyz,
+    Shl,
+}
+
+impl Format {
+    /// The format of a file extension (case-insensitive), `None` for any other.
+    pub fn from_extension(extension: &str) -> Option<Self> {
+        Some(match extension.to_ascii_lowercase().as_str() {
+            "ply" => Format::Ply,
+            "pcd" => Format::Pcd,
+            "stl" => Format::Stl,
+            "obj" => Format::Obj,
+            "xyz" | "txt" => Format::Xyz,
+            "shl" => Format::Shl,
+            _ => return None,
+        })
+    }
+
+    /// The format told by the content, for stdin: PLY (`ply` magic), PCD (`# .PCD` or a
+    /// `VERSION`/`FIELDS` first line), STL (binary: its length matches its triangle count;
+    /// ascii: `solid` ... `facet`) and OBJ (a first keyword `v`, `vn`, `vt`, `f`, `o`, `g`,
+    /// `mtllib`...). XYZ and SHL are bare numbers with no mark of their own: `None`, so they
+    /// need the format named (`--format`).
+    ///
+    /// ```
+    /// use boxgrasp::input::Format;
+    /// assert_eq!(Format::sniff(b"ply\nformat ascii 1.0\n"), Some(Format::Ply));
+    /// assert_eq!(Format::sniff(b"# made by hand\nv 0 0 0\n"), Some(Format::Obj));
+    /// assert_eq!(Format::sniff(b"0 0 0\n1 0 0\n"), None);
+    /// ```
+    pub fn sniff(bytes: &[u8]) -> Option<Self> {
+        if bytes.starts_with(b"ply\n") || bytes.starts_with(b"ply\r\n") {
+            return Some(Format::Ply);
+        }
+        if bytes.len() >= 84 {
+            let count = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]);
+            if 84 + 50 * u64::from(count) == bytes.len() as u64 {
+                return Some(Format::Stl);
+            }
+        }
+        let head = &bytes[..bytes.len().min(4096)];
+        let text = String::from_utf8_lossy(head);
+        if text.trim_start().starts_with("solid") && text.contains("facet") {
+            return Some(Format::Stl);
+        }
+        if text.starts_with("# .PCD") {
+            return Some(Format::Pcd);
+        }
+        let first = text
+            .lines()
+            .map(str::trim)
+            .find(|l| !l.is_empty() && !l.starts_with('#'))?
+            .split_whitespace()
+            .next()?;
+        match first {
+            "VERSION" | "FIELDS" => Some(Format::Pcd),
+            "v" | "vn" | "vt" | "f" | "o" | "g" | "s" | "mtllib" | "usemtl" => Some(Format::Obj),
+            _ => None,
+        }
+    }
+
+    fn reader(self) -> fn(&[u8], &Limits) -> records::ReadResult {
+        match self {
+            Format::Ply => ply::read_bytes_with,
+            Format::Pcd => pcd::read_bytes_with,
+            Format::Stl => stl::read_bytes_with,
+            Format::Obj => obj::read_bytes_with,
+            Format::Xyz => xyz::read_bytes_with,
+            Format::Shl => shl::read_bytes_with,
+        }
+    }
+}
+
 /// Read a file into records, choosing the reader by extension, within `limits`.
 ///
 /// # Errors
@@ -126,34 +211,52 @@ pub const EXTENSIONS: &[&str] = &["ply", "pcd", "stl", "obj", "xyz", "shl"];
 /// socket), a file that grows while read, an unknown extension, a malformed file, more points
 /// than `limits` allow, a text line longer than they allow.
 pub fn read_records(path: &std::path::Path, limits: &Limits) -> Result<Records> {
+    read_records_as(path, None, limits)
+}
+
+/// As [`read_records`], with the format given (`None`: by extension). `-` reads stdin, whose
+/// format is given or told by its content ([`Format::sniff`]).
+///
+/// # Errors
+/// As [`read_records`]; for stdin, more than [`max_stdin_bytes`] bytes, or a content
+/// whose format cannot be told and was not given.
+pub fn read_records_as(
+    path: &std::path::Path,
+    format: Option<Format>,
+    limits: &Limits,
+) -> Result<Records> {
+    if path.as_os_str() == "-" {
+        let bytes = records::read_stdin(limits)?;
+        let format =
+            format.or_else(|| Format::sniff(&bytes)).ok_or_else(|| crate::Error::Format {
+                path: path.to_path_buf(),
+                message: "cannot tell the format of stdin from its content (PLY, PCD, STL and \
+                          OBJ can be told; XYZ and SHL cannot): give it with --format"
+                    .into(),
+            })?;
+        return records::read_bytes_named(path, &bytes, limits, format.reader());
+    }
     // A device or FIFO is named as such, whatever its name.
     records::regular_file(path)?;
     let extension = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
-    let reader: fn(&[u8], &Limits) -> records::ReadResult = match extension.as_deref() {
-        Some("ply") => ply::read_bytes_with,
-        Some("pcd") => pcd::read_bytes_with,
-        Some("stl") => stl::read_bytes_with,
-        Some("obj") => obj::read_bytes_with,
-        Some("xyz" | "txt") => xyz::read_bytes_with,
-        Some("shl") => shl::read_bytes_with,
-        other => {
-            return Err(crate::Error::Format {
-                path: path.to_path_buf(),
-                message: format!(
-                    "{}: boxgrasp reads .{} files, or builtin:NAME",
-                    match other {
-                        Some(e) => format!("unknown extension `.{e}`"),
-                        None => "no file extension".to_string(),
-                    },
-                    EXTENSIONS.join(" .")
-                ),
-            });
-        }
+    let Some(format) = format.or_else(|| extension.as_deref().and_then(Format::from_extension))
+    else {
+        return Err(crate::Error::Format {
+            path: path.to_path_buf(),
+            message: format!(
+                "{}: boxgrasp reads .{} files, or builtin:NAME (or give the format with --format)",
+                match extension {
+                    Some(e) => format!("unknown extension `.{e}`"),
+                    None => "no file extension".to_string(),
+                },
+                EXTENSIONS.join(" .")
+            ),
+        });
     };
-    records::read_path_with(path, limits, reader)
+    records::read_path_with(path, limits, format.reader())
 }
 
-/// Read `source` (a file path, or `builtin:NAME`) into a clean, metric object.
+/// Read `source` (a file path, `-` for stdin, or `builtin:NAME`) into a clean, metric object.
 ///
 /// # Errors
 /// A missing, empty, truncated or malformed file; a path that is not a regular file; more points
@@ -195,6 +298,6 @@ pub fn load(source: &str, options: &LoadOptions) -> Result<Loaded> {
         };
         return convert::to_object(source, records, &options);
     }
-    let records = read_records(std::path::Path::new(source), &options.limits())?;
+    let records = read_records_as(std::path::Path::new(source), options.format, &options.limits())?;
     convert::to_object(source, records, options)
 }

@@ -119,7 +119,10 @@ fn parse_corner(
 ) -> Result<i64, FormatError> {
     let first = token.split('/').next().unwrap_or("");
     let index: i64 = first.parse().map_err(|_| {
-        FormatError::at_line(line_number, format!("`{token}` is not a face vertex index"))
+        FormatError::at_line(
+            line_number,
+            format!("`{}` is not a face vertex index", records::quote(token)),
+        )
     })?;
     match index {
         0 => Err(FormatError::at_line(line_number, "face index 0 is invalid (OBJ counts from 1)")),

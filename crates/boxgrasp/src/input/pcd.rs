@@ -168,7 +168,7 @@ fn parse_header(bytes: &[u8], limits: &Limits) -> Result<Header, FormatError> {
                             line_number,
                             format!(
                                 "DATA `{}` is not ascii, binary or binary_compressed",
-                                other.unwrap_or("")
+                                records::quote(other.unwrap_or(""))
                             ),
                         ));
                     }
@@ -188,7 +188,10 @@ fn parse_header(bytes: &[u8], limits: &Limits) -> Result<Header, FormatError> {
             _ => {
                 return Err(FormatError::at_line(
                     line_number,
-                    format!("unknown PCD header line `{line}` (is this a PCD file?)"),
+                    format!(
+                        "unknown PCD header line `{}` (is this a PCD file?)",
+                        records::quote(line)
+                    ),
                 ));
             }
         }
@@ -412,7 +415,7 @@ fn read_ascii(
             *value = tokens[column].parse::<f64>().map_err(|_| {
                 FormatError::new(format!(
                     "data line {line_number}: `{}` is not a number",
-                    tokens[column]
+                    records::quote(tokens[column])
                 ))
             })?;
         }

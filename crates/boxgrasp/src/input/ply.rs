@@ -45,7 +45,7 @@ pub fn read_bytes_with(bytes: &[u8], limits: &Limits) -> ReadResult {
     let skip_parser = Parser::<Skipped>::new();
     let header = vertex_parser
         .read_header(&mut reader)
-        .map_err(|e| FormatError::new(format!("bad PLY header: {e}")))?;
+        .map_err(|e| FormatError::new(format!("bad PLY header: {}", first_line(&e))))?;
     let vertex_def = header.elements.get("vertex").ok_or_else(|| {
         FormatError::new("no `element vertex` in the header: the file holds no points")
     })?;
@@ -59,7 +59,9 @@ pub fn read_bytes_with(bytes: &[u8], limits: &Limits) -> ReadResult {
     for (name, element) in &header.elements {
         let context = |e: ply_rs_bw::parser::ParseError| {
             FormatError::new(format!(
-                "reading element `{name}`: {e} (truncated or malformed file?)"
+                "reading element `{}`: {} (truncated or malformed file?)",
+                records::quote(name),
+                first_line(&e)
             ))
         };
         match name.as_str() {
@@ -251,7 +253,7 @@ fn check_header_against_data(bytes: &[u8], limits: &Limits) -> Result<(), Format
                 else {
                     return Err(FormatError::at_line(
                         line_number,
-                        format!("unknown type in `{line}`"),
+                        format!("unknown type in `{}`", records::quote(line)),
                     ));
                 };
                 let element = elements.last_mut().ok_or_else(|| {
@@ -299,4 +301,9 @@ fn check_header_against_data(bytes: &[u8], limits: &Limits) -> Result<(), Format
         }
     }
     Ok(())
+}
+
+/// The first line of a ply-rs error: the rest repeats the file's line whole (`String: '...'`).
+fn first_line(e: &impl std::fmt::Display) -> String {
+    e.to_string().lines().next().unwrap_or("").to_string()
 }

@@ -207,22 +207,64 @@ pub fn read_file(path: &std::path::Path) -> crate::Result<Vec<u8>> {
     Ok(bytes)
 }
 
+/// The most bytes read from stdin: 100 per point of [`Limits::max_points`] (5 GB for the
+/// default 50 million), at least 64 MiB.
+pub fn max_stdin_bytes(limits: &Limits) -> u64 {
+    limits.max_points.saturating_mul(100).max(64 << 20)
+}
+
+/// Read stdin to its end, at most [`max_stdin_bytes`].
+///
+/// # Errors
+/// Stdin cannot be read, or holds more.
+pub fn read_stdin(limits: &Limits) -> crate::Result<Vec<u8>> {
+    use std::io::Read;
+    let path = std::path::Path::new("-");
+    let max = max_stdin_bytes(limits);
+    let mut bytes = Vec::new();
+    std::io::stdin()
+        .lock()
+        .take(max + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| io_error(path, &e))?;
+    if bytes.len() as u64 > max {
+        return Err(crate::Error::Io {
+            path: path.to_path_buf(),
+            message: format!(
+                "stdin holds more than {max} bytes, the limit for {} points (raise it with \
+                 --max-points N)",
+                limits.max_points
+            ),
+        });
+    }
+    Ok(bytes)
+}
+
 /// Run a pure reader on a file, naming the file in its error.
 pub(crate) fn read_path_with(
     path: &std::path::Path,
     limits: &Limits,
     read_bytes: fn(&[u8], &Limits) -> ReadResult,
 ) -> crate::Result<Records> {
-    let bytes = read_file(path)?;
+    read_bytes_named(path, &read_file(path)?, limits, read_bytes)
+}
+
+/// Run a pure reader on the bytes of `path`, naming it in its error.
+pub(crate) fn read_bytes_named(
+    path: &std::path::Path,
+    bytes: &[u8],
+    limits: &Limits,
+    read_bytes: fn(&[u8], &Limits) -> ReadResult,
+) -> crate::Result<Records> {
     if bytes.is_empty() {
         return Err(crate::Error::Format {
             path: path.to_path_buf(),
             message: "the file is empty".into(),
         });
     }
-    read_bytes(&bytes, limits).map_err(|e| crate::Error::Format {
+    read_bytes(bytes, limits).map_err(|e| crate::Error::Format {
         path: path.to_path_buf(),
-        message: one_line(&e.message),
+        message: clip_message(&e.message),
     })
 }
 
@@ -230,7 +272,7 @@ pub(crate) fn read_path_with(
 pub(crate) fn parse_number(token: &str, line: usize) -> Result<f64, FormatError> {
     token
         .parse::<f64>()
-        .map_err(|_| FormatError::at_line(line, format!("`{token}` is not a number")))
+        .map_err(|_| FormatError::at_line(line, format!("`{}` is not a number", quote(token))))
 }
 
 /// Text of a text format, or an error for bytes that are not UTF-8.
@@ -243,7 +285,54 @@ pub(crate) fn as_text(bytes: &[u8]) -> Result<&str, FormatError> {
     })
 }
 
-/// A message on one line (crates' messages may hold newlines and tabs).
-pub(crate) fn one_line(message: &str) -> String {
-    message.split_whitespace().collect::<Vec<_>>().join(" ")
+/// The most characters of file content an error message quotes.
+pub const MAX_QUOTED_CHARS: usize = 80;
+
+/// `text` (file content) as an error message quotes it: at most [`MAX_QUOTED_CHARS`]
+/// characters, control characters escaped, `...` when cut.
+///
+/// ```
+/// use boxgrasp::input::quote;
+/// assert_eq!(quote("1.0\t2"), "1.0\\t2");
+/// assert_eq!(quote(&"a".repeat(1000)).len(), 83);
+/// ```
+pub fn quote(text: &str) -> String {
+    let mut quoted = String::new();
+    for (i, c) in text.chars().enumerate() {
+        if i == MAX_QUOTED_CHARS {
+            quoted += "...";
+            break;
+        }
+        if c.is_control() {
+            quoted.extend(c.escape_default());
+        } else {
+            quoted.push(c);
+        }
+    }
+    quoted
+}
+
+/// A message that may quote file content (a reader's, a parsing crate's), on one line, with
+/// each word [`quote`]d (so no run of content over [`MAX_QUOTED_CHARS`]) and at most
+/// `3 * MAX_QUOTED_CHARS` characters in all.
+///
+/// ```
+/// use boxgrasp::input::clip_message;
+/// let garbage = "x".repeat(100_000);
+/// let clipped = clip_message(&format!("line 1: `{garbage}`\n\tis not a number"));
+/// assert!(clipped.starts_with("line 1: `xxx") && clipped.len() < 100, "{clipped}");
+/// ```
+pub fn clip_message(message: &str) -> String {
+    let mut clipped = String::new();
+    for word in message.split_whitespace() {
+        if !clipped.is_empty() {
+            clipped.push(' ');
+        }
+        clipped += &quote(word);
+        if clipped.chars().count() > 3 * MAX_QUOTED_CHARS {
+            clipped = clipped.chars().take(3 * MAX_QUOTED_CHARS).collect::<String>() + "...";
+            break;
+        }
+    }
+    clipped
 }

@@ -60,7 +60,7 @@ pub fn read_str_with(text: &str, limits: &Limits) -> ReadResult {
     let count: u64 = count_line.trim().parse().map_err(|_| {
         FormatError::at_line(
             count_index + 1,
-            format!("expected the point count, found `{}`", count_line.trim()),
+            format!("expected the point count, found `{}`", records::quote(count_line.trim())),
         )
     })?;
     limits.check_points(count, "points")?;

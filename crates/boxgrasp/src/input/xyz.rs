@@ -76,7 +76,7 @@ pub(crate) fn parse_point_line(
         let token = tokens.next().ok_or_else(|| {
             FormatError::at_line(
                 line_number,
-                format!("expected `x y z`, found {axis} number(s) in `{line}`"),
+                format!("expected `x y z`, found {axis} number(s) in `{}`", records::quote(line)),
             )
         })?;
         *value = records::parse_number(token, line_number)?;
