@@ -1,6 +1,8 @@
 //! The plain scene every figure and 3D file is drawn from: points, ordered boxes, the hand's
 //! boxes and the hand poses, in the object frame (metres).
 
+use std::collections::HashSet;
+
 use boxgrasp::decomposition::{BoxNode, Decomposition};
 use boxgrasp::geometry::OrientedBox;
 use boxgrasp::hand::{HandBox, HandModel};
@@ -110,9 +112,9 @@ impl Scene {
 
     /// Highlight the boxes that carry poses, or the first box when none does.
     fn select_boxes_with_poses(&mut self) {
-        let poses = &self.poses;
+        let with_poses: HashSet<usize> = self.poses.iter().filter_map(|p| p.box_id).collect();
         for b in &mut self.boxes {
-            b.selected = poses.iter().any(|p| p.box_id == Some(b.id));
+            b.selected = with_poses.contains(&b.id);
         }
         if !self.boxes.iter().any(|b| b.selected)
             && let Some(first) = self.boxes.first_mut()
@@ -155,10 +157,11 @@ impl Scene {
             });
         }
         let boxes = plan.boxes.iter().map(scene_box).collect::<Result<Vec<_>>>()?;
+        let box_ids: HashSet<usize> = boxes.iter().map(|b| b.id).collect();
         let mut poses = Vec::with_capacity(plan.grasps.len());
         for grasp in &plan.grasps {
             if let Some(box_id) = grasp.box_id
-                && !boxes.iter().any(|b| b.id == box_id)
+                && !box_ids.contains(&box_id)
             {
                 return Err(Error::Input {
                     message: format!(
@@ -186,12 +189,11 @@ impl Scene {
     /// An outcome names a pose id that is not among the scene's poses (the results belong to
     /// another grasps file); the scene is left unchanged.
     pub fn apply_outcomes(&mut self, outcomes: &PoseOutcomes) -> Result<()> {
-        let unknown: Vec<usize> = outcomes
-            .by_pose_id
-            .keys()
-            .copied()
-            .filter(|id| !self.poses.iter().any(|p| p.id == *id))
-            .collect();
+        // A set of the pose ids, not a search of the poses per outcome: 200k results on 200k
+        // poses took 45 s.
+        let pose_ids: HashSet<usize> = self.poses.iter().map(|p| p.id).collect();
+        let unknown: Vec<usize> =
+            outcomes.by_pose_id.keys().copied().filter(|id| !pose_ids.contains(id)).collect();
         if !unknown.is_empty() {
             let shown: Vec<String> = unknown.iter().take(5).map(usize::to_string).collect();
             let more = if unknown.len() > 5 { ", ..." } else { "" };
