@@ -30,6 +30,7 @@ enum Command {
 
 fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
+    boxgrasp::output::remove_temporary_files_on_signal();
     let result = match cli.command {
         Command::Info(args) => commands::info::run(args),
         Command::Decompose(args) => commands::decompose::run(args),
@@ -38,6 +39,8 @@ fn main() -> std::process::ExitCode {
         Command::Evaluate(args) => commands::evaluate::run(args),
         Command::Render(args) => commands::render::run(args),
     };
+    // Output files reserved before the work and not written (a failed run).
+    boxgrasp::output::discard_reserved();
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(error) => {

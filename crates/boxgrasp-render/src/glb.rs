@@ -29,22 +29,25 @@ const GLB_MAGIC: u32 = 0x4654_6C67; // "glTF"
 const CHUNK_JSON: u32 = 0x4E4F_534A; // "JSON"
 const CHUNK_BIN: u32 = 0x004E_4942; // "BIN\0"
 
-/// Write `scene` as a glTF binary file at `path`, whole or not at all.
+/// Write `scene` as a glTF binary file at `path` (`-`: stdout), whole or not at all.
 ///
 /// # Errors
 /// The path does not end in `.glb`, or is not writable.
 pub fn write_scene_glb(path: &Path, scene: &Scene) -> Result<()> {
     check_scene_path(path)?;
-    boxgrasp::output::write_atomic(path, &scene_glb_bytes(scene))?;
+    boxgrasp::output::write_file_or_stdout(path, &scene_glb_bytes(scene))?;
     Ok(())
 }
 
-/// Refuse a scene path that does not end in `.glb`, so that a command can check its
-/// `--scene` before any work.
+/// Refuse a scene path that does not end in `.glb` (or is `-`, stdout), so that a command can
+/// check its `--scene` before any work.
 ///
 /// # Errors
 /// Any other extension.
 pub fn check_scene_path(path: &Path) -> Result<()> {
+    if boxgrasp::output::is_stdout(path) {
+        return Ok(());
+    }
     match OutputFormat::from_path(path) {
         Ok(OutputFormat::Glb) => Ok(()),
         _ => Err(Error::UnknownFormat {

@@ -26,8 +26,9 @@ pub struct Args {
     /// Put each box's point indices in the JSON.
     #[arg(long)]
     pub indices: bool,
-    /// Also write a 3D scene of the points and boxes (glTF binary, opens in any glTF viewer).
-    #[arg(long, value_name = "PATH.glb")]
+    /// Also write a 3D scene of the points and boxes (glTF binary, opens in any glTF viewer), or
+    /// `-` for stdout (the table then goes to stderr).
+    #[arg(long, value_name = "PATH.glb|-")]
     pub scene: Option<PathBuf>,
 }
 
@@ -48,9 +49,25 @@ struct DecomposeFile {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
+    let to_stdout = |p: &Option<PathBuf>| p.as_deref().is_some_and(output::is_stdout);
+    if to_stdout(&args.json) && to_stdout(&args.scene) {
+        anyhow::bail!("--json - and --scene - cannot both go to stdout: give one a file");
+    }
     if let Some(path) = &args.scene {
         boxgrasp_render::check_scene_path(path)?;
+        output::reserve(path)?;
     }
+    if let Some(path) = &args.json {
+        output::reserve(path)?;
+    }
+    // The table goes where the data does not.
+    let say = |text: &str| {
+        if to_stdout(&args.json) || to_stdout(&args.scene) {
+            eprint!("{text}");
+        } else {
+            print!("{text}");
+        }
+    };
     let loaded = args.object.load()?;
     let object = &loaded.object;
     let params = args.decomposition.params();
@@ -61,10 +78,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(path) = &args.scene {
         let scene = boxgrasp_render::Scene::from_decomposition(object, &decomposition);
         boxgrasp_render::write_scene_glb(path, &scene)?;
-        eprintln!("wrote {}", path.display());
+        if !output::is_stdout(path) {
+            eprintln!("wrote {}", path.display());
+        }
     }
     let Some(path) = &args.json else {
-        print!("{table}");
+        say(&table);
         return Ok(());
     };
     let root = boxgrasp::decomposition::BoxNode {
@@ -89,14 +108,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .map(|(id, node)| BoxRecord::of(id, node, args.indices))
             .collect(),
     };
-    let json = serde_json::to_string_pretty(&file)? + "\n";
-    if path.as_os_str() == "-" {
-        eprint!("{table}");
-        print!("{json}");
-    } else {
-        output::write_atomic(path, json.as_bytes())?;
-        print!("{table}");
-        println!("wrote {}", path.display());
+    let json = output::to_json_pretty(path, &file)?;
+    output::write_file_or_stdout(path, json.as_bytes())?;
+    say(&table);
+    if !output::is_stdout(path) {
+        say(&format!("wrote {}\n", path.display()));
     }
     Ok(())
 }

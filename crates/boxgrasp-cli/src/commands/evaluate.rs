@@ -67,8 +67,9 @@ pub struct Args {
     /// Worker threads (default: one per core). Results do not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Write table.md and table.json in this folder (created if missing).
-    #[arg(long)]
+    /// Write table.md and table.json in this folder (created if missing), or `-`: table.json to
+    /// stdout (the table then goes to stderr).
+    #[arg(long, value_name = "DIR|-")]
     pub out: Option<PathBuf>,
     #[command(flatten)]
     pub decomposition: DecompositionArgs,
@@ -162,7 +163,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let paper = args.protocol == Protocol::Paper;
     let decompose = if paper { DecomposeParams::paper() } else { args.decomposition.params() };
     let pool = trials::pool(args.threads)?;
-    if let Some(dir) = &args.out {
+    if let Some(dir) = args.out.as_deref().filter(|d| !output::is_stdout(d)) {
         std::fs::create_dir_all(dir)
             .with_context(|| format!("{}: cannot create the output folder", dir.display()))?;
     }
@@ -184,6 +185,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             sample: None,
             sample_seed: 0,
             max_points: args.max_points,
+            format: None,
         };
         let object = object_args.load()?.object;
         let prepared = engine
@@ -242,9 +244,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if paper {
         markdown += &paper_comparison(&rows);
     }
-    print!("{markdown}");
     let seconds = start.elapsed().as_secs_f64();
-    println!("{} objects in {seconds:.0} s", args.objects.len());
+    let to_stdout = args.out.as_deref().is_some_and(output::is_stdout);
+    let text = format!("{markdown}{} objects in {seconds:.0} s\n", args.objects.len());
+    if to_stdout {
+        eprint!("{text}")
+    } else {
+        print!("{text}")
+    }
     if let Some(dir) = &args.out {
         let file = TableFile {
             boxgrasp_version: env!("CARGO_PKG_VERSION"),
@@ -255,8 +262,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             average: &average,
             seconds,
         };
+        if to_stdout {
+            let json = output::to_json_pretty(dir, &file)?;
+            return Ok(output::write_file_or_stdout(dir, json.as_bytes())?);
+        }
         output::write_atomic(&dir.join("table.md"), markdown.as_bytes())?;
-        let json = serde_json::to_string_pretty(&file)? + "\n";
+        let json = output::to_json_pretty(&dir.join("table.json"), &file)?;
         output::write_atomic(&dir.join("table.json"), json.as_bytes())?;
         println!(
             "wrote {} and {}",

@@ -125,6 +125,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let loaded = args.object.load()?;
     let info = Info::new(&loaded);
     if args.json {
+        boxgrasp::output::check_finite(&info)
+            .map_err(|field| anyhow::anyhow!("{field} is not a finite number: no JSON printed"))?;
         println!("{}", serde_json::to_string(&info)?);
     } else {
         print!("{}", info.text());

@@ -5,9 +5,13 @@ use boxgrasp::input::{self, LoadOptions, Loaded, Units, UpAxis};
 /// Where the object comes from and how to read it.
 #[derive(clap::Args, Clone, Debug)]
 pub struct ObjectArgs {
-    /// A point cloud or mesh file (.ply .pcd .stl .obj .xyz .shl) or `builtin:NAME`
-    /// (`builtin:list` lists them).
+    /// A point cloud or mesh file (.ply .pcd .stl .obj .xyz .shl), `-` for stdin, or
+    /// `builtin:NAME` (`builtin:list` lists them).
     pub object: String,
+    /// The file's format (default: by its extension; for stdin, told by its content, which works
+    /// for ply, pcd, stl and obj: xyz and shl on stdin need this flag).
+    #[arg(long, value_enum)]
+    pub format: Option<FormatArg>,
     /// Length unit of the file; default: guessed from its size (over 3 across: mm).
     #[arg(long, value_enum)]
     pub units: Option<UnitsArg>,
@@ -34,6 +38,30 @@ pub enum UnitsArg {
     M,
 }
 
+/// `--format`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub enum FormatArg {
+    Ply,
+    Pcd,
+    Stl,
+    Obj,
+    Xyz,
+    Shl,
+}
+
+impl FormatArg {
+    fn format(self) -> input::Format {
+        match self {
+            FormatArg::Ply => input::Format::Ply,
+            FormatArg::Pcd => input::Format::Pcd,
+            FormatArg::Stl => input::Format::Stl,
+            FormatArg::Obj => input::Format::Obj,
+            FormatArg::Xyz => input::Format::Xyz,
+            FormatArg::Shl => input::Format::Shl,
+        }
+    }
+}
+
 /// `--up`: `x`, `-z`, ..., or `auto`.
 pub fn parse_up(text: &str) -> Result<UpAxis, String> {
     text.parse()
@@ -51,6 +79,7 @@ impl ObjectArgs {
             sample_points: self.sample,
             seed: self.sample_seed,
             max_points: self.max_points,
+            format: self.format.map(FormatArg::format),
         }
     }
 

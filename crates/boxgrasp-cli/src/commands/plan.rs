@@ -40,11 +40,12 @@ pub struct Args {
     /// Palm distance from the box face, metres (default: the hand's, 0.005 for the SoftHand).
     #[arg(long)]
     pub standoff: Option<f64>,
-    /// Write the JSON here (default: to stdout, with the summary on stderr).
-    #[arg(long)]
+    /// Write the JSON here, or `-` for stdout (the default, with the summary on stderr).
+    #[arg(long, value_name = "PATH|-")]
     pub out: Option<PathBuf>,
-    /// Also write a 3D scene of the points, boxes and hand poses (glTF binary).
-    #[arg(long, value_name = "PATH.glb")]
+    /// Also write a 3D scene of the points, boxes and hand poses (glTF binary), or `-` for
+    /// stdout (then --out FILE is needed for the JSON).
+    #[arg(long, value_name = "PATH.glb|-")]
     pub scene: Option<PathBuf>,
     #[command(flatten)]
     pub decomposition: DecompositionArgs,
@@ -80,9 +81,16 @@ impl Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
+    let out = args.out.clone().unwrap_or_else(|| PathBuf::from("-"));
+    let scene_to_stdout = args.scene.as_deref().is_some_and(output::is_stdout);
+    if scene_to_stdout && output::is_stdout(&out) {
+        anyhow::bail!("--scene - and the JSON cannot both go to stdout: give --out FILE");
+    }
     if let Some(path) = &args.scene {
         boxgrasp_render::check_scene_path(path)?;
+        output::reserve(path)?;
     }
+    output::reserve(&out)?;
     let hand = hand::load_hand(&args.hand)?;
     let loaded = args.object.load()?;
     let object = &loaded.object;
@@ -93,19 +101,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(path) = &args.scene {
         let scene = boxgrasp_render::Scene::from_plan(object, &plan, &hand);
         boxgrasp_render::write_scene_glb(path, &scene)?;
-        eprintln!("wrote {}", path.display());
+        if !scene_to_stdout {
+            eprintln!("wrote {}", path.display());
+        }
     }
-    let json = serde_json::to_string_pretty(&file)? + "\n";
+    let json = output::to_json_pretty(&out, &file)?;
     let summary = summary(&plan, &hand);
-    match &args.out {
-        Some(path) => {
-            output::write_atomic(path, json.as_bytes())?;
-            emit(&mut std::io::stdout(), &format!("{summary}wrote {}\n", path.display()))?;
-        }
-        None => {
-            emit(&mut std::io::stderr(), &summary)?;
-            emit(&mut std::io::stdout(), &json)?;
-        }
+    output::write_file_or_stdout(&out, json.as_bytes())?;
+    if output::is_stdout(&out) {
+        emit(&mut std::io::stderr(), &summary)?;
+    } else if scene_to_stdout {
+        emit(&mut std::io::stderr(), &format!("{summary}wrote {}\n", out.display()))?;
+    } else {
+        emit(&mut std::io::stdout(), &format!("{summary}wrote {}\n", out.display()))?;
     }
     if plan.grasps.is_empty() {
         let message = "no pose was kept (the reasons are above; the file is written)".into();

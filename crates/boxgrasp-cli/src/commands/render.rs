@@ -5,8 +5,10 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use boxgrasp::decomposition::decompose;
-use boxgrasp::output::PlanFile;
-use boxgrasp_render::{Outcome, OutputFormat, PoseOutcomes, Scene, SuccessSample, View};
+use boxgrasp::output::{self, PlanFile};
+use boxgrasp_render::{
+    ImageFormat, Outcome, OutputFormat, PoseOutcomes, Scene, SuccessSample, View,
+};
 
 use super::decomposition_args::{BoxOrderArg, DecompositionArgs, parse_box_order};
 use super::object::ObjectArgs;
@@ -48,9 +50,19 @@ pub struct Args {
     pub view: ViewArg,
     #[command(flatten)]
     pub decomposition: DecompositionArgs,
-    /// Output file: FIGURE.png, FIGURE.svg or SCENE.glb.
-    #[arg(long, short = 'o', value_name = "FILE")]
+    /// Output file: FIGURE.png, FIGURE.svg or SCENE.glb, or `-` for stdout (with --out-format).
+    #[arg(long, short = 'o', value_name = "FILE|-")]
     pub out: PathBuf,
+    /// The output's format (default: by the --out extension; needed for `-o -`).
+    #[arg(long, value_enum)]
+    pub out_format: Option<OutFormatArg>,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+pub enum OutFormatArg {
+    Png,
+    Svg,
+    Glb,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -76,7 +88,20 @@ impl ViewArg {
 
 pub fn run(args: Args) -> anyhow::Result<()> {
     // Refuse a bad output name before any work.
-    let format = OutputFormat::from_path(&args.out)?;
+    let format = match args.out_format {
+        Some(OutFormatArg::Png) => OutputFormat::Png,
+        Some(OutFormatArg::Svg) => OutputFormat::Svg,
+        Some(OutFormatArg::Glb) => OutputFormat::Glb,
+        None if output::is_stdout(&args.out) => {
+            anyhow::bail!("-o -: give the format of stdout with --out-format png|svg|glb")
+        }
+        None => OutputFormat::from_path(&args.out)?,
+    };
+    let image_format = match format {
+        OutputFormat::Png => ImageFormat::Png,
+        _ => ImageFormat::Svg,
+    };
+    output::reserve(&args.out)?;
     if args.success_map && format == OutputFormat::Glb {
         anyhow::bail!(
             "{}: a success map is a figure: write it as .png or .svg",
@@ -126,7 +151,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             })
             .collect();
         let skipped = outcomes.len() - samples.len();
-        boxgrasp_render::write_success_map(&args.out, &object.source, &samples)?;
+        let bytes = boxgrasp_render::render_success_map(&object.source, &samples, image_format)?;
+        output::write_file_or_stdout(&args.out, &bytes)?;
         eprintln!(
             "wrote {} ({} simulated poses; {skipped} invalid or without a box left out)",
             args.out.display(),
@@ -137,12 +163,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(max) = args.max_poses {
         scene.thin_poses(max);
     }
-    match format {
-        OutputFormat::Glb => boxgrasp_render::write_scene_glb(&args.out, &scene)?,
+    let bytes = match format {
+        OutputFormat::Glb => boxgrasp_render::scene_glb_bytes(&scene),
         OutputFormat::Png | OutputFormat::Svg => {
-            boxgrasp_render::write_figure(&args.out, &scene, &args.view.views())?
+            boxgrasp_render::render_figure(&scene, &args.view.views(), image_format)?
         }
-    }
+    };
+    output::write_file_or_stdout(&args.out, &bytes)?;
     eprintln!(
         "wrote {} ({} points, {} boxes, {} hand poses)",
         args.out.display(),
@@ -157,7 +184,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 fn read_plan_file(path: &Path) -> anyhow::Result<PlanFile> {
     let text = String::from_utf8(boxgrasp::input::read_file(path)?)
         .with_context(|| format!("{}: cannot read the grasps file", path.display()))?;
-    serde_json::from_str(&text).with_context(|| {
+    serde_json::from_str(&text).map_err(super::trials::clipped).with_context(|| {
         format!(
             "{}: not a grasps file of `boxgrasp plan` (write one with `boxgrasp plan --out`)",
             path.display()

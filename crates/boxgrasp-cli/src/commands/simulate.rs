@@ -37,16 +37,17 @@ pub struct Args {
     /// The object's mass, kg (default: its volume at the hand file's density, 548 kg/m^3).
     #[arg(long = "mass")]
     pub mass_kg: Option<f64>,
-    /// Write the results as JSON here (default: only the summary is printed).
-    #[arg(long)]
+    /// Write the results as JSON here, or `-` for stdout (the summary then goes to stderr;
+    /// default: only the summary is printed).
+    #[arg(long, value_name = "PATH|-")]
     pub out: Option<PathBuf>,
     /// Rewrite the grasps file with each pose's outcomes and measured quality (also as the
     /// `moveit_grasp`'s `grasp_quality`), best first, so that a robot tries the best poses first.
     #[arg(long)]
     pub update_grasps: bool,
     /// Also write a 3D scene of the points, boxes and poses coloured by the first criterion's
-    /// outcome (glTF binary).
-    #[arg(long, value_name = "PATH.glb")]
+    /// outcome (glTF binary), or `-` for stdout.
+    #[arg(long, value_name = "PATH.glb|-")]
     pub scene: Option<PathBuf>,
 }
 
@@ -124,19 +125,31 @@ pub fn check_same_object(plan: &PlanFile, object: &Object) -> anyhow::Result<()>
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    // Refused now, not after every trial.
+    let to_stdout = |p: &Option<PathBuf>| p.as_deref().is_some_and(output::is_stdout);
+    if to_stdout(&args.out) && to_stdout(&args.scene) {
+        anyhow::bail!("--out - and --scene - cannot both go to stdout: give one a file");
+    }
+    // The summary goes where the data does not.
+    let quiet_stdout = to_stdout(&args.out) || to_stdout(&args.scene);
+    macro_rules! say {
+        ($($t:tt)*) => {
+            if quiet_stdout { eprintln!($($t)*) } else { println!($($t)*) }
+        };
+    }
+    // Refused now, not after every trial; the files' temporary files made now.
     if let Some(path) = &args.scene {
         boxgrasp_render::check_scene_path(path)?;
-        output::check_writable(path)?;
+        output::reserve(path)?;
     }
     if let Some(path) = &args.out {
-        output::check_writable(path)?;
+        output::reserve(path)?;
     }
     let text = String::from_utf8(boxgrasp::input::read_file(&args.grasps)?)
         .with_context(|| format!("{}: cannot read the grasps file", args.grasps.display()))?;
-    let plan: PlanFile = serde_json::from_str(&text).with_context(|| {
-        format!("{}: not a grasps file written by `boxgrasp plan`", args.grasps.display())
-    })?;
+    let plan: PlanFile =
+        serde_json::from_str(&text).map_err(trials::clipped).with_context(|| {
+            format!("{}: not a grasps file written by `boxgrasp plan`", args.grasps.display())
+        })?;
     let loaded = args.object.load()?;
     let object = &loaded.object;
     check_same_object(&plan, object)?;
@@ -163,7 +176,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let elapsed = start.elapsed().as_secs_f64();
     let summary = summaries(&results, &criteria);
     let body = &prepared.scene.object;
-    println!(
+    say!(
         "{} trials of {} ({} poses, hand {}, object {:.0} g in {} convex parts of its {}) in \
          {elapsed:.1} s",
         results.len(),
@@ -180,7 +193,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         } else {
             String::new()
         };
-        println!(
+        say!(
             "  {:<7} {:>4} of {:>4} held ({:.1}%){ejected}, {} invalid",
             s.criterion.name(),
             s.tally.successes,
@@ -190,14 +203,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         );
     }
     let ejected = results.iter().filter(|r| r.ejected()).count();
-    println!("  {ejected} of {} objects ejected at the end of closing", results.len());
+    say!("  {ejected} of {} objects ejected at the end of closing", results.len());
     if let (Some(path), Some(&criterion)) = (&args.scene, criteria.first()) {
         let mut scene = boxgrasp_render::Scene::from_plan_file(object, &plan, &hand)?;
         scene.apply_outcomes(&boxgrasp_render::PoseOutcomes::of_trials(
             &plan, &results, criterion,
         ))?;
         boxgrasp_render::write_scene_glb(path, &scene)?;
-        println!("wrote {}", path.display());
+        if !output::is_stdout(path) {
+            say!("wrote {}", path.display());
+        }
     }
     if args.update_grasps {
         let limits = prepared.scene.config.lift_limits();
@@ -210,12 +225,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         // Best first; equal qualities keep the planner's order.
         let quality = |g: &output::GraspRecord| g.trial.as_ref().map_or(0.0, |t| t.quality);
         updated.grasps.sort_by(|a, b| quality(b).total_cmp(&quality(a)));
-        let json = serde_json::to_string_pretty(&updated)? + "\n";
+        let json = output::to_json_pretty(&args.grasps, &updated)?;
         output::write_atomic(&args.grasps, json.as_bytes())?;
-        println!("updated {} (best pose first)", args.grasps.display());
+        say!("updated {} (best pose first)", args.grasps.display());
     }
     if args.out.is_none() {
-        println!("  the results were not written: pass --out PATH to keep them");
+        say!("  the results were not written: pass --out PATH to keep them");
     }
     if let Some(path) = &args.out {
         let file = ResultsFile {
@@ -240,8 +255,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 })
                 .collect(),
         };
-        output::write_atomic(path, (serde_json::to_string_pretty(&file)? + "\n").as_bytes())?;
-        println!("wrote {}", path.display());
+        output::write_file_or_stdout(path, output::to_json_pretty(path, &file)?.as_bytes())?;
+        if !output::is_stdout(path) {
+            say!("wrote {}", path.display());
+        }
     }
     Ok(())
 }

@@ -104,6 +104,12 @@ pub fn hand_of_plan(
     Ok(boxgrasp::hand::load_hand(name)?)
 }
 
+/// A JSON error, which can quote the file (`unknown variant `...``), clipped to 80 characters
+/// of it.
+pub fn clipped(e: serde_json::Error) -> anyhow::Error {
+    anyhow::anyhow!(boxgrasp::input::clip_message(&e.to_string()))
+}
+
 /// A pool of `threads` workers (`None`: one per core).
 pub fn pool(threads: Option<usize>) -> anyhow::Result<rayon::ThreadPool> {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());

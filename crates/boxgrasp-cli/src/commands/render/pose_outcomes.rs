@@ -23,7 +23,9 @@ pub fn read_pose_outcomes(
     let bytes = boxgrasp::input::read_file(path)?;
     let text = String::from_utf8(bytes)
         .with_context(|| format!("{shown}: cannot read the results file"))?;
-    let json: Value = serde_json::from_str(&text).with_context(|| format!("{shown}: not JSON"))?;
+    let json: Value = serde_json::from_str(&text)
+        .map_err(super::super::trials::clipped)
+        .with_context(|| format!("{shown}: not JSON"))?;
     if let Some(fingerprint) = json.pointer("/object/fingerprint").and_then(Value::as_str)
         && fingerprint != object.fingerprint()
     {
