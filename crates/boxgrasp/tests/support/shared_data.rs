@@ -6,7 +6,8 @@ use std::path::PathBuf;
 
 /// `shared/data/SUB`, if it is there. When it is not: under `CI=true` the calling test fails,
 /// saying where it looked (CI has `shared/` beside its clone, so a miss there is a broken setup,
-/// not a pass); elsewhere it prints a `skipped:` line and returns `None`.
+/// not a pass); elsewhere it returns `None`, and the test binary ends with one line counting the
+/// tests that skipped (printed at exit, past the harness's capture of passing tests' output).
 #[allow(dead_code)]
 pub fn shared_data(sub: &str) -> Option<PathBuf> {
     let manifest = env!("CARGO_MANIFEST_DIR");
@@ -28,8 +29,49 @@ pub fn shared_data(sub: &str) -> Option<PathBuf> {
             looked.join(" and ")
         );
     }
-    eprintln!("skipped: {} not found", looked.join(" nor "));
+    count_skip(&looked.join(" nor "));
     None
+}
+
+/// The tests (by thread name: the harness names each test's thread) that skipped, and where
+/// the data was looked for.
+#[allow(dead_code)]
+static SKIPPED: std::sync::Mutex<(Vec<String>, String)> =
+    std::sync::Mutex::new((Vec::new(), String::new()));
+
+/// Count the calling test as skipped; the first skip registers the line printed at exit.
+#[allow(dead_code)]
+fn count_skip(looked: &str) {
+    let name = std::thread::current().name().unwrap_or("?").to_string();
+    let mut skipped = SKIPPED.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    if skipped.0.is_empty() {
+        skipped.1 = looked.to_string();
+        #[cfg(unix)]
+        // SAFETY: registers a plain function without arguments, run once at exit.
+        unsafe {
+            libc::atexit(print_skipped);
+        }
+    }
+    if !skipped.0.contains(&name) {
+        skipped.0.push(name);
+    }
+    #[cfg(not(unix))]
+    eprintln!("skipped: {looked} not found");
+}
+
+#[cfg(unix)]
+#[allow(dead_code)]
+extern "C" fn print_skipped() {
+    use std::io::Write;
+    if let Ok(skipped) = SKIPPED.lock() {
+        let _ = writeln!(
+            std::io::stderr(),
+            "skipped: {} test(s) without the shared data ({} not found; set BOXGRASP_DATA): {}",
+            skipped.0.len(),
+            skipped.1,
+            skipped.0.join(", ")
+        );
+    }
 }
 
 /// Every `.ply` file under `dir` at any depth, sorted by path.
