@@ -1,6 +1,7 @@
 //! Not a criterion benchmark: the tightness and time of the `min-volume` root box of 100,000
 //! surface points of every PaCMan laser scan, against the exhaustive search of
-//! `tests/support/exhaustive.rs`. Run: `cargo bench -p boxgrasp --bench min_volume_quality`.
+//! `tests/support/exhaustive.rs` (its own 2D hull and rectangles, parry's 3D hull: none of the
+//! code under test). Run: `cargo bench -p boxgrasp --bench min_volume_quality`.
 
 #[path = "../tests/support/exhaustive.rs"]
 mod exhaustive;
@@ -65,18 +66,18 @@ fn main() {
             }
             v
         });
-        let best = reference.min(fast);
         let pca = pca_box(&points).unwrap().volume();
         let aabb = OrientedBox::axis_aligned(&points).unwrap().volume();
-        worst = worst.max(fast / best);
+        // Against the reference alone: below 1 means the reference missed a smaller box.
+        worst = worst.max(fast / reference);
         total_ms += fast_ms;
         println!(
             "| {name} | {fast_ms:.1} | {:.3} | {:.3} | {:.4} | {:.3} | {:.3} |",
             fast * 1e6,
             reference * 1e6,
-            fast / best,
-            pca / best,
-            aabb / best
+            fast / reference,
+            pca / reference,
+            aabb / reference
         );
     }
     println!("worst fast / exhaustive: {worst:.4}, total fast time {total_ms:.0} ms");

@@ -1,12 +1,63 @@
 //! The reference the minimum-volume fit is measured against: an exhaustive search over the
 //! direction of one box axis. For each direction the best box with an axis along it is found
-//! exactly (project every convex-hull vertex, 2D hull, rotating calipers), so searching the
-//! direction sphere searches all boxes. `samples` directions on a Fibonacci hemisphere, then a
-//! pattern search (steps 0.02 rad down to 1e-6 rad) from the best 12 of them.
+//! exactly (project the points, 2D hull, the best rectangle over the hull's edge directions), so
+//! searching the direction sphere searches all boxes. `samples` directions on a Fibonacci
+//! hemisphere, then a pattern search (steps 0.02 rad down to 1e-6 rad) from the best 12 of them.
+//!
+//! Independent of the code under test: its own 2D hull (monotone chain) and rectangles (every
+//! hull edge tried, no calipers); clouds over 20 000 points are reduced to parry's 3D hull
+//! (not ours), smaller ones projected whole.
 #![allow(dead_code)]
 
-use boxgrasp::geometry::{convex_hull, convex_hull_2d, min_area_rectangle};
 use boxgrasp::math::{Quat, Real, Vec2, Vec3};
+
+/// Andrew's monotone chain: the hull of `points`, counter-clockwise, collinear points dropped.
+fn hull_2d(mut points: Vec<Vec2>) -> Vec<Vec2> {
+    points.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    points.dedup();
+    if points.len() < 3 {
+        return points;
+    }
+    let cross = |o: Vec2, a: Vec2, b: Vec2| (a - o).perp_dot(b - o);
+    let mut hull: Vec<Vec2> = Vec::with_capacity(2 * points.len());
+    for pass in 0..2 {
+        let start = hull.len();
+        let ordered: Box<dyn Iterator<Item = &Vec2>> =
+            if pass == 0 { Box::new(points.iter()) } else { Box::new(points.iter().rev()) };
+        for &p in ordered {
+            while hull.len() >= start + 2
+                && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(p);
+        }
+        hull.pop();
+    }
+    hull
+}
+
+/// The smallest area of a rectangle holding the convex polygon `hull`: one side lies along a hull
+/// edge (Freeman and Shapira 1975), so every edge direction is tried.
+fn min_rectangle_area(hull: &[Vec2]) -> Real {
+    if hull.len() < 3 {
+        return 0.0;
+    }
+    let mut best = Real::INFINITY;
+    for i in 0..hull.len() {
+        let edge = hull[(i + 1) % hull.len()] - hull[i];
+        let Some(e) = edge.try_normalize() else { continue };
+        let n = e.perp();
+        let (mut a0, mut a1, mut b0, mut b1) =
+            (Real::INFINITY, Real::NEG_INFINITY, Real::INFINITY, Real::NEG_INFINITY);
+        for p in hull {
+            let (a, b) = (p.dot(e), p.dot(n));
+            (a0, a1, b0, b1) = (a0.min(a), a1.max(a), b0.min(b), b1.max(b));
+        }
+        best = best.min((a1 - a0) * (b1 - b0));
+    }
+    best
+}
 
 /// The smallest box volume the exhaustive search finds for `points`, m^3.
 pub fn exhaustive_min_volume(points: &[Vec3], samples: usize) -> Real {
@@ -14,11 +65,15 @@ pub fn exhaustive_min_volume(points: &[Vec3], samples: usize) -> Real {
         points.iter().fold((points[0], points[0]), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
     let center = (lo + hi) * 0.5;
     let local: Vec<Vec3> = points.iter().map(|p| *p - center).collect();
-    let vertices = convex_hull(&local).expect("a 3D cloud").vertices;
+    let vertices = if local.len() > 20_000 {
+        parry3d_f64::transformation::try_convex_hull(&local).expect("a 3D cloud").0
+    } else {
+        local
+    };
     let volume_along = |d: Vec3| -> Real {
         let (u, w) = d.any_orthonormal_pair();
         let projected: Vec<Vec2> = vertices.iter().map(|v| Vec2::new(v.dot(u), v.dot(w))).collect();
-        let area = min_area_rectangle(&convex_hull_2d(&projected)).unwrap().area();
+        let area = min_rectangle_area(&hull_2d(projected));
         let (a, b) = vertices.iter().fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), v| {
             (a.min(v.dot(d)), b.max(v.dot(d)))
         });
