@@ -2,19 +2,19 @@
 
 use std::process::Command;
 
-fn boxgrasp(args: &[&str]) -> (bool, String, String) {
+fn boxgrasp(args: &[&str]) -> (Option<i32>, String, String) {
     let output =
         Command::new(env!("CARGO_BIN_EXE_boxgrasp")).args(args).output().expect("boxgrasp runs");
     (
-        output.status.success(),
+        output.status.code(),
         String::from_utf8_lossy(&output.stdout).into_owned(),
         String::from_utf8_lossy(&output.stderr).into_owned(),
     )
 }
 
 fn json(args: &[&str]) -> serde_json::Value {
-    let (ok, stdout, stderr) = boxgrasp(args);
-    assert!(ok, "{stderr}");
+    let (code, stdout, stderr) = boxgrasp(args);
+    assert_eq!(code, Some(0), "{stderr}");
     serde_json::from_str(&stdout).expect("JSON on stdout")
 }
 
@@ -57,9 +57,9 @@ fn table_and_json_file() {
     let dir = std::env::temp_dir().join(format!("boxgrasp-decompose-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join("boxes.json");
-    let (ok, stdout, stderr) =
+    let (code, stdout, stderr) =
         boxgrasp(&["decompose", "builtin:mug", "--json", out.to_str().unwrap()]);
-    assert!(ok, "{stderr}");
+    assert_eq!(code, Some(0), "{stderr}");
     assert!(stdout.contains("boxes for") && stdout.contains("volume cm^3"), "{stdout}");
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
@@ -73,19 +73,22 @@ fn table_and_json_file() {
 
 #[test]
 fn bad_parameters_are_usage_errors() {
-    for (args, expected) in [
-        (vec!["-t", "0"], "(0, 1]"),
-        (vec!["-t", "1.5"], "(0, 1]"),
-        (vec!["--min-volume", "-1"], "m^3"),
-        (vec!["--min-points", "-3"], "--min-points"),
-        (vec!["--order", "closest:1,2"], "X,Y,Z"),
-        (vec!["--order", "999"], "not a leaf"),
+    // A value the flag's parser refuses is clap's usage error (2); one the library refuses, 1.
+    for (args, expected, exit) in [
+        (vec!["-t", "0"], "(0, 1]", 1),
+        (vec!["-t", "1.5"], "(0, 1]", 1),
+        (vec!["--min-volume", "-1"], "m^3", 1),
+        (vec!["--min-points", "-3"], "--min-points", 2),
+        (vec!["--order", "closest:1,2"], "X,Y,Z", 2),
+        (vec!["--order", "999"], "not a leaf", 1),
     ] {
-        let (ok, _, stderr) = boxgrasp(&[&["decompose", "builtin:pot"][..], &args].concat());
-        assert!(!ok, "{args:?}");
+        let (code, _, stderr) = boxgrasp(&[&["decompose", "builtin:pot"][..], &args].concat());
+        assert_eq!(code, Some(exit), "{args:?}");
         assert!(stderr.contains(expected), "{args:?}: {stderr}");
     }
     let dir = std::env::temp_dir().join("boxgrasp-no-such-dir-for-decompose").join("x.json");
-    let (ok, _, stderr) = boxgrasp(&["decompose", "builtin:pot", "--json", dir.to_str().unwrap()]);
-    assert!(!ok && stderr.contains("cannot write"), "{stderr}");
+    let (code, _, stderr) =
+        boxgrasp(&["decompose", "builtin:pot", "--json", dir.to_str().unwrap()]);
+    // Refused before the work, when its temporary file is made.
+    assert!(code == Some(1) && stderr.contains("does not exist"), "{stderr}");
 }

@@ -2,10 +2,10 @@
 
 use std::process::Command;
 
-fn boxgrasp(args: &[&str]) -> (bool, String) {
+fn boxgrasp(args: &[&str]) -> (Option<i32>, String) {
     let output =
         Command::new(env!("CARGO_BIN_EXE_boxgrasp")).args(args).output().expect("boxgrasp runs");
-    (output.status.success(), String::from_utf8_lossy(&output.stderr).into_owned())
+    (output.status.code(), String::from_utf8_lossy(&output.stderr).into_owned())
 }
 
 #[test]
@@ -13,8 +13,9 @@ fn an_unknown_extension_is_refused_before_reading_the_object() {
     let dir = std::env::temp_dir().join(format!("boxgrasp-render-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join("figure.jpg");
-    let (ok, stderr) = boxgrasp(&["render", "no-such-object.ply", "--out", out.to_str().unwrap()]);
-    assert!(!ok);
+    let (code, stderr) =
+        boxgrasp(&["render", "no-such-object.ply", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, Some(1));
     assert!(
         stderr.contains("unknown output format") && stderr.contains(".png or .svg"),
         "{stderr}"
@@ -25,8 +26,8 @@ fn an_unknown_extension_is_refused_before_reading_the_object() {
 
 #[test]
 fn results_need_a_grasps_file() {
-    let (ok, stderr) = boxgrasp(&["render", "x.ply", "--results", "r.json", "--out", "f.png"]);
-    assert!(!ok);
+    let (code, stderr) = boxgrasp(&["render", "x.ply", "--results", "r.json", "--out", "f.png"]);
+    assert_eq!(code, Some(2), "a usage error");
     assert!(stderr.contains("--grasps"), "{stderr}");
 }
 
@@ -42,9 +43,9 @@ fn the_builtin_mug_is_drawn_as_png_svg_and_glb() {
     let dir = temp_dir("mug");
     for (name, view) in [("mug.png", "all"), ("mug.svg", "iso"), ("mug.glb", "all")] {
         let out = dir.join(name);
-        let (ok, stderr) =
+        let (code, stderr) =
             boxgrasp(&["render", "builtin:mug", "--view", view, "--out", out.to_str().unwrap()]);
-        assert!(ok, "{stderr}");
+        assert_eq!(code, Some(0), "{stderr}");
         let bytes = std::fs::read(&out).unwrap();
         match name {
             "mug.png" => assert_eq!(&bytes[1..4], b"PNG"),
@@ -59,9 +60,9 @@ fn the_builtin_mug_is_drawn_as_png_svg_and_glb() {
 fn grasps_and_results_are_drawn_and_foreign_results_refused() {
     let dir = temp_dir("plan");
     let grasps = dir.join("grasps.json");
-    let (ok, stderr) =
+    let (code, stderr) =
         boxgrasp(&["plan", "builtin:mug", "--per-box", "4", "--out", grasps.to_str().unwrap()]);
-    assert!(ok, "{stderr}");
+    assert_eq!(code, Some(0), "{stderr}");
     let plan: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&grasps).unwrap()).unwrap();
     let ids: Vec<u64> =
@@ -85,7 +86,7 @@ fn grasps_and_results_are_drawn_and_foreign_results_refused() {
     let g = grasps.to_str().unwrap();
     let r = results.to_str().unwrap();
     let out = dir.join("figure.png");
-    let (ok, stderr) = boxgrasp(&[
+    let (code, stderr) = boxgrasp(&[
         "render",
         "builtin:mug",
         "--grasps",
@@ -95,10 +96,10 @@ fn grasps_and_results_are_drawn_and_foreign_results_refused() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert!(ok, "{stderr}");
+    assert_eq!(code, Some(0), "{stderr}");
     assert!(out.exists());
     let map = dir.join("map.svg");
-    let (ok, stderr) = boxgrasp(&[
+    let (code, stderr) = boxgrasp(&[
         "render",
         "builtin:mug",
         "--grasps",
@@ -109,12 +110,12 @@ fn grasps_and_results_are_drawn_and_foreign_results_refused() {
         "--out",
         map.to_str().unwrap(),
     ]);
-    assert!(ok, "{stderr}");
+    assert_eq!(code, Some(0), "{stderr}");
     let svg = std::fs::read_to_string(&map).unwrap();
     assert!(svg.contains("x_t (mm)") && svg.contains("simulated poses held"), "not a success map");
     // A criterion the results do not have is refused, naming it.
     let refused = dir.join("refused.png");
-    let (ok, stderr) = boxgrasp(&[
+    let (code, stderr) = boxgrasp(&[
         "render",
         "builtin:mug",
         "--grasps",
@@ -126,11 +127,11 @@ fn grasps_and_results_are_drawn_and_foreign_results_refused() {
         "--out",
         refused.to_str().unwrap(),
     ]);
-    assert!(!ok && stderr.contains("no `lift` criterion"), "{stderr}");
+    assert!(code == Some(1) && stderr.contains("no `lift` criterion"), "{stderr}");
 
     let foreign = dir.join("foreign.json");
     std::fs::write(&foreign, r#"[{"grasp_id": 9999, "success": true}]"#).unwrap();
-    let (ok, stderr) = boxgrasp(&[
+    let (code, stderr) = boxgrasp(&[
         "render",
         "builtin:mug",
         "--grasps",
@@ -140,12 +141,12 @@ fn grasps_and_results_are_drawn_and_foreign_results_refused() {
         "--out",
         refused.to_str().unwrap(),
     ]);
-    assert!(!ok);
+    assert_eq!(code, Some(1));
     assert!(stderr.contains("not in the grasps file") && stderr.contains("9999"), "{stderr}");
     assert!(!refused.exists());
 
     // A grasps file of another object is refused too.
-    let (ok, stderr) = boxgrasp(&[
+    let (code, stderr) = boxgrasp(&[
         "render",
         "builtin:pot",
         "--grasps",
@@ -153,7 +154,7 @@ fn grasps_and_results_are_drawn_and_foreign_results_refused() {
         "--out",
         refused.to_str().unwrap(),
     ]);
-    assert!(!ok);
+    assert_eq!(code, Some(1));
     assert!(stderr.contains("fingerprint"), "{stderr}");
     assert!(!refused.exists());
     std::fs::remove_dir_all(&dir).unwrap();

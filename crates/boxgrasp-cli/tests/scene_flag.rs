@@ -4,12 +4,12 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn boxgrasp(args: &[&str]) -> (bool, String) {
+fn boxgrasp(args: &[&str]) -> (Option<i32>, String) {
     let output =
         Command::new(env!("CARGO_BIN_EXE_boxgrasp")).args(args).output().expect("boxgrasp runs");
     let text = String::from_utf8_lossy(&output.stderr).into_owned()
         + &String::from_utf8_lossy(&output.stdout);
-    (output.status.success(), text)
+    (output.status.code(), text)
 }
 
 /// The node names of a GLB file, after checking its header and chunk lengths.
@@ -43,15 +43,15 @@ fn decompose_plan_and_simulate_write_scenes() {
     let dir = temp_dir("all");
     let s = |name: &str| dir.join(name).to_str().unwrap().to_string();
 
-    let (ok, out) = boxgrasp(&["decompose", "builtin:mug", "--scene", &s("boxes.glb")]);
-    assert!(ok, "{out}");
+    let (code, out) = boxgrasp(&["decompose", "builtin:mug", "--scene", &s("boxes.glb")]);
+    assert_eq!(code, Some(0), "{out}");
     let names = glb_node_names(&dir.join("boxes.glb"));
     assert!(
         names.contains(&"object_points".into()) && names.contains(&"box_0".into()),
         "{names:?}"
     );
 
-    let (ok, out) = boxgrasp(&[
+    let (code, out) = boxgrasp(&[
         "plan",
         "builtin:mug",
         "--boxes",
@@ -63,11 +63,11 @@ fn decompose_plan_and_simulate_write_scenes() {
         "--scene",
         &s("plan.glb"),
     ]);
-    assert!(ok, "{out}");
+    assert_eq!(code, Some(0), "{out}");
     let names = glb_node_names(&dir.join("plan.glb"));
     assert!(names.contains(&"pose_0".into()) && names.contains(&"pose_1".into()), "{names:?}");
 
-    let (ok, out) = boxgrasp(&[
+    let (code, out) = boxgrasp(&[
         "simulate",
         "builtin:mug",
         "--grasps",
@@ -77,7 +77,7 @@ fn decompose_plan_and_simulate_write_scenes() {
         "--scene",
         &s("sim.glb"),
     ]);
-    assert!(ok, "{out}");
+    assert_eq!(code, Some(0), "{out}");
     let bytes = std::fs::read(dir.join("sim.glb")).unwrap();
     let text = String::from_utf8_lossy(&bytes);
     assert!(text.contains("\"outcome\":\""), "pose outcomes missing from the simulate scene");
@@ -90,11 +90,11 @@ fn a_scene_path_that_is_not_glb_is_refused_first() {
     let dir = temp_dir("bad");
     let bad = dir.join("scene.gltf");
     for command in ["decompose", "plan"] {
-        let (ok, out) = boxgrasp(&[command, "builtin:mug", "--scene", bad.to_str().unwrap()]);
-        assert!(!ok);
+        let (code, out) = boxgrasp(&[command, "builtin:mug", "--scene", bad.to_str().unwrap()]);
+        assert_eq!(code, Some(1));
         assert!(out.contains(".glb"), "{command}: {out}");
     }
-    let (ok, out) = boxgrasp(&[
+    let (code, out) = boxgrasp(&[
         "simulate",
         "builtin:mug",
         "--grasps",
@@ -102,7 +102,7 @@ fn a_scene_path_that_is_not_glb_is_refused_first() {
         "--scene",
         bad.to_str().unwrap(),
     ]);
-    assert!(!ok && out.contains(".glb"), "{out}");
+    assert!(code == Some(1) && out.contains(".glb"), "{out}");
     assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
     std::fs::remove_dir_all(&dir).unwrap();
 }
