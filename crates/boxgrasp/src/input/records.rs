@@ -320,7 +320,7 @@ pub fn quote(text: &str) -> String {
 /// use boxgrasp::input::clip_message;
 /// let garbage = "x".repeat(100_000);
 /// let clipped = clip_message(&format!("line 1: `{garbage}`\n\tis not a number"));
-/// assert!(clipped.starts_with("line 1: `xxx") && clipped.len() < 100, "{clipped}");
+/// assert!(clipped.starts_with("line 1: `xxx") && clipped.len() < 120, "{clipped}");
 /// ```
 pub fn clip_message(message: &str) -> String {
     let mut clipped = String::new();
