@@ -18,6 +18,21 @@ fn kettle() -> Option<pacman::Mesh> {
     Some(pacman::read_scan(&path))
 }
 
+/// Checked once before timing, so that a fast wrong answer is not recorded: the leaves share
+/// out every point once, each inside its leaf's box, and the root box holds them all.
+fn check_decomposition(name: &str, points: &[boxgrasp::math::Vec3], params: &DecomposeParams) {
+    let d = decompose(points, params).unwrap();
+    let mut seen = vec![false; points.len()];
+    for leaf in &d.leaves {
+        for &i in &leaf.point_indices {
+            assert!(!std::mem::replace(&mut seen[i as usize], true), "{name}: point {i} twice");
+            assert!(leaf.oriented_box.contains(points[i as usize], 1e-9), "{name}: outside");
+        }
+    }
+    assert!(seen.iter().all(|s| *s), "{name}: a point in no leaf");
+    assert!(points.iter().all(|p| d.root.contains(*p, 1e-9)), "{name}: outside the root");
+}
+
 fn benches(c: &mut Criterion) {
     let Some(mesh) = kettle() else { return };
     let settings =
@@ -31,6 +46,7 @@ fn benches(c: &mut Criterion) {
     ];
     for (name, points) in &clouds {
         for (label, params) in &settings {
+            check_decomposition(name, points, params);
             group.bench_function(format!("{name}/{label}"), |b| {
                 b.iter(|| decompose(black_box(points), params).unwrap())
             });
@@ -40,6 +56,9 @@ fn benches(c: &mut Criterion) {
     let mut group = c.benchmark_group("root-box");
     group.sample_size(20);
     let points = &clouds[1].1;
+    let (tight, pca) = (min_volume_box(points).unwrap(), pca_box(points).unwrap());
+    assert!(points.iter().all(|p| tight.contains(*p, 1e-9) && pca.contains(*p, 1e-9)));
+    assert!(tight.volume() <= pca.volume(), "the min-volume box is no larger than PCA's");
     group
         .bench_function("kettle-100k/min-volume", |b| b.iter(|| min_volume_box(black_box(points))));
     group.bench_function("kettle-100k/pca", |b| b.iter(|| pca_box(black_box(points))));

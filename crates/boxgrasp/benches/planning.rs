@@ -48,7 +48,19 @@ fn candidate_poses(object: &Object, decomposition: &Decomposition, count: usize)
 
 fn bench_checks(c: &mut Criterion, name: &str, object: &Object, hand: &HandModel, poses: &[Pose]) {
     let checker = CollisionChecker::for_object(object, hand);
+    // Right before fast: every 10th pose against the brute-force check, once, before timing.
+    for pose in poses.iter().step_by(10) {
+        let slow = planning::brute_force_check(
+            &object.points,
+            object.up,
+            object.support_height_m,
+            hand,
+            pose,
+        );
+        assert_eq!(checker.check(pose), slow, "{name}: the checker disagrees with brute force");
+    }
     let free: Vec<Pose> = poses.iter().copied().filter(|p| checker.check(p).is_none()).collect();
+    assert!(!free.is_empty() && free.len() < poses.len(), "{name}: free and colliding poses");
     eprintln!(
         "{name}: {} points, {} of {} candidate poses free",
         object.points.len(),
@@ -85,6 +97,18 @@ fn benches(c: &mut Criterion) {
     let plan =
         planning::plan_on_decomposition(&large, &hand, &params, large_boxes.clone()).unwrap();
     let checks: usize = plan.box_reports.iter().map(|r| r.sweep_checks + r.tries).sum();
+    // Kept poses are collision-free by the slow check too.
+    for g in &plan.grasps {
+        let verdict = planning::brute_force_check(
+            &large.points,
+            large.up,
+            large.support_height_m,
+            &hand,
+            &g.object_from_hand,
+        );
+        assert_eq!(verdict, None, "a kept pose collides");
+    }
+    assert!(!plan.grasps.is_empty(), "the plan keeps poses");
     eprintln!(
         "plan on 100k points: {} boxes, {} poses from {checks} checks, rejections {:?}",
         plan.decomposition.leaves.len(),
