@@ -148,3 +148,45 @@ proptest! {
         prop_assert!(volume <= 1.01 * best, "{} vs exhaustive {}", volume, best);
     }
 }
+
+/// `n` random points on the surface of a cylinder (radius `r`, height `h`, axis z), by area.
+fn cylinder_surface(r: f64, h: f64, n: usize, seed: u64) -> Vec<Vec3> {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let side = std::f64::consts::TAU * r * h;
+    let caps = 2.0 * std::f64::consts::PI * r * r;
+    (0..n)
+        .map(|_| {
+            let angle = rng.random_range(0.0..std::f64::consts::TAU);
+            if rng.random_range(0.0..side + caps) < side {
+                Vec3::new(r * angle.cos(), r * angle.sin(), rng.random_range(-h / 2.0..=h / 2.0))
+            } else {
+                let rho = r * rng.random_range(0.0f64..1.0).sqrt();
+                let z = if rng.random_bool(0.5) { h / 2.0 } else { -h / 2.0 };
+                Vec3::new(rho * angle.cos(), rho * angle.sin(), z)
+            }
+        })
+        .collect()
+}
+
+/// Against the exact minimum, known in closed form: 100k and 1M surface samples of a box (the
+/// box itself: every sample lies on a face, so the faces are reached exactly) and of a cylinder
+/// (the square prism about it, 4 r^2 h, which the samples' box can only undercut), each turned
+/// at random. Within 0.1% above.
+#[test]
+fn min_volume_is_within_a_thousandth_of_the_exact_box_on_100k_and_1m_samples() {
+    let size = Vec3::new(0.12, 0.07, 0.031);
+    let (r, h) = (0.04, 0.11);
+    for (n, seed) in [(100_000, 1), (1_000_000, 2)] {
+        let turn = random_rotations(1, seed)[0];
+        let shapes = [
+            ("box", support::shapes::box_surface(size, n, seed), size.x * size.y * size.z),
+            ("cylinder", cylinder_surface(r, h, n, seed), 4.0 * r * r * h),
+        ];
+        for (name, points, exact) in shapes {
+            let turned: Vec<Vec3> = points.iter().map(|p| turn * *p + Vec3::splat(0.3)).collect();
+            let v = min_volume_box(&turned).unwrap().volume();
+            assert!(v <= exact * 1.001, "{name}, {n} points: {v:e} m^3, exact {exact:e}");
+            assert!(v >= exact * 0.99, "{name}, {n} points: {v:e} is below the exact {exact:e}");
+        }
+    }
+}
