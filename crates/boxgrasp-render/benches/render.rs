@@ -10,6 +10,13 @@ use criterion::{Criterion, criterion_group, criterion_main};
 fn bench(c: &mut Criterion) {
     let mut scene = common::mug_scene(100_000, 200);
     scene.apply_outcomes(&(0..200).map(|i| (i, i % 3 != 0)).collect()).unwrap();
+    // Checked once before timing: a PNG, an SVG and a GLB of the whole scene.
+    let png = render_figure(&scene, &View::STANDARD, ImageFormat::Png).unwrap();
+    assert!(png.starts_with(b"\x89PNG"), "not a PNG");
+    let svg = render_figure(&scene, &View::STANDARD, ImageFormat::Svg).unwrap();
+    assert!(String::from_utf8_lossy(&svg).contains("<svg"), "not an SVG");
+    let glb = scene_glb_bytes(&scene);
+    assert!(glb.starts_with(b"glTF") && glb.len() > 100_000 * 12, "not the GLB of the points");
     let mut group = c.benchmark_group("render_100k_points_200_poses");
     group.sample_size(10);
     group.bench_function("figure_png_3_views", |b| {

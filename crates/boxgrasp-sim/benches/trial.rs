@@ -16,6 +16,13 @@ fn trial(c: &mut Bench) {
     for criterion in Criterion::ALL {
         let settings = TrialSettings { criteria: vec![criterion], ..TrialSettings::default() };
         let prepared = RapierEngine.prepare(&object, &hand, &settings).expect("scene");
+        // Checked once before timing: the hand holds the cylinder (the trial the time is of).
+        let result = RapierEngine.run(&prepared.scene, &pose);
+        assert!(
+            result.criteria[0].success(),
+            "{}: the hand must hold: {result:?}",
+            criterion.name()
+        );
         group.bench_function(format!("5s_{}", criterion.name()), |b| {
             b.iter(|| RapierEngine.run(&prepared.scene, &pose))
         });
