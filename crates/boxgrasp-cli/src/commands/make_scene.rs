@@ -34,7 +34,7 @@ pub struct Args {
     /// Seed of the sensor's noise.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// The PCD to write.
+    /// The PCD to write (`-`: stdout).
     #[arg(long)]
     pub out: PathBuf,
 }
@@ -51,7 +51,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if !(args.distance.is_finite() && args.distance > 0.1 && args.height.is_finite()) {
         anyhow::bail!("--distance must be over 0.1 m and --height finite");
     }
-    output::check_writable(&args.out)?;
+    output::reserve(&args.out)?;
     let loaded = args.object.load()?;
     let Some(mesh) = loaded.object.mesh.clone() else {
         anyhow::bail!(
@@ -81,8 +81,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         height,
         &rendered.world_from_camera,
     );
-    output::write_atomic(&args.out, &bytes)?;
-    println!(
+    output::write_file_or_stdout(&args.out, &bytes)?;
+    eprintln!(
         "wrote {} ({width}x{height}, {} of {} pixels with a return; world frame, table top z = 0, camera in VIEWPOINT)",
         args.out.display(),
         rendered.cloud.finite_count(),

@@ -77,7 +77,7 @@ pub struct Args {
     /// Refuse a file holding more points than this, before decoding it.
     #[arg(long, value_name = "N", default_value_t = input::DEFAULT_MAX_POINTS)]
     pub max_points: u64,
-    /// Write the JSON here (default: to stdout, with the summary on stderr).
+    /// Write the JSON here (default, or `-`: to stdout, with the summary on stderr).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Also write a 3D scene of the first chosen object's points, boxes and poses (glTF binary).
@@ -132,12 +132,15 @@ fn parse_vector(text: &str) -> Result<Vec3, String> {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
+    let out = args.out.clone().unwrap_or_else(|| PathBuf::from("-"));
     if let Some(path) = &args.scene {
+        if output::is_stdout(path) {
+            anyhow::bail!("--scene needs a file: the JSON goes to stdout unless --out FILE");
+        }
         boxgrasp_render::check_scene_path(path)?;
+        output::reserve(path)?;
     }
-    if let Some(path) = &args.out {
-        output::check_writable(path)?;
-    }
+    output::reserve(&out)?;
     let hand = hand::load_hand(&args.hand)?;
     let units = args.units.map(|u| match u {
         UnitsArg::Mm => Units::Millimetres,
@@ -194,17 +197,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         &args.frame_id,
         (args.allow_unseen, one_sided),
     );
-    let json = serde_json::to_string_pretty(&file)? + "\n";
+    let json = output::to_json_pretty(&out, &file)?;
     let summary = summary(&scene, &planned, &hand);
-    match &args.out {
-        Some(path) => {
-            output::write_atomic(path, json.as_bytes())?;
-            super::emit(&mut std::io::stdout(), &format!("{summary}wrote {}\n", path.display()))?;
-        }
-        None => {
-            super::emit(&mut std::io::stderr(), &summary)?;
-            super::emit(&mut std::io::stdout(), &json)?;
-        }
+    output::write_file_or_stdout(&out, json.as_bytes())?;
+    if output::is_stdout(&out) {
+        super::emit(&mut std::io::stderr(), &summary)?;
+    } else {
+        super::emit(&mut std::io::stdout(), &format!("{summary}wrote {}\n", out.display()))?;
     }
     if planned.iter().all(|(_, _, plan)| plan.grasps.is_empty()) {
         let message = "no pose was kept (the reasons are above; the file is written)".into();

@@ -214,7 +214,7 @@ fn parse_header(bytes: &[u8], limits: &Limits) -> Result<Header, FormatError> {
                             line_number,
                             format!(
                                 "DATA `{}` is not ascii, binary or binary_compressed",
-                                other.unwrap_or("")
+                                records::quote(other.unwrap_or(""))
                             ),
                         ));
                     }
@@ -235,7 +235,10 @@ fn parse_header(bytes: &[u8], limits: &Limits) -> Result<Header, FormatError> {
             _ => {
                 return Err(FormatError::at_line(
                     line_number,
-                    format!("unknown PCD header line `{line}` (is this a PCD file?)"),
+                    format!(
+                        "unknown PCD header line `{}` (is this a PCD file?)",
+                        records::quote(line)
+                    ),
                 ));
             }
         }
@@ -464,7 +467,7 @@ fn read_ascii(
             *value = tokens[column].parse::<f64>().map_err(|_| {
                 FormatError::new(format!(
                     "data line {line_number}: `{}` is not a number",
-                    tokens[column]
+                    records::quote(tokens[column])
                 ))
             })?;
         }
