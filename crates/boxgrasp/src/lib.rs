@@ -6,6 +6,22 @@
 //! [`planning`] proposes collision-free hand poses, [`simulation`] defines the physics-trial
 //! interface that `boxgrasp-sim` implements, and [`output`] writes the results.
 //!
+//! From points in memory (any `Vec` of points, metres; here a 12 x 8 x 5 cm block of 702
+//! points), the whole pipeline is at the crate root:
+//!
+//! ```
+//! use boxgrasp::{DecomposeParams, LoadOptions, Object, PlanParams, Vec3};
+//! let points: Vec<Vec3> = (0..702).map(|i| Vec3::new((i % 13) as f64, (i / 13 % 9) as f64, (i / 117) as f64) * 0.01).collect();
+//! let object = Object::from_points(points, &LoadOptions::default())?.object;
+//! let boxes = boxgrasp::decompose(&object.points, &DecomposeParams::default())?;
+//! let plan = boxgrasp::plan(&object, &boxgrasp::load_hand("softhand-paper")?, &PlanParams::default())?;
+//! // One box (the block), 40 collision-free poses on it, from above.
+//! assert_eq!((boxes.leaves.len(), plan.grasps.len()), (1, 40));
+//! # Ok::<(), boxgrasp::Error>(())
+//! ```
+//!
+//! From a file or a built-in object:
+//!
 //! ```
 //! use boxgrasp::{hand, input, planning};
 //! let mug = input::load("builtin:mug", &input::LoadOptions::default())?.object;
@@ -28,5 +44,9 @@ pub mod output;
 pub mod planning;
 pub mod simulation;
 
+pub use decomposition::{DecomposeParams, Decomposition, decompose};
 pub use error::{Error, Result};
-pub use math::{Pose, Real, Vec3};
+pub use hand::{HandModel, load_hand};
+pub use input::{LoadOptions, Loaded, Object, TriMesh, Units, UpAxis, load};
+pub use math::{Pose, Quat, Real, Vec3};
+pub use planning::{Grasp, Method, Plan, PlanParams, plan};

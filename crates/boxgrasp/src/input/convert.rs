@@ -17,8 +17,17 @@ pub(crate) fn to_object(source: &str, records: Records, options: &LoadOptions) -
     let fail = |message: String| Error::Object { object: source.to_string(), message };
     let mut warnings = Vec::new();
 
-    // Finite points only; triangles touching a dropped point go with it.
+    // Readers check their indices; triangles made in memory are checked here.
     let total = records.positions.len();
+    if let Some(t) = records.triangles.iter().find(|t| t.iter().any(|&i| i as usize >= total)) {
+        let vertex = t.iter().copied().max().unwrap_or(0);
+        return Err(fail(format!(
+            "a triangle names vertex {vertex}, and the mesh has {total} vertices (indices start \
+             at 0)"
+        )));
+    }
+
+    // Finite points only; triangles touching a dropped point go with it.
     let mut new_index = vec![u32::MAX; total];
     let mut points = Vec::with_capacity(total);
     for (i, p) in records.positions.iter().enumerate() {

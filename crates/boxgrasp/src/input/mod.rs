@@ -3,6 +3,7 @@
 
 mod builtin;
 mod convert;
+mod in_memory;
 pub mod lzf;
 mod mesh;
 pub mod obj;
@@ -19,6 +20,7 @@ pub mod units;
 pub mod xyz;
 
 pub use builtin::{BUILTINS, builtin, builtin_names};
+pub use in_memory::{MESH_SOURCE, POINTS_SOURCE};
 pub use object::{Object, TriMesh, Units};
 pub use records::read_file;
 pub use records::{DEFAULT_MAX_LINE_BYTES, DEFAULT_MAX_POINTS, FormatError, Limits, Records};
