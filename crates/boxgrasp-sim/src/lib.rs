@@ -6,6 +6,7 @@
 //! protocol of method.md section 8.
 
 mod config;
+pub mod evaluation;
 #[doc(hidden)]
 pub mod fixtures;
 mod free_closing;
@@ -13,12 +14,15 @@ mod hand_body;
 mod object_body;
 mod scene;
 mod trial;
+mod trials;
 
 pub use config::{SOFTHAND_TOML, SimulationConfig};
+pub use evaluation::{Simulation, evaluate_method, simulate};
 pub use free_closing::free_closing;
 pub use object_body::ObjectBody;
 pub use object_body::{is_closed, signed_volume};
 pub use scene::Scene;
+pub use trials::{TrialBatch, run_trials};
 
 use boxgrasp::decomposition::{decompose, fit_box};
 use boxgrasp::error::{Error, Result};

@@ -37,4 +37,7 @@ pub enum Error {
     /// A simulation could not be set up or run.
     #[error("simulation: {message}")]
     Simulation { message: String },
+    /// A batch of trials was cancelled by its caller before it finished.
+    #[error("cancelled after {done} of {total} trials")]
+    Cancelled { done: usize, total: usize },
 }

@@ -4,7 +4,8 @@
 //! The pipeline, one module per stage: [`input`] reads an object, [`geometry`] fits boxes,
 //! [`decomposition`] splits the object into boxes and orders them, [`hand`] describes the hand,
 //! [`planning`] proposes collision-free hand poses, [`simulation`] defines the physics-trial
-//! interface that `boxgrasp-sim` implements, and [`output`] writes the results.
+//! interface that `boxgrasp-sim` implements, [`evaluation`] tabulates trials as the paper's
+//! Table I, and [`output`] writes the results.
 //!
 //! From points in memory (any `Vec` of points, metres; here a 12 x 8 x 5 cm block of 702
 //! points), the whole pipeline is at the crate root:
@@ -36,6 +37,7 @@
 
 pub mod decomposition;
 pub mod error;
+pub mod evaluation;
 pub mod geometry;
 pub mod hand;
 pub mod input;

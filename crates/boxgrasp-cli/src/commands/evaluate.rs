@@ -5,12 +5,12 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use boxgrasp::decomposition::DecomposeParams;
+use boxgrasp::evaluation::{Average, Protocol, Row, averages, paper_comparison, table_markdown};
 use boxgrasp::hand;
 use boxgrasp::input::UpAxis;
 use boxgrasp::output;
-use boxgrasp::planning::{self, Method, PlanParams};
-use boxgrasp::simulation::{BodyKind, Criterion, PhysicsEngine, Tally, TrialSettings};
+use boxgrasp::planning::{Method, PlanParams};
+use boxgrasp::simulation::{PhysicsEngine, TrialSettings};
 use boxgrasp_sim::RapierEngine;
 use serde::Serialize;
 
@@ -30,7 +30,7 @@ pub struct Args {
     /// authors ran Table I: PCA fit, area criterion, t 0.9, min volume 1e-5, which override the
     /// decomposition flags; 20 poses on each of the first 2 boxes, 3 for the colander).
     #[arg(long, value_enum, default_value = "ours")]
-    pub protocol: Protocol,
+    pub protocol: ProtocolArg,
     /// Which planners to compare: `mvbb` (the paper's), `surface` (its baseline) or both.
     #[arg(long, value_enum, default_value = "both")]
     pub method: MethodArg,
@@ -74,17 +74,21 @@ pub struct Args {
     pub decomposition: DecompositionArgs,
 }
 
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Protocol {
+/// `--protocol`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ProtocolArg {
     Ours,
     Paper,
 }
 
-/// The paper's Table I (authors' rule): box method and earlier method, percent.
-const PAPER_TABLE_I: [(&str, f64, f64); 4] =
-    [("colander", 61.66, 5.25), ("cup", 52.5, 7.5), ("plate", 80.0, 28.0), ("pot", 97.5, 34.5)];
-const PAPER_AVERAGE: (f64, f64) = (77.61, 18.81);
+impl ProtocolArg {
+    fn protocol(self) -> Protocol {
+        match self {
+            ProtocolArg::Ours => Protocol::Ours,
+            ProtocolArg::Paper => Protocol::Paper,
+        }
+    }
+}
 
 /// A table row's name and the object's source: `NAME=PATH`, or the file stem / built-in name.
 fn named_source(text: &str) -> (String, String) {
@@ -114,35 +118,6 @@ impl MethodArg {
     }
 }
 
-/// One row of Table I.
-#[derive(Clone, Debug, Serialize)]
-pub struct Row {
-    pub object: String,
-    /// Where the object was read from.
-    pub source: String,
-    /// The object's body in the trial (`mesh` or `hulls`) and its mass.
-    pub body: BodyKind,
-    pub object_mass_kg: f64,
-    pub method: &'static str,
-    pub criterion: Criterion,
-    pub poses: usize,
-    pub successes: usize,
-    pub invalid: usize,
-    /// Successes whose object had been knocked away (no link touching it, still moving) at the
-    /// end of closing: only the authors' rule counts those.
-    pub ejected_successes: usize,
-    pub success_rate: f64,
-}
-
-/// The mean over objects of the per-object success rates (as the paper averages).
-#[derive(Clone, Debug, Serialize)]
-pub struct Average {
-    pub method: &'static str,
-    pub criterion: Criterion,
-    pub objects: usize,
-    pub success_rate: f64,
-}
-
 #[derive(Serialize)]
 struct TableFile<'a> {
     boxgrasp_version: &'static str,
@@ -159,8 +134,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let hand = hand::load_hand(&args.hand)?;
     let criteria = trials::parse_criteria("--success-criterion", &args.success_criterion)?;
     let methods = args.method.methods();
-    let paper = args.protocol == Protocol::Paper;
-    let decompose = if paper { DecomposeParams::paper() } else { args.decomposition.params() };
+    let protocol = args.protocol.protocol();
+    let decompose = protocol.decompose(&args.decomposition.params());
     let pool = trials::pool(args.threads)?;
     if let Some(dir) = &args.out {
         std::fs::create_dir_all(dir)
@@ -196,50 +171,40 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let mut rows = Vec::new();
     for (name, source, object, scene) in &objects {
-        let paper_boxes = if name == "colander" { 3 } else { 2 };
-        let boxes = args.boxes.unwrap_or(if paper { paper_boxes } else { 5 });
-        let per_box = args.per_box.unwrap_or(if paper { 20 } else { 40 });
         for &method in &methods {
             let params = PlanParams {
                 method,
                 decompose: decompose.clone(),
-                boxes,
-                per_box,
+                boxes: args.boxes.unwrap_or(protocol.boxes(name)),
+                per_box: args.per_box.unwrap_or(protocol.per_box()),
                 seed: args.seed,
                 ..PlanParams::default()
             };
-            let plan = planning::plan(object, &hand, &params)
+            let new_rows =
+                trials::with_progress(&format!("{name} {}", method.as_str()), &pool, |batch| {
+                    boxgrasp_sim::evaluate_method(
+                        (name, source),
+                        object,
+                        scene,
+                        &hand,
+                        &params,
+                        &criteria,
+                        batch,
+                    )
+                })
                 .with_context(|| format!("planning {} grasps of {source}", method.as_str()))?;
-            let poses: Vec<_> = plan.grasps.iter().map(|g| g.object_from_hand).collect();
-            let bar = trials::progress(poses.len(), &format!("{name} {}", method.as_str()));
-            let results = trials::run_all(&engine, scene, &poses, &pool, &bar);
-            for &criterion in &criteria {
-                let tally = Tally::of(&results, criterion);
-                rows.push(Row {
-                    object: name.clone(),
-                    source: source.clone(),
-                    body: scene.object.kind,
-                    object_mass_kg: scene.object.mass_kg,
-                    method: method.as_str(),
-                    criterion,
-                    poses: tally.poses,
-                    successes: tally.successes,
-                    invalid: tally.invalid,
-                    ejected_successes: tally.ejected_successes,
-                    success_rate: tally.success_rate(),
-                });
-            }
             eprintln!(
                 "{name} {}: {} poses simulated ({:.0} s so far)",
                 method.as_str(),
-                poses.len(),
+                new_rows.first().map_or(0, |r| r.poses),
                 start.elapsed().as_secs_f64()
             );
+            rows.extend(new_rows);
         }
     }
     let average = averages(&rows, &methods, &criteria);
     let mut markdown = table_markdown(&rows, &average, &methods, &criteria);
-    if paper {
+    if protocol == Protocol::Paper {
         markdown += &paper_comparison(&rows);
     }
     print!("{markdown}");
@@ -249,7 +214,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let file = TableFile {
             boxgrasp_version: env!("CARGO_PKG_VERSION"),
             hand: &hand.name,
-            protocol: args.protocol,
+            protocol,
             seed: args.seed,
             rows: &rows,
             average: &average,
@@ -277,183 +242,9 @@ fn object_name(source: &str) -> String {
         .map_or_else(|| source.to_string(), |s| s.to_string_lossy().into_owned())
 }
 
-/// Mean over objects of each method and criterion's success rate.
-pub fn averages(rows: &[Row], methods: &[Method], criteria: &[Criterion]) -> Vec<Average> {
-    let mut out = Vec::new();
-    for &method in methods {
-        for &criterion in criteria {
-            let rates: Vec<f64> = rows
-                .iter()
-                .filter(|r| r.method == method.as_str() && r.criterion == criterion)
-                .map(|r| r.success_rate)
-                .collect();
-            let mean =
-                if rates.is_empty() { 0.0 } else { rates.iter().sum::<f64>() / rates.len() as f64 };
-            out.push(Average {
-                method: method.as_str(),
-                criterion,
-                objects: rates.len(),
-                success_rate: mean,
-            });
-        }
-    }
-    out
-}
-
-/// Our `authors` rows beside the paper's Table I, for the rows named as the paper's objects.
-fn paper_comparison(rows: &[Row]) -> String {
-    let rate = |object: &str, method: &str| {
-        rows.iter()
-            .find(|r| r.object == object && r.method == method && r.criterion == Criterion::Authors)
-            .map(|r| 100.0 * r.success_rate)
-    };
-    let cell = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.2}%"));
-    let mut text = String::from(
-        "\nUnder the authors' rule, beside the paper's Table I:\n\n| object | mvbb | paper's \
-         box method | surface | paper's earlier method |\n|---|---|---|---|---|\n",
-    );
-    let mut ours = (Vec::new(), Vec::new());
-    for (object, box_method, earlier) in PAPER_TABLE_I {
-        let (m, s) = (rate(object, "mvbb"), rate(object, "surface"));
-        if m.is_none() && s.is_none() {
-            continue;
-        }
-        ours.0.extend(m);
-        ours.1.extend(s);
-        text += &format!(
-            "| {object} | {} | {box_method:.2}% | {} | {earlier:.2}% |\n",
-            cell(m),
-            cell(s)
-        );
-    }
-    let mean = |v: &Vec<f64>| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
-    text += &format!(
-        "| **average** | {} | {:.2}% | {} | {:.2}% |\n",
-        cell(mean(&ours.0)),
-        PAPER_AVERAGE.0,
-        cell(mean(&ours.1)),
-        PAPER_AVERAGE.1
-    );
-    text
-}
-
-/// Table I: one line per object, one column per method and criterion (the authors' rule with
-/// the ejected successes beside it), then the average.
-pub fn table_markdown(
-    rows: &[Row],
-    average: &[Average],
-    methods: &[Method],
-    criteria: &[Criterion],
-) -> String {
-    // After each `authors` column, its ejected successes in a column of their own.
-    let columns: Vec<(&str, Criterion, bool)> = methods
-        .iter()
-        .flat_map(|&m| {
-            criteria.iter().flat_map(move |&c| {
-                let ejected = (c == Criterion::Authors).then_some((m.as_str(), c, true));
-                std::iter::once((m.as_str(), c, false)).chain(ejected)
-            })
-        })
-        .collect();
-    let mut text = String::from("| object |");
-    for (m, c, ejected) in &columns {
-        text += &if *ejected { format!(" {m} ({c}): ejected |") } else { format!(" {m} ({c}) |") };
-    }
-    text += "\n|---|";
-    text += &"---|".repeat(columns.len());
-    text += "\n";
-    let mut objects: Vec<&str> = Vec::new();
-    for r in rows {
-        if !objects.contains(&r.object.as_str()) {
-            objects.push(&r.object);
-        }
-    }
-    for object in objects {
-        text += &format!("| {object} |");
-        for (m, c, ejected) in &columns {
-            match rows.iter().find(|r| r.object == object && r.method == *m && r.criterion == *c) {
-                Some(r) if r.poses == 0 => text += " no poses |",
-                Some(r) if *ejected => {
-                    text += &format!(" {} of {} |", r.ejected_successes, r.successes);
-                }
-                Some(r) => {
-                    let invalid = if r.invalid > 0 {
-                        format!(", {} invalid", r.invalid)
-                    } else {
-                        String::new()
-                    };
-                    text += &format!(
-                        " {:.2}% ({}/{}{invalid}) |",
-                        100.0 * r.success_rate,
-                        r.successes,
-                        r.poses
-                    );
-                }
-                None => text += " - |",
-            }
-        }
-        text += "\n";
-    }
-    text += "| **average** |";
-    for (m, c, ejected) in &columns {
-        match average.iter().find(|a| a.method == *m && a.criterion == *c) {
-            Some(_) if *ejected => text += " |",
-            Some(a) => text += &format!(" **{:.2}%** |", 100.0 * a.success_rate),
-            None => text += " - |",
-        }
-    }
-    text + "\n"
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn row(object: &str, method: &'static str, successes: usize, poses: usize) -> Row {
-        Row {
-            object: object.into(),
-            source: format!("{object}.stl"),
-            body: BodyKind::Mesh,
-            object_mass_kg: 0.1,
-            method,
-            criterion: Criterion::Release,
-            poses,
-            successes,
-            invalid: 1,
-            ejected_successes: 0,
-            success_rate: successes as f64 / poses as f64,
-        }
-    }
-
-    #[test]
-    fn the_average_is_the_mean_of_the_objects_rates() {
-        let rows =
-            [row("cup", "mvbb", 1, 2), row("pot", "mvbb", 3, 4), row("cup", "surface", 0, 5)];
-        let avg = averages(&rows, &[Method::Mvbb, Method::Surface], &[Criterion::Release]);
-        assert!((avg[0].success_rate - 0.625).abs() < 1e-12);
-        assert_eq!(avg[0].objects, 2);
-        assert_eq!(avg[1].success_rate, 0.0);
-        let md =
-            table_markdown(&rows, &avg, &[Method::Mvbb, Method::Surface], &[Criterion::Release]);
-        assert!(md.contains("| cup | 50.00% (1/2, 1 invalid) | 0.00% (0/5, 1 invalid) |"), "{md}");
-        assert!(md.contains("| pot | 75.00% (3/4, 1 invalid) | - |"), "{md}");
-        assert!(md.contains("**62.50%**"), "{md}");
-    }
-
-    #[test]
-    fn authors_rows_get_an_ejected_column_and_the_papers_numbers() {
-        let mut cup = row("cup", "mvbb", 21, 40);
-        cup.criterion = Criterion::Authors;
-        cup.ejected_successes = 5;
-        let rows = [cup];
-        let avg = averages(&rows, &[Method::Mvbb], &[Criterion::Authors]);
-        let md = table_markdown(&rows, &avg, &[Method::Mvbb], &[Criterion::Authors]);
-        assert!(md.contains("| object | mvbb (authors) | mvbb (authors): ejected |"), "{md}");
-        assert!(md.contains("| cup | 52.50% (21/40, 1 invalid) | 5 of 21 |"), "{md}");
-        let paper = paper_comparison(&rows);
-        assert!(paper.contains("| cup | 52.50% | 52.50% | - | 7.50% |"), "{paper}");
-        assert!(paper.contains("| **average** | 52.50% | 77.61% | - | 18.81% |"), "{paper}");
-    }
 
     #[test]
     fn objects_may_be_named_for_the_table() {

@@ -158,8 +158,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let pool = trials::pool(args.threads)?;
     let start = std::time::Instant::now();
-    let bar = trials::progress(poses.len(), "simulating");
-    let results = trials::run_all(&engine, &prepared.scene, &poses, &pool, &bar);
+    let results = trials::with_progress("simulating", &pool, |batch| {
+        boxgrasp_sim::run_trials(&engine, &prepared.scene, &poses, batch)
+    })?;
     let elapsed = start.elapsed().as_secs_f64();
     let summary = summaries(&results, &criteria);
     let body = &prepared.scene.object;

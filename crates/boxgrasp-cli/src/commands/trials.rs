@@ -1,13 +1,14 @@
-//! Running many physics trials: a local thread pool, a progress bar, and results in pose order
-//! whatever the thread count (each trial is deterministic and independent).
+//! What the trial commands share: the criteria and body flags, the pose of a grasps file, the
+//! hand of a plan, a local thread pool and a progress bar (the trials run in
+//! `boxgrasp_sim::run_trials`).
 
 use std::io::IsTerminal;
 
 use boxgrasp::math::{Pose, Quat, Vec3};
 use boxgrasp::output::GraspRecord;
-use boxgrasp::simulation::{BodyKind, Criterion, PhysicsEngine, TrialResult};
+use boxgrasp::simulation::{BodyKind, Criterion};
+use boxgrasp_sim::TrialBatch;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use rayon::prelude::*;
 
 /// The success criteria of a comma-separated list (`authors`, `release`, `lift`, or `all`),
 /// in the order given, each once. `paper` (the old name of `release`) and `both` (the old
@@ -115,10 +116,14 @@ pub fn pool(threads: Option<usize>) -> anyhow::Result<rayon::ThreadPool> {
     Ok(rayon::ThreadPoolBuilder::new().num_threads(threads.unwrap_or(0)).build()?)
 }
 
-/// A progress bar on stderr with trials per second and time left; hidden when stderr is not a
-/// terminal.
-pub fn progress(total: usize, label: &str) -> ProgressBar {
-    let bar = ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::stderr());
+/// Run `work` with a batch on `pool` whose progress shows in a bar on stderr (trials per
+/// second and time left; hidden when stderr is not a terminal), cleared when it returns.
+pub fn with_progress<T>(
+    label: &str,
+    pool: &rayon::ThreadPool,
+    work: impl FnOnce(&TrialBatch<'_>) -> T,
+) -> T {
+    let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
     if !std::io::stderr().is_terminal() {
         bar.set_draw_target(ProgressDrawTarget::hidden());
     }
@@ -128,27 +133,11 @@ pub fn progress(total: usize, label: &str) -> ProgressBar {
             .progress_chars("=> ");
     bar.set_style(style);
     bar.set_message(label.to_string());
-    bar
-}
-
-/// Run one trial per pose on `pool`, in pose order.
-pub fn run_all<E: PhysicsEngine>(
-    engine: &E,
-    scene: &E::Scene,
-    poses: &[Pose],
-    pool: &rayon::ThreadPool,
-    bar: &ProgressBar,
-) -> Vec<TrialResult> {
-    let results = pool.install(|| {
-        poses
-            .par_iter()
-            .map(|pose| {
-                let r = engine.run(scene, pose);
-                bar.inc(1);
-                r
-            })
-            .collect()
-    });
+    let progress = |done: usize, total: usize| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+    };
+    let result = work(&TrialBatch { pool: Some(pool), progress: Some(&progress), cancel: None });
     bar.finish_and_clear();
-    results
+    result
 }
