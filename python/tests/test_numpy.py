@@ -98,3 +98,16 @@ def test_simulate_judges_every_pose_with_progress():
     assert all(t == 2 for _, t in calls)
     with pytest.raises(ValueError, match="not judged"):
         sim.success("lift")
+
+
+def test_an_exception_in_progress_stops_the_trials():
+    box = boxgrasp.load("builtin:box")
+    plan = boxgrasp.plan(box, boxes=1, per_box=40)
+
+    def stop(done, total):
+        raise RuntimeError(f"stopped at {done} of {total}")
+
+    # The first progress call (after about 50 ms) raises: the trials not yet started are
+    # skipped and the exception comes out of simulate.
+    with pytest.raises(RuntimeError, match="stopped at .* of 40"):
+        boxgrasp.simulate(box, plan, criteria="authors", progress=stop)
