@@ -23,19 +23,23 @@ fn named<T: serde::de::DeserializeOwned>(key: &str, value: &Bound<'_, PyAny>) ->
         .map_err(|e| PyValueError::new_err(format!("{key}={name:?}: {e}")))
 }
 
+/// A number keyword; the message names the kind of number wanted.
 fn number<'a, 'py, T: FromPyObject<'a, 'py>>(
     key: &str,
     value: &'a Bound<'py, PyAny>,
 ) -> PyResult<T> {
     value.extract().map_err(|_| {
         PyTypeError::new_err(format!(
-            "{key} must be a {}, not {value}",
-            std::any::type_name::<T>().rsplit("::").next().unwrap_or("number")
+            "{key} must be {}, not {value}",
+            match std::any::type_name::<T>() {
+                "f64" => "a number",
+                _ => "a non-negative integer",
+            }
         ))
     })
 }
 
-/// Refuse a keyword that is neither in `known` nor in `also` (the message lists them all).
+/// Refuse a keyword not in `known` (the message lists them).
 fn check_keywords(
     function: &str,
     kwargs: Option<&Bound<'_, PyDict>>,

@@ -64,7 +64,7 @@ def test_bad_keywords_and_values_raise():
         boxgrasp.decompose(box, fit="round")
     with pytest.raises(ValueError, match="invalid parameter boxes"):
         boxgrasp.plan(box, boxes=0)
-    with pytest.raises(TypeError, match="per_box must be"):
+    with pytest.raises(TypeError, match="per_box must be a non-negative integer, not many"):
         boxgrasp.plan(box, per_box="many")
     with pytest.raises(ValueError, match="units=\"cm\""):
         boxgrasp.Object.from_points(np.eye(3, 3), units="cm")
