@@ -64,7 +64,7 @@ pub fn remove_statistical_outliers(
     std_ratio: f64,
     radius_m: f64,
 ) -> Vec<Vec3> {
-    if points.len() <= neighbours || neighbours == 0 || !(radius_m > 0.0) {
+    if points.len() <= neighbours || neighbours == 0 || radius_m.is_nan() || radius_m <= 0.0 {
         return points.to_vec();
     }
     let grid = CellGrid::new(points, radius_m, 1);

@@ -9,7 +9,7 @@ use crate::perception::cell_grid::CellGrid;
 /// The clusters of `points` (each a list of indices into `points`, ascending) with at least
 /// `min_points` points, largest first (ties: by first index).
 pub fn euclidean_clusters(points: &[Vec3], tolerance_m: f64, min_points: usize) -> Vec<Vec<u32>> {
-    if points.is_empty() || !(tolerance_m > 0.0) {
+    if points.is_empty() || tolerance_m.is_nan() || tolerance_m <= 0.0 {
         return Vec::new();
     }
     // Cells whose diagonal is the tolerance: the points of one cell are all joined, and only
@@ -48,8 +48,8 @@ pub fn euclidean_clusters(points: &[Vec3], tolerance_m: f64, min_points: usize) 
     let mut cluster_of_root = vec![u32::MAX; cells];
     let mut clusters: Vec<Vec<u32>> = Vec::new();
     let cell_of = grid.cell_of_points(points.len());
-    for i in 0..points.len() {
-        let r = root(&mut parent, cell_of[i]) as usize;
+    for (i, &cell) in cell_of.iter().enumerate() {
+        let r = root(&mut parent, cell) as usize;
         if cluster_of_root[r] == u32::MAX {
             cluster_of_root[r] = clusters.len() as u32;
             clusters.push(Vec::new());

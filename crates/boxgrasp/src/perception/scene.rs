@@ -301,9 +301,8 @@ fn check_params(p: &SceneParams) -> std::result::Result<(), String> {
             return Err(format!("the {name} must be a positive length in metres, not {value}"));
         }
     }
-    if !(p.voxel_m.is_finite() && p.voxel_m >= 0.0)
-        || !(p.unseen_margin_m.is_finite() && p.unseen_margin_m >= 0.0)
-    {
+    let length = |v: f64| v.is_finite() && v >= 0.0;
+    if !(length(p.voxel_m) && length(p.unseen_margin_m)) {
         return Err("the voxel size and the unseen margin must be lengths >= 0 in metres".into());
     }
     if p.plane_iterations == 0 || p.plane_iterations > 1_000_000 {

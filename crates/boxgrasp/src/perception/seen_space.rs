@@ -111,7 +111,7 @@ impl DepthImage {
             let (u, v) =
                 ((fx * p.x / p.z + cx).round() as usize, (fy * p.y / p.z + cy).round() as usize);
             let d = &mut depth_m[v.min(height - 1) * width + u.min(width - 1)];
-            if !(*d <= p.z as f32) {
+            if d.is_nan() || *d > p.z as f32 {
                 *d = p.z as f32;
             }
         }
@@ -179,7 +179,7 @@ impl DepthImage {
     /// measured depth of its pixel plus the margin.
     pub fn sees(&self, p_in_cloud: Vec3) -> bool {
         let p = self.camera_from_cloud.transform_point(p_in_cloud);
-        if !(p.z > 1e-6) {
+        if p.z.is_nan() || p.z <= 1e-6 {
             return false;
         }
         let (u, v) =
