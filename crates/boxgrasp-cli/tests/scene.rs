@@ -59,6 +59,8 @@ fn a_rendered_frame_gives_grasps_of_the_pot_in_camera_and_world_frames() {
         pcd.to_str().unwrap(),
         "--frame-id",
         "head_camera",
+        "--one-sided",
+        "extend",
         "--out",
         out.to_str().unwrap(),
     ]);
@@ -68,6 +70,7 @@ fn a_rendered_frame_gives_grasps_of_the_pot_in_camera_and_world_frames() {
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     assert_eq!(json["seen_space"], "organised");
+    assert_eq!(json["one_sided"], "extend");
     let normal = &json["support_plane"]["normal"];
     assert!(normal[2].as_f64().unwrap() > 0.999, "{normal}");
     let object = &json["objects"][0];

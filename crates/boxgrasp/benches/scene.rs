@@ -30,7 +30,7 @@ fn frame(width: usize, height: usize) -> RenderedScene {
 fn grasps(rendered: &RenderedScene, hand: &boxgrasp::hand::HandModel) -> Plan {
     let scene = analyse_scene(&rendered.cloud, &SceneParams::default()).expect("a scene");
     let id = scene.choose(ObjectChoice::Nearest).expect("an object")[0];
-    scene.plan(id, hand, &PlanParams::default(), OneSided::Extend, false).expect("a plan").1
+    scene.plan(id, hand, &PlanParams::default(), OneSided::AsSeen, false).expect("a plan").1
 }
 
 fn bench(c: &mut Criterion) {

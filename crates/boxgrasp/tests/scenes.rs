@@ -152,7 +152,7 @@ fn check_scenes(name: &str, object: &TriMesh, camera: Camera, counts: &mut Count
             "{name} view {view}"
         );
 
-        let (_, plan) = scene.plan(cluster.id, &hand, &params, OneSided::Extend, false).unwrap();
+        let (_, plan) = scene.plan(cluster.id, &hand, &params, OneSided::AsSeen, false).unwrap();
         counts.unseen +=
             plan.rejected(Rejection::UnseenSpace) + plan.rejected(Rejection::NoSeenRange);
         let mut world = triangles(&rendered.object);

@@ -49,15 +49,16 @@ pub struct Args {
     /// Clusters of fewer points (after downsampling) are noise.
     #[arg(long, default_value_t = 30)]
     pub min_cluster_points: usize,
-    /// Points closer than this join one cluster, metres.
-    #[arg(long, default_value_t = 0.015)]
+    /// Points closer than this join one cluster, metres (2.5 cm: a thin-walled pot's near and
+    /// far walls, and its handle, stay one object).
+    #[arg(long, default_value_t = 0.025)]
     pub cluster_tolerance: f64,
     /// Keep poses whose hand enters space the camera did not see (behind surfaces, out of view).
     #[arg(long)]
     pub allow_unseen: bool,
-    /// Boxes of the one-sided view: `extend` (grown away from the camera to their width, or down
-    /// to the table) or `as-seen`.
-    #[arg(long, value_enum, default_value = "extend")]
+    /// Boxes of the one-sided view: `as-seen` (fitted to the seen points) or `extend` (grown
+    /// away from the camera to their width, or down to the table).
+    #[arg(long, value_enum, default_value = "as-seen")]
     pub one_sided: OneSidedArg,
     /// The frame name of the MoveIt grasps (the cloud's `header.frame_id`).
     #[arg(long, default_value = "camera")]

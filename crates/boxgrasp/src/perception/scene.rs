@@ -62,7 +62,7 @@ impl Default for SceneParams {
             plane_iterations: 300,
             up_hint: None,
             max_tilt_rad: 45f64.to_radians(),
-            cluster_tolerance_m: 0.015,
+            cluster_tolerance_m: 0.025,
             min_cluster_points: 30,
             max_object_size_m: 0.5,
             max_gap_to_support_m: 0.05,
@@ -161,9 +161,10 @@ impl std::str::FromStr for ObjectChoice {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum OneSided {
     /// Grown away from the camera ([`extend_away_from_camera`]).
-    #[default]
     Extend,
-    /// As fitted to the seen points.
+    /// As fitted to the seen points (the default: in the physics trial on the true objects,
+    /// grown boxes held no more often; BENCHMARKS.md, "Sensor scenes").
+    #[default]
     AsSeen,
 }
 
