@@ -54,6 +54,7 @@ fn a_rendered_frame_gives_grasps_of_the_pot_in_camera_and_world_frames() {
     let dir = dir("frame");
     let pcd = make_scene(&dir, &[]);
     let out = dir.join("grasps.json");
+    let glb_path = dir.join("scene.glb");
     let output = boxgrasp(&[
         "scene",
         pcd.to_str().unwrap(),
@@ -61,6 +62,8 @@ fn a_rendered_frame_gives_grasps_of_the_pot_in_camera_and_world_frames() {
         "head_camera",
         "--one-sided",
         "extend",
+        "--scene",
+        glb_path.to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
     ]);
@@ -83,6 +86,15 @@ fn a_rendered_frame_gives_grasps_of_the_pot_in_camera_and_world_frames() {
         let world = g["world_from_hand"]["position"].as_array().unwrap();
         let [x, y, z] = [0, 1, 2].map(|i| world[i].as_f64().unwrap());
         assert!(z > 0.0 && (x * x + y * y).sqrt() < 0.3, "{g}");
+    }
+    // The 3D scene holds the table and the other clusters beside the object and its poses.
+    let glb = std::fs::read(&glb_path).unwrap();
+    let glb_json = String::from_utf8_lossy(
+        &glb[20..20 + u32::from_le_bytes(glb[12..16].try_into().unwrap()) as usize],
+    )
+    .to_string();
+    for name in ["object_points", "support_plane", "TooLarge"] {
+        assert!(glb_json.contains(name), "{name} missing from the GLB");
     }
     let rejections = &object["plan"]["rejections"];
     assert!(

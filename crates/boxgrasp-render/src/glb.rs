@@ -71,6 +71,12 @@ pub fn scene_glb_bytes(scene: &Scene) -> Vec<u8> {
         points_node["mesh"] = json!(mesh);
     }
     children.push(gltf.node(points_node));
+    for (name, points) in &scene.context {
+        let positions: Vec<Vec3> = points.iter().map(|p| *p - origin).collect();
+        let material = gltf.material(name, style::POINT_FAR);
+        let mesh = gltf.mesh(name, &positions, None, MODE_POINTS, material);
+        children.push(gltf.node(json!({ "name": name, "mesh": mesh })));
+    }
 
     let mut box_nodes = Vec::new();
     for b in &scene.boxes {

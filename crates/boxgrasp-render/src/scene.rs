@@ -50,6 +50,9 @@ pub struct Scene {
     /// The open hand's collision boxes in the hand frame: what each pose draws.
     pub hand_boxes: Vec<HandBox>,
     pub poses: Vec<ScenePose>,
+    /// Named groups of points shown around the object, light and unshaded (a sensor scene's
+    /// table and its other clusters); scene files only.
+    pub context: Vec<(String, Vec<Vec3>)>,
 }
 
 impl Scene {
@@ -63,6 +66,7 @@ impl Scene {
             hand_name: String::new(),
             hand_boxes: Vec::new(),
             poses: Vec::new(),
+            context: Vec::new(),
         }
     }
 

@@ -81,7 +81,8 @@ pub struct Args {
     /// Write the JSON here (default, or `-`: to stdout, with the summary on stderr).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Also write a 3D scene of the first chosen object's points, boxes and poses (glTF binary).
+    /// Also write a 3D scene (glTF binary): the first chosen object's points, boxes and poses,
+    /// with the table's points and the other clusters around them.
     #[arg(long, value_name = "PATH.glb")]
     pub scene: Option<PathBuf>,
     #[command(flatten)]
@@ -182,7 +183,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(path) = &args.scene
         && let Some((_, object, plan)) = planned.first()
     {
-        let glb = boxgrasp_render::Scene::from_plan(object, plan, &hand);
+        let mut glb = boxgrasp_render::Scene::from_plan(object, plan, &hand);
+        glb.context.push(("support_plane".to_string(), scene.support_points.clone()));
+        for c in scene.clusters.iter().filter(|c| !planned.iter().any(|(id, _, _)| *id == c.id)) {
+            glb.context.push((format!("cluster_{}_{:?}", c.id, c.kind), c.points.clone()));
+        }
         boxgrasp_render::write_scene_glb(path, &glb)?;
         eprintln!("wrote {}", path.display());
     }

@@ -120,6 +120,8 @@ pub struct Scene {
     pub source: String,
     pub counts: SceneCounts,
     pub support: SupportPlane,
+    /// The downsampled points within the threshold of the support plane (for display).
+    pub support_points: Vec<Vec3>,
     /// Nearest to the camera first.
     pub clusters: Vec<Cluster>,
     pub seen_space: Arc<DepthImage>,
@@ -242,6 +244,11 @@ pub fn analyse_scene(cloud: &SensorCloud, params: &SceneParams) -> Result<Scene>
     let above: Vec<Vec3> =
         points.iter().copied().filter(|p| plane.height(*p) > params.plane_threshold_m).collect();
     counts.above_support = above.len();
+    let support_points: Vec<Vec3> = points
+        .iter()
+        .copied()
+        .filter(|p| plane.height(*p).abs() <= params.plane_threshold_m)
+        .collect();
     if above.is_empty() {
         return Err(fail(format!(
             "nothing stands on the support plane: all {} points lie on or below it",
@@ -277,6 +284,7 @@ pub fn analyse_scene(cloud: &SensorCloud, params: &SceneParams) -> Result<Scene>
         source: cloud.source.clone(),
         counts,
         support,
+        support_points,
         clusters,
         seen_space: Arc::new(seen_space),
         seen_space_organised,
