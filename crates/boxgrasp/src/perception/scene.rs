@@ -207,7 +207,8 @@ pub fn analyse_scene(cloud: &SensorCloud, params: &SceneParams) -> Result<Scene>
             false,
         ),
     };
-    let seen_space = DepthImage { margin_m: params.unseen_margin_m, ..seen_space };
+    let mut seen_space = seen_space;
+    seen_space.margin_m = params.unseen_margin_m;
 
     let points = clean::voxel_downsample(&cropped, params.voxel_m);
     counts.downsampled = points.len();

@@ -23,6 +23,8 @@ pub struct DepthImage {
     /// Camera z of the nearest return per pixel, metres; NaN where there was none.
     pub depth_m: Vec<f32>,
     pub camera_from_cloud: Pose,
+    /// The camera's centre in the cloud's frame (kept: every box query needs it).
+    eye: Vec3,
     /// Depth a box may reach behind the measured surface and still count as seen (sensor
     /// noise), metres.
     pub margin_m: f64,
@@ -134,6 +136,7 @@ impl DepthImage {
             cy,
             depth_m,
             camera_from_cloud,
+            eye: camera_from_cloud.inverse().translation,
             margin_m: 0.01,
             sample_spacing_m: 0.01,
         };
@@ -190,18 +193,13 @@ impl DepthImage {
         let depth = self.depth_m[v as usize * self.width + u as usize];
         p.z <= f64::from(depth) + self.margin_m
     }
-
-    /// The camera's centre in the cloud's frame.
-    fn camera_center(&self) -> Vec3 {
-        self.camera_from_cloud.inverse().translation
-    }
 }
 
 impl SeenSpace for DepthImage {
     /// Every ray through a convex box leaves it through a face turned away from the camera, at
     /// the ray's deepest point in the box: testing a grid on those faces tests the whole box.
     fn contains_box(&self, q: &BoxQuery) -> bool {
-        let eye = self.camera_center();
+        let eye = self.eye;
         for axis in 0..3 {
             for sign in [-1.0, 1.0] {
                 let normal = q.axes[axis] * sign;
