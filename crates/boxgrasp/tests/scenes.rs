@@ -15,28 +15,79 @@ mod pacman;
 use boxgrasp::perception::{ClusterKind, ObjectChoice, OneSided, SceneParams, analyse_scene};
 use boxgrasp::planning::{PlanParams, Rejection};
 
-/// Where the ray from `eye` through `p` first hits `mesh`, as a distance from `eye`
-/// (Moller-Trumbore against every triangle).
-fn first_hit(eye: Vec3, p: Vec3, triangles: &[[Vec3; 3]]) -> f64 {
-    let d = (p - eye).normalize();
-    let mut nearest = f64::INFINITY;
-    for [a, b, c] in triangles {
-        let (e1, e2) = (*b - *a, *c - *a);
-        let h = d.cross(e2);
-        let det = e1.dot(h);
-        if det.abs() < 1e-12 {
-            continue;
-        }
-        let s = eye - *a;
-        let u = s.dot(h) / det;
-        let q = s.cross(e1);
-        let v = d.dot(q) / det;
-        let t = e2.dot(q) / det;
-        if u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t > 0.0 {
-            nearest = nearest.min(t);
-        }
+/// A scene's true triangles, sorted along a Morton curve and grouped in runs of 32 under a
+/// bounding box each, so that a ray tests only the runs whose box it crosses.
+struct SceneTriangles {
+    triangles: Vec<[Vec3; 3]>,
+    runs: Vec<(Vec3, Vec3)>,
+}
+
+const RUN: usize = 32;
+
+impl SceneTriangles {
+    fn new(mut triangles: Vec<[Vec3; 3]>) -> Self {
+        let centre = |t: &[Vec3; 3]| (t[0] + t[1] + t[2]) / 3.0;
+        let (lo, hi) = bounds(&triangles.iter().map(centre).collect::<Vec<_>>());
+        let morton = |t: &[Vec3; 3]| {
+            let q = (centre(t) - lo) / (hi - lo).max(Vec3::splat(1e-9)) * 1023.0;
+            let q = q.to_array().map(|c| c as u32);
+            (0..10).fold(0u32, |code, bit| {
+                (0..3).fold(code, |code, axis| code | ((q[axis] >> bit & 1) << (3 * bit + axis)))
+            })
+        };
+        triangles.sort_by_cached_key(morton);
+        // Padded, so that a run lying in a plane (the table) still has a box a ray can enter.
+        let pad = Vec3::splat(1e-6);
+        let runs = triangles
+            .chunks(RUN)
+            .map(|run| bounds(run.as_flattened()))
+            .map(|(lo, hi)| (lo - pad, hi + pad))
+            .collect();
+        SceneTriangles { triangles, runs }
     }
-    nearest
+
+    /// Where the ray from `eye` through `p` first hits a triangle, as a distance from `eye`
+    /// (Moller-Trumbore against every triangle of every run whose box the ray crosses).
+    fn first_hit(&self, eye: Vec3, p: Vec3) -> f64 {
+        let d = (p - eye).normalize();
+        let inverse = d.recip();
+        let mut nearest = f64::INFINITY;
+        for (run, (lo, hi)) in self.runs.iter().enumerate() {
+            // The slab test: where the ray enters and leaves the run's box.
+            let (t0, t1) = ((*lo - eye) * inverse, (*hi - eye) * inverse);
+            let (enter, leave) = (t0.min(t1).max_element(), t0.max(t1).min_element());
+            if enter > leave + 1e-9 || leave < 0.0 || enter > nearest {
+                continue;
+            }
+            let end = (run * RUN + RUN).min(self.triangles.len());
+            for triangle in &self.triangles[run * RUN..end] {
+                nearest = nearest.min(ray_hit(eye, d, triangle));
+            }
+        }
+        nearest
+    }
+
+    /// The same against every triangle: the check of the runs.
+    fn first_hit_of_all(&self, eye: Vec3, p: Vec3) -> f64 {
+        let d = (p - eye).normalize();
+        self.triangles.iter().map(|t| ray_hit(eye, d, t)).fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// Where the ray `eye + t d` crosses the triangle (Moller-Trumbore), or infinity.
+fn ray_hit(eye: Vec3, d: Vec3, [a, b, c]: &[Vec3; 3]) -> f64 {
+    let (e1, e2) = (*b - *a, *c - *a);
+    let h = d.cross(e2);
+    let det = e1.dot(h);
+    if det.abs() < 1e-12 {
+        return f64::INFINITY;
+    }
+    let s = eye - *a;
+    let u = s.dot(h) / det;
+    let q = s.cross(e1);
+    let v = d.dot(q) / det;
+    let t = e2.dot(q) / det;
+    if u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t > 0.0 { t } else { f64::INFINITY }
 }
 
 /// The corners and centre of every hand box at `world_from_hand`.
@@ -56,15 +107,31 @@ fn hand_samples(hand: &HandModel, world_from_hand: &Pose) -> Vec<Vec3> {
     samples
 }
 
-/// The distance from `p` to the nearest hand box at `world_from_hand` (0 inside one).
-fn distance_to_hand(hand: &HandModel, world_from_hand: &Pose, p: Vec3) -> f64 {
-    hand.boxes
+/// The distance from the nearest of `points` to the nearest hand box at `world_from_hand` (0
+/// inside one), stopping at the first point within 1 mm: the worst gap is far more.
+fn gap_to_hand(hand: &HandModel, world_from_hand: &Pose, points: &[Vec3]) -> f64 {
+    let box_from_world: Vec<_> =
+        hand.boxes.iter().map(|b| (*world_from_hand * b.hand_from_box).inverse()).collect();
+    let centres: Vec<_> = hand
+        .boxes
         .iter()
-        .map(|b| {
-            let local = (*world_from_hand * b.hand_from_box).inverse().transform_point(p);
-            (local.abs() - b.half_extents).max(Vec3::ZERO).length()
-        })
-        .fold(f64::INFINITY, f64::min)
+        .map(|b| world_from_hand.transform_point(b.hand_from_box.translation))
+        .collect();
+    let mut gap = f64::INFINITY;
+    for p in points {
+        for ((b, box_from_world), centre) in hand.boxes.iter().zip(&box_from_world).zip(&centres) {
+            // No nearer than the box's bounding sphere: skip it when that is no nearer.
+            if (*p - *centre).length() - b.half_extents.length() >= gap {
+                continue;
+            }
+            let local = box_from_world.transform_point(*p);
+            gap = gap.min((local.abs() - b.half_extents).max(Vec3::ZERO).length());
+        }
+        if gap < 0.001 {
+            break;
+        }
+    }
+    gap
 }
 
 fn bounds(points: &[Vec3]) -> (Vec3, Vec3) {
@@ -157,17 +224,24 @@ fn check_scenes(name: &str, object: &TriMesh, camera: Camera, counts: &mut Count
             plan.rejected(Rejection::UnseenSpace) + plan.rejected(Rejection::NoSeenRange);
         let mut world = triangles(&rendered.object);
         world.extend_from_slice(&rendered.surroundings);
+        let world = SceneTriangles::new(world);
         let eye = rendered.world_from_camera.translation;
         let object_points = boxgrasp::input::sample_surface(&rendered.object, 20_000, 0);
-        for grasp in plan.grasps.iter().step_by(7) {
+        for (k, grasp) in plan.grasps.iter().step_by(7).enumerate() {
             let samples = hand_samples(&hand, &grasp.object_from_hand);
+            if k == 0 {
+                // The runs against every triangle, for the hand boxes' centres.
+                for p in samples.iter().step_by(9) {
+                    assert_eq!(world.first_hit(eye, *p), world.first_hit_of_all(eye, *p));
+                }
+            }
             assert!(
                 samples.iter().all(|p| p.z > -0.005),
                 "{name} view {view}: grasp {} under the table",
                 grasp.id
             );
             for p in &samples {
-                let hit = first_hit(eye, *p, &world);
+                let hit = world.first_hit(eye, *p);
                 let depth = (*p - eye).length();
                 // 3 cm: the seen-space margin (1 cm) plus depth noise at a metre.
                 assert!(
@@ -177,10 +251,7 @@ fn check_scenes(name: &str, object: &TriMesh, camera: Camera, counts: &mut Count
                     depth - hit
                 );
             }
-            let gap = object_points
-                .iter()
-                .map(|q| distance_to_hand(&hand, &grasp.object_from_hand, *q))
-                .fold(f64::INFINITY, f64::min);
+            let gap = gap_to_hand(&hand, &grasp.object_from_hand, &object_points);
             assert!(
                 gap < 0.02,
                 "{name} view {view}: grasp {} is {gap:.3} m from the object",
