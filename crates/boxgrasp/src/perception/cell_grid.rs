@@ -52,7 +52,9 @@ impl CellGrid {
     }
 
     fn cell(&self, p: Vec3) -> [i64; 3] {
-        let c = ((p - self.lo) / self.side_m).floor();
+        // p >= lo for the points the grid was built on, where truncation is the floor (and much
+        // cheaper than libm's); a point below lo truncates towards 0 and is clamped there.
+        let c = (p - self.lo) / self.side_m;
         [c.x as i64, c.y as i64, c.z as i64].map(|v| v.clamp(0, MAX))
     }
 
@@ -117,7 +119,7 @@ fn unkey(key: u64) -> [i64; 3] {
     [(key >> 42) as i64, ((key >> 21) & MAX as u64) as i64, (key & MAX as u64) as i64]
 }
 
-/// A multiply-shift hash of a cell key: the keys are already well spread integers, and a
+/// A multiply-xorshift hash of a cell key: the keys are already well spread integers, and a
 /// cryptographic hash would cost more than the lookups it serves.
 #[derive(Default)]
 pub struct KeyHasher(u64);
@@ -134,6 +136,9 @@ impl Hasher for KeyHasher {
     }
 
     fn write_u64(&mut self, key: u64) {
-        self.0 = (key ^ (key >> 29)).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+        // The multiply mixes low bits into high ones only; the map picks buckets by the low
+        // bits, so the high half is folded back down.
+        let h = (key ^ (key >> 29)).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+        self.0 = h ^ (h >> 32);
     }
 }

@@ -35,8 +35,9 @@ pub fn voxel_downsample(points: &[Vec3], voxel_m: f64) -> Vec<Vec3> {
     // at the far end, which only merges points there.
     const MAX: u64 = (1 << 21) - 1;
     let key = |p: &Vec3| {
-        let c = ((*p - lo) / voxel_m).floor();
-        let clamp = |v: f64| (v.max(0.0) as u64).min(MAX);
+        // p >= lo, so truncation is the floor (and much cheaper than libm's).
+        let c = (*p - lo) / voxel_m;
+        let clamp = |v: f64| (v as u64).min(MAX);
         clamp(c.x) << 42 | clamp(c.y) << 21 | clamp(c.z)
     };
     let mut keyed: Vec<(u64, u32)> =
@@ -68,6 +69,7 @@ pub fn remove_statistical_outliers(
         return points.to_vec();
     }
     let grid = CellGrid::new(points, radius_m, 1);
+    let radius_sq = radius_m * radius_m;
     let per_cell: Vec<Vec<(u32, f64)>> = (0..grid.cell_count())
         .into_par_iter()
         .map(|c| {
@@ -78,17 +80,18 @@ pub fn remove_statistical_outliers(
                 .map(|&i| {
                     let p = points[i as usize];
                     near.clear();
+                    // Squared distances: the root only of the nearest.
                     for &j in around.iter().flat_map(|cell| cell.iter()) {
-                        let d = (points[j as usize] - p).length();
-                        if j != i && d <= radius_m {
-                            near.push(d);
+                        let d_sq = (points[j as usize] - p).length_squared();
+                        if j != i && d_sq <= radius_sq {
+                            near.push(d_sq);
                         }
                     }
                     let k = neighbours.min(near.len());
-                    if k > 0 {
+                    if k > 0 && k < near.len() {
                         near.select_nth_unstable_by(k - 1, f64::total_cmp);
                     }
-                    let found: f64 = near[..k].iter().sum();
+                    let found: f64 = near[..k].iter().map(|d_sq| d_sq.sqrt()).sum();
                     (i, (found + (neighbours - k) as f64 * radius_m) / neighbours as f64)
                 })
                 .collect()

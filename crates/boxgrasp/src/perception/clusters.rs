@@ -25,11 +25,24 @@ pub fn euclidean_clusters(points: &[Vec3], tolerance_m: f64, min_points: usize) 
         i
     }
     let tolerance_sq = tolerance_m * tolerance_m;
+    // Each cell's points' bounds: two cells whose bounds lie farther apart than the tolerance
+    // have no pair to compare, which is most cells two apart.
+    let bounds: Vec<(Vec3, Vec3)> = (0..cells)
+        .map(|c| {
+            let mut own = grid.points_in(c).iter().map(|&i| points[i as usize]);
+            let first = own.next().expect("an occupied cell");
+            own.fold((first, first), |(lo, hi), p| (lo.min(p), hi.max(p)))
+        })
+        .collect();
     for c in 0..cells {
         let own = grid.points_in(c);
         for d in grid.later_neighbours(c) {
             let (a, b) = (root(&mut parent, c as u32), root(&mut parent, d as u32));
             if a == b {
+                continue;
+            }
+            let ((lo_c, hi_c), (lo_d, hi_d)) = (bounds[c], bounds[d]);
+            if (lo_d - hi_c).max(lo_c - hi_d).max(Vec3::ZERO).length_squared() > tolerance_sq {
                 continue;
             }
             let others = grid.points_in(d);
