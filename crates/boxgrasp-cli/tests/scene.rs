@@ -55,6 +55,7 @@ fn a_rendered_frame_gives_grasps_of_the_pot_in_camera_and_world_frames() {
     let pcd = make_scene(&dir, &[]);
     let out = dir.join("grasps.json");
     let glb_path = dir.join("scene.glb");
+    let svg_path = dir.join("scene.svg");
     let output = boxgrasp(&[
         "scene",
         pcd.to_str().unwrap(),
@@ -64,6 +65,8 @@ fn a_rendered_frame_gives_grasps_of_the_pot_in_camera_and_world_frames() {
         "extend",
         "--scene",
         glb_path.to_str().unwrap(),
+        "--figure",
+        svg_path.to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
     ]);
@@ -96,6 +99,12 @@ fn a_rendered_frame_gives_grasps_of_the_pot_in_camera_and_world_frames() {
     for name in ["object_points", "support_plane", "TooLarge"] {
         assert!(glb_json.contains(name), "{name} missing from the GLB");
     }
+    // The figure draws the table (tan) and the other clusters (blue) under the object.
+    let svg = std::fs::read_to_string(&svg_path).unwrap().to_uppercase();
+    for (what, colour) in [("the table", "#E2D4B4"), ("the other clusters", "#B8CEE4")] {
+        assert!(svg.matches(colour).count() > 100, "{what} missing from the figure");
+    }
+    assert!(svg.contains("SUPPORT PLANE") && svg.contains("OTHER CLUSTERS"));
     let rejections = &object["plan"]["rejections"];
     assert!(
         rejections["unseen_space"].as_u64().unwrap()

@@ -105,6 +105,16 @@ fn figure_title(scene: &Scene) -> String {
 fn legend_items(scene: &Scene) -> Vec<LegendItem> {
     let mut items =
         vec![LegendItem::new(Swatch::Dot(style::POINT_NEAR), "object points (darker = nearer)")];
+    if let Some((first, _)) = scene.context.first() {
+        items.push(LegendItem::new(Swatch::Dot(style::context_color(0)), first.replace('_', " ")));
+    }
+    if scene.context.len() > 1 {
+        let others = scene.context.len() - 1;
+        items.push(LegendItem::new(
+            Swatch::Dot(style::context_color(1)),
+            format!("{others} other cluster{}", if others == 1 { "" } else { "s" }),
+        ));
+    }
     for b in scene.boxes.iter().take(style::DISTINCT_BOX_COLORS) {
         let (width_px, note) = if b.selected {
             (style::SELECTED_BOX_WIDTH_PX, " (selected)")

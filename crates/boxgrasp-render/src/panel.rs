@@ -108,6 +108,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
         .draw()
         .map_err(draw_error)?;
 
+    draw_context(&mut chart, scene, &projection, mm_per_px, format)?;
     draw_points(&mut chart, scene, &projection, mm_per_px, format)?;
     let segment_style = |color: RGBColor, width: u32| color.stroke_width(width);
     for b in scene.boxes.iter().filter(|b| !b.selected) {
@@ -185,6 +186,42 @@ fn draw_points<DB: DrawingBackend>(
             let level = ((depth - depth_lo) / depth_span * SHADES).floor().min(SHADES - 1.0);
             let shade = style::blend(style::POINT_FAR, style::POINT_NEAR, level / (SHADES - 1.0));
             Circle::new((u, v), radius_px, shade.filled())
+        }))
+        .map_err(draw_error)?;
+    Ok(())
+}
+
+/// The context groups as flat splats under the object, one per cell of the same pixel grid
+/// (later groups over earlier ones); points outside the plot are left out.
+fn draw_context<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    scene: &Scene,
+    projection: &Projection,
+    mm_per_px: f64,
+    format: ImageFormat,
+) -> Result<()> {
+    if scene.context.is_empty() {
+        return Ok(());
+    }
+    let (cell_px, radius_px) = match format {
+        ImageFormat::Png => (2.0, 1),
+        ImageFormat::Svg => (4.0, 2),
+    };
+    let (x, y) = (chart.x_range(), chart.y_range());
+    let cell_mm = cell_px * mm_per_px;
+    let mut cells = std::collections::BTreeMap::new();
+    for (group, (_, points)) in scene.context.iter().enumerate() {
+        for p in points {
+            let (u, v) = projection.project(*p * M_TO_MM);
+            if x.contains(&u) && y.contains(&v) {
+                let cell = (((u - x.start) / cell_mm) as u32, ((y.end - v) / cell_mm) as u32);
+                cells.insert(cell, (group, u, v));
+            }
+        }
+    }
+    chart
+        .draw_series(cells.into_values().map(|(group, u, v)| {
+            Circle::new((u, v), radius_px, style::context_color(group).filled())
         }))
         .map_err(draw_error)?;
     Ok(())

@@ -50,8 +50,9 @@ pub struct Scene {
     /// The open hand's collision boxes in the hand frame: what each pose draws.
     pub hand_boxes: Vec<HandBox>,
     pub poses: Vec<ScenePose>,
-    /// Named groups of points shown around the object, light and unshaded (a sensor scene's
-    /// table and its other clusters); scene files only.
+    /// Named groups of points shown around the object, light and unshaded: a sensor scene's
+    /// support plane first, then its other clusters. Under the object in figures, nodes in
+    /// scene files.
     pub context: Vec<(String, Vec<Vec3>)>,
 }
 

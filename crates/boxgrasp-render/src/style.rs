@@ -45,6 +45,16 @@ pub fn outcome_color(outcome: Option<Outcome>) -> RGBColor {
 pub const POINT_FAR: RGBColor = RGBColor(208, 212, 219);
 pub const POINT_NEAR: RGBColor = RGBColor(64, 72, 86);
 
+/// The points around the object (a sensor scene's support plane and other clusters): light
+/// and flat, so that the object's shaded points stand out on them.
+pub const CONTEXT_SUPPORT: RGBColor = RGBColor(226, 212, 180);
+pub const CONTEXT_OTHER: RGBColor = RGBColor(184, 206, 228);
+
+/// The colour of context group `index`: the first (the support) and the others.
+pub fn context_color(index: usize) -> RGBColor {
+    if index == 0 { CONTEXT_SUPPORT } else { CONTEXT_OTHER }
+}
+
 /// Linear blend from `far` (t = 0) to `near` (t = 1).
 pub fn blend(far: RGBColor, near: RGBColor, t: f64) -> RGBColor {
     let t = t.clamp(0.0, 1.0);

@@ -85,6 +85,10 @@ pub struct Args {
     /// with the table's points and the other clusters around them.
     #[arg(long, value_name = "PATH.glb")]
     pub scene: Option<PathBuf>,
+    /// Also draw the same as a figure (.png or .svg): front, side and top views of the first
+    /// chosen object's points, boxes and poses over the table and the other clusters.
+    #[arg(long, value_name = "PATH.png")]
+    pub figure: Option<PathBuf>,
     #[command(flatten)]
     pub decomposition: DecompositionArgs,
 }
@@ -142,6 +146,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         boxgrasp_render::check_scene_path(path)?;
         output::reserve(path)?;
     }
+    if let Some(path) = &args.figure {
+        if output::is_stdout(path) {
+            anyhow::bail!("--figure needs a file: the JSON goes to stdout unless --out FILE");
+        }
+        boxgrasp_render::ImageFormat::from_path(path)?;
+        output::reserve(path)?;
+    }
     output::reserve(&out)?;
     let hand = hand::load_hand(&args.hand)?;
     let units = args.units.map(|u| match u {
@@ -180,16 +191,22 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .with_context(|| format!("planning grasps of cluster {id} of {}", args.cloud))?;
         planned.push((id, object, plan));
     }
-    if let Some(path) = &args.scene
-        && let Some((_, object, plan)) = planned.first()
+    if let Some((_, object, plan)) = planned.first()
+        && (args.scene.is_some() || args.figure.is_some())
     {
-        let mut glb = boxgrasp_render::Scene::from_plan(object, plan, &hand);
-        glb.context.push(("support_plane".to_string(), scene.support_points.clone()));
+        let mut picture = boxgrasp_render::Scene::from_plan(object, plan, &hand);
+        picture.context.push(("support_plane".to_string(), scene.support_points.clone()));
         for c in scene.clusters.iter().filter(|c| !planned.iter().any(|(id, _, _)| *id == c.id)) {
-            glb.context.push((format!("cluster_{}_{:?}", c.id, c.kind), c.points.clone()));
+            picture.context.push((format!("cluster_{}_{:?}", c.id, c.kind), c.points.clone()));
         }
-        boxgrasp_render::write_scene_glb(path, &glb)?;
-        eprintln!("wrote {}", path.display());
+        if let Some(path) = &args.scene {
+            boxgrasp_render::write_scene_glb(path, &picture)?;
+            eprintln!("wrote {}", path.display());
+        }
+        if let Some(path) = &args.figure {
+            boxgrasp_render::write_figure(path, &picture, &boxgrasp_render::View::STANDARD)?;
+            eprintln!("wrote {}", path.display());
+        }
     }
     let records: Vec<PlannedObject> = planned
         .iter()
