@@ -38,6 +38,15 @@ pub enum UnitsArg {
     M,
 }
 
+impl From<UnitsArg> for Units {
+    fn from(units: UnitsArg) -> Units {
+        match units {
+            UnitsArg::Mm => Units::Millimetres,
+            UnitsArg::M => Units::Metres,
+        }
+    }
+}
+
 /// `--format`.
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
 pub enum FormatArg {
@@ -71,10 +80,7 @@ impl ObjectArgs {
     /// The library's load options.
     pub fn options(&self) -> LoadOptions {
         LoadOptions {
-            units: self.units.map(|u| match u {
-                UnitsArg::Mm => Units::Millimetres,
-                UnitsArg::M => Units::Metres,
-            }),
+            units: self.units.map(Units::from),
             up: self.up,
             sample_points: self.sample,
             seed: self.sample_seed,

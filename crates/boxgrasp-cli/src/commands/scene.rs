@@ -155,10 +155,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     output::reserve(&out)?;
     let hand = hand::load_hand(&args.hand)?;
-    let units = args.units.map(|u| match u {
-        UnitsArg::Mm => Units::Millimetres,
-        UnitsArg::M => Units::Metres,
-    });
+    let units = args.units.map(Units::from);
     let limits = Limits { max_points: args.max_points, ..Limits::default() };
     let cloud = SensorCloud::read(&args.cloud, units, args.camera_from_world, &limits)?;
     let params = SceneParams {
