@@ -188,6 +188,33 @@ fn an_unorganised_cloud_in_the_camera_frame_with_the_camera_pose_given() {
 }
 
 /// Exit code 1 and a message containing `expected`.
+#[test]
+fn a_pcd_on_stdin_keeps_its_viewpoint_and_gives_the_same_grasps() {
+    use std::io::Write;
+    let dir = dir("stdin");
+    let pcd = make_scene(&dir, &[]);
+    let from_file = boxgrasp(&["scene", pcd.to_str().unwrap()]);
+    assert_eq!(from_file.status.code(), Some(0), "{}", text(&from_file));
+    let mut child = Command::new(env!("CARGO_BIN_EXE_boxgrasp"))
+        .args(["scene", "-"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(&std::fs::read(&pcd).unwrap()).unwrap();
+    let from_stdin = child.wait_with_output().unwrap();
+    assert_eq!(from_stdin.status.code(), Some(0), "{}", text(&from_stdin));
+    let grasps = |output: &Output| {
+        let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+        // The VIEWPOINT places the world: the grasps have world poses.
+        assert!(json["objects"][0]["grasps"][0]["world_from_hand"].is_object());
+        json["objects"][0]["grasps"].clone()
+    };
+    assert_eq!(grasps(&from_file), grasps(&from_stdin));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 fn refused(args: &[&str], expected: &str) {
     let output = boxgrasp(args);
     let all = text(&output);

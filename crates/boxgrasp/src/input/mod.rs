@@ -227,6 +227,31 @@ pub fn read_records_as(
     format: Option<Format>,
     limits: &Limits,
 ) -> Result<Records> {
+    let (bytes, format) = read_source(path, format, limits)?;
+    parse_records(path, &bytes, format, limits)
+}
+
+/// The records of the bytes of `path` in `format`, naming `path` in an error.
+pub(crate) fn parse_records(
+    path: &std::path::Path,
+    bytes: &[u8],
+    format: Format,
+    limits: &Limits,
+) -> Result<Records> {
+    records::read_bytes_named(path, bytes, limits, format.reader())
+}
+
+/// The bytes of `path` (`-`: stdin) and their format: `format` when given, else by extension,
+/// else (stdin) by content. As [`read_records_as`] before parsing, for readers that also want
+/// what the records leave out (a PCD's sensor header).
+///
+/// # Errors
+/// As [`read_records_as`], but for the parsing.
+pub(crate) fn read_source(
+    path: &std::path::Path,
+    format: Option<Format>,
+    limits: &Limits,
+) -> Result<(Vec<u8>, Format)> {
     if path.as_os_str() == "-" {
         let bytes = records::read_stdin(limits)?;
         let format =
@@ -236,7 +261,7 @@ pub fn read_records_as(
                           OBJ can be told; XYZ and SHL cannot): give it with --format"
                     .into(),
             })?;
-        return records::read_bytes_named(path, &bytes, limits, format.reader());
+        return Ok((bytes, format));
     }
     // A device or FIFO is named as such, whatever its name.
     records::regular_file(path)?;
@@ -255,7 +280,7 @@ pub fn read_records_as(
             ),
         });
     };
-    records::read_path_with(path, limits, format.reader())
+    Ok((records::read_file(path)?, format))
 }
 
 /// Read `source` (a file path, `-` for stdin, or `builtin:NAME`) into a clean, metric object.

@@ -78,18 +78,17 @@ impl SensorCloud {
         limits: &Limits,
     ) -> Result<SensorCloud> {
         let file = std::path::Path::new(path);
-        let records = input::read_records(file, limits)?;
-        let sensor =
-            match file.extension().and_then(|e| e.to_str()) {
-                Some(e) if e.eq_ignore_ascii_case("pcd") => {
-                    let bytes = input::read_file(file)?;
-                    Some(input::pcd::sensor_info(&bytes, limits).map_err(|e| Error::Format {
-                        path: file.to_path_buf(),
-                        message: e.message,
-                    })?)
-                }
-                _ => None,
-            };
+        // One read: the records and, of a PCD, its sensor header (size, VIEWPOINT).
+        let (bytes, format) = input::read_source(file, None, limits)?;
+        let records = input::parse_records(file, &bytes, format, limits)?;
+        let sensor = match format {
+            input::Format::Pcd => Some(
+                input::pcd::sensor_info(&bytes, limits)
+                    .map_err(|e| Error::Format { path: file.to_path_buf(), message: e.message })?,
+            ),
+            _ => None,
+        };
+        drop(bytes);
         let organised = sensor.and_then(|s| s.organised);
         let viewpoint = sensor.map(|s| s.cloud_from_sensor).filter(|p| !is_identity(p));
         let fail = |message: String| Error::Scene { scene: path.to_string(), message };
