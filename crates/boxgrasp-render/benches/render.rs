@@ -15,7 +15,7 @@ fn bench(c: &mut Criterion) {
     assert!(png.starts_with(b"\x89PNG"), "not a PNG");
     let svg = render_figure(&scene, &View::STANDARD, ImageFormat::Svg).unwrap();
     assert!(String::from_utf8_lossy(&svg).contains("<svg"), "not an SVG");
-    let glb = scene_glb_bytes(&scene);
+    let glb = scene_glb_bytes(&scene).unwrap();
     assert!(glb.starts_with(b"glTF") && glb.len() > 100_000 * 12, "not the GLB of the points");
     let mut group = c.benchmark_group("render_100k_points_200_poses");
     group.sample_size(10);
@@ -25,7 +25,7 @@ fn bench(c: &mut Criterion) {
     group.bench_function("figure_svg_3_views", |b| {
         b.iter(|| render_figure(&scene, &View::STANDARD, ImageFormat::Svg).unwrap())
     });
-    group.bench_function("scene_glb", |b| b.iter(|| scene_glb_bytes(&scene)));
+    group.bench_function("scene_glb", |b| b.iter(|| scene_glb_bytes(&scene).unwrap()));
     group.finish();
 }
 

@@ -32,10 +32,17 @@ const CHUNK_BIN: u32 = 0x004E_4942; // "BIN\0"
 /// Write `scene` as a glTF binary file at `path` (`-`: stdout), whole or not at all.
 ///
 /// # Errors
-/// The path does not end in `.glb`, or is not writable.
+/// The path does not end in `.glb`, or is not writable, or the scene holds a NaN or infinite
+/// number (nothing is written then; see [`scene_glb_bytes`]).
 pub fn write_scene_glb(path: &Path, scene: &Scene) -> Result<()> {
     check_scene_path(path)?;
-    boxgrasp::output::write_file_or_stdout(path, &scene_glb_bytes(scene))?;
+    let bytes = scene_glb_bytes(scene).map_err(|e| match e {
+        Error::Input { message } => {
+            Error::Input { message: format!("{}: {message}", path.display()) }
+        }
+        other => other,
+    })?;
+    boxgrasp::output::write_file_or_stdout(path, &bytes)?;
     Ok(())
 }
 
@@ -58,7 +65,69 @@ pub fn check_scene_path(path: &Path) -> Result<()> {
 }
 
 /// The bytes of `scene` as a glTF binary file.
-pub fn scene_glb_bytes(scene: &Scene) -> Vec<u8> {
+///
+/// # Errors
+/// [`Error::Input`] naming the first point, box or pose with a NaN or infinite number, or one
+/// too far from the scene's centre for the file's 32-bit floats: a GLB never holds a
+/// non-finite float (viewers drop or mis-draw them), and serde_json would write such a number
+/// in the JSON chunk as `null`.
+pub fn scene_glb_bytes(scene: &Scene) -> Result<Vec<u8>> {
+    check_finite_scene(scene)?;
+    Ok(build_glb(scene))
+}
+
+/// `Err` naming the first value of `scene` the GLB could not hold as a finite number.
+fn check_finite_scene(scene: &Scene) -> Result<()> {
+    let origin = scene.center();
+    let fail = |what: String| {
+        Err(Error::Input {
+            message: format!(
+                "not written: {what} is not a finite number (NaN or infinite, or beyond 32-bit \
+                 floats from the scene's centre), which a GLB cannot hold (please report it, \
+                 with the command)"
+            ),
+        })
+    };
+    let f32_finite = |v: Vec3| to_f32_array(v).iter().all(|c| c.is_finite());
+    if let Some(i) = scene.points.iter().position(|p| !f32_finite(*p - origin)) {
+        return fail(format!("object point {i}"));
+    }
+    if !f32_finite(origin) {
+        return fail("the scene's centre".into());
+    }
+    for (name, points) in &scene.context {
+        if let Some(i) = points.iter().position(|p| !f32_finite(*p - origin)) {
+            return fail(format!("point {i} of `{name}`"));
+        }
+    }
+    for b in &scene.boxes {
+        let corners = oriented_box_corners(&b.oriented_box);
+        if !(corners.iter().all(|c| f32_finite(*c - origin)) && b.oriented_box.volume().is_finite())
+        {
+            return fail(format!("box {}", b.id));
+        }
+    }
+    for (k, hand_box) in scene.hand_boxes.iter().enumerate() {
+        if !box_corners(&hand_box.hand_from_box, hand_box.half_extents)
+            .iter()
+            .all(|c| f32_finite(*c))
+        {
+            return fail(format!("hand box {k} (`{}`)", hand_box.name));
+        }
+    }
+    for pose in &scene.poses {
+        let pose_in_file = pose.object_from_hand.translation - origin;
+        if !(f32_finite(pose_in_file)
+            && quat_xyzw(pose.object_from_hand.rotation).iter().all(|c| c.is_finite()))
+        {
+            return fail(format!("hand pose {}", pose.id));
+        }
+    }
+    Ok(())
+}
+
+/// The GLB of a scene [`check_finite_scene`] passed.
+fn build_glb(scene: &Scene) -> Vec<u8> {
     let origin = scene.center();
     let mut gltf = GltfBuilder::default();
     let mut children = Vec::new();

@@ -40,7 +40,7 @@ fn the_builtin_mug_plan_as_figures_and_scene() {
     }
     let svg = render_figure(&scene, &[View::Iso], ImageFormat::Svg).unwrap();
     assert!(roxmltree::Document::parse(std::str::from_utf8(&svg).unwrap()).is_ok());
-    let glb = scene_glb_bytes(&scene);
+    let glb = scene_glb_bytes(&scene).unwrap();
     assert_eq!(&glb[0..4], b"glTF");
     assert_eq!(u32::from_le_bytes(glb[8..12].try_into().unwrap()) as usize, glb.len());
 }

@@ -51,7 +51,7 @@ fn node_names(json: &Value) -> Vec<String> {
 fn glb_has_named_nodes_and_positions_with_bounds() {
     let mut scene = mug_scene(4000, 5);
     scene.apply_outcomes(&[(0, true), (1, false)].into_iter().collect()).unwrap();
-    let (json, bin) = parse_glb(&scene_glb_bytes(&scene));
+    let (json, bin) = parse_glb(&scene_glb_bytes(&scene).unwrap());
     assert_eq!(json["asset"]["version"], "2.0");
     assert_eq!(json["buffers"][0]["byteLength"].as_u64().unwrap() as usize, bin.len());
     let names = node_names(&json);
@@ -122,7 +122,7 @@ fn glb_has_named_nodes_and_positions_with_bounds() {
 #[test]
 fn a_scene_of_points_alone_is_still_valid() {
     let scene = Scene { points: vec![Vec3::ZERO, Vec3::X], ..Scene::empty("two points") };
-    let (json, bin) = parse_glb(&scene_glb_bytes(&scene));
+    let (json, bin) = parse_glb(&scene_glb_bytes(&scene).unwrap());
     assert_eq!(bin.len(), 24);
     let names = node_names(&json);
     assert!(names.contains(&"boxes".to_string()) && names.contains(&"hand_poses".to_string()));
@@ -135,7 +135,7 @@ fn a_scene_of_points_alone_is_still_valid() {
         }
     }
     assert!(no_empty_arrays(&json));
-    let empty = parse_glb(&scene_glb_bytes(&Scene::empty("nothing")));
+    let empty = parse_glb(&scene_glb_bytes(&Scene::empty("nothing")).unwrap());
     assert!(empty.1.is_empty());
 }
 
@@ -150,6 +150,55 @@ fn glb_is_written_whole_or_not_at_all() {
     let missing = dir.join("missing").join("scene.glb");
     assert!(matches!(write_scene_glb(&missing, &scene), Err(Error::Output(_))));
     assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Issue 15: a GLB never holds a non-finite float. A NaN or infinite point, box, hand pose, or a
+/// point beyond f32 from the centre, is an error naming it before anything is written, and the
+/// file is not made.
+#[test]
+fn a_non_finite_value_is_refused_before_the_glb_is_written() {
+    let dir = std::env::temp_dir().join(format!("boxgrasp-glb-nan-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("scene.glb");
+    let spoiled: Vec<(&str, Box<dyn Fn(&mut Scene)>)> = vec![
+        ("object point 7", Box::new(|s: &mut Scene| s.points[7].y = f64::NAN)),
+        ("object point", Box::new(|s: &mut Scene| s.points[3].x = 1e300)),
+        ("box", Box::new(|s: &mut Scene| s.boxes[0].oriented_box.half_extents.z = f64::INFINITY)),
+        (
+            "hand pose",
+            Box::new(|s: &mut Scene| s.poses[0].object_from_hand.translation.x = f64::NAN),
+        ),
+        (
+            "hand pose",
+            Box::new(|s: &mut Scene| {
+                s.poses[0].object_from_hand.rotation =
+                    boxgrasp::math::Quat::from_xyzw(0.0, 0.0, 0.0, 0.0)
+            }),
+        ),
+        ("hand box 0", Box::new(|s: &mut Scene| s.hand_boxes[0].half_extents.x = f64::NAN)),
+        (
+            "of `table`",
+            Box::new(|s: &mut Scene| {
+                s.context.push(("table".into(), vec![Vec3::splat(f64::NEG_INFINITY)]))
+            }),
+        ),
+    ];
+    for (what, spoil) in spoiled {
+        let mut scene = mug_scene(300, 2);
+        assert!(!scene.poses.is_empty() && !scene.boxes.is_empty() && !scene.hand_boxes.is_empty());
+        spoil(&mut scene);
+        let e = scene_glb_bytes(&scene).unwrap_err().to_string();
+        assert!(e.contains(what) && e.contains("not a finite number"), "{what}: {e}");
+        let e = write_scene_glb(&path, &scene).unwrap_err();
+        assert!(matches!(e, Error::Input { .. }), "{what}: {e}");
+        assert!(e.to_string().contains("scene.glb"), "the error names the file: {e}");
+        assert!(!path.exists(), "{what}: no file");
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "{what}: no temporary file");
+    }
+    // The same scene unspoiled is written.
+    write_scene_glb(&path, &mug_scene(300, 2)).unwrap();
+    assert!(path.exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -164,7 +164,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         scene.thin_poses(max);
     }
     let bytes = match format {
-        OutputFormat::Glb => boxgrasp_render::scene_glb_bytes(&scene),
+        OutputFormat::Glb => boxgrasp_render::scene_glb_bytes(&scene)
+            .with_context(|| args.out.display().to_string())?,
         OutputFormat::Png | OutputFormat::Svg => {
             boxgrasp_render::render_figure(&scene, &args.view.views(), image_format)?
         }
