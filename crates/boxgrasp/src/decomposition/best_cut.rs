@@ -87,10 +87,34 @@ fn best_cut_on_axes(
         let at_ends = (0..buckets_count).filter_map(|j| buckets.end_score(j, &sweep));
         let best_known = best.map(|(b, _)| b).into_iter();
         let threshold = at_ends.chain(best_known).fold(Real::INFINITY, Real::min);
-        let searched = |j| buckets.score_bound(j, &sweep) <= threshold;
-        let ranges = buckets.gather(local, axis, others, searched, &mut rows);
-        for (j, range) in ranges {
-            sweep.bucket(&buckets, j, &rows[range], &mut suffix, &mut best);
+        let searched: Vec<usize> = (0..buckets_count)
+            .filter(|&j| buckets.count[j] > 0 && buckets.score_bound(j, &sweep) <= threshold)
+            .collect();
+        // The searched buckets' rows are gathered in batches of at most `budget` rows (a bucket
+        // larger than that alone), one pass over the points each: the rows of a symmetric
+        // cloud's many near-tied buckets (60% of a 1M-point mug's root) would otherwise all be
+        // held at once. Each bucket is swept on its own rows in the same order, so the cut is
+        // the same.
+        let budget = (n / GATHER_SHARE).max(MIN_GATHER_ROWS);
+        let mut batch_start = 0;
+        while batch_start < searched.len() {
+            let mut batch_end = batch_start;
+            let mut batch_rows = 0;
+            while batch_end < searched.len()
+                && (batch_end == batch_start
+                    || batch_rows + buckets.count[searched[batch_end]] <= budget)
+            {
+                batch_rows += buckets.count[searched[batch_end]];
+                batch_end += 1;
+            }
+            let batch = &searched[batch_start..batch_end];
+            let (first, last) = (batch[0], batch[batch.len() - 1]);
+            let in_batch = |j: usize| j >= first && j <= last && batch.binary_search(&j).is_ok();
+            let ranges = buckets.gather(local, axis, others, in_batch, &mut rows);
+            for (j, range) in ranges {
+                sweep.bucket(&buckets, j, &rows[range], &mut suffix, &mut best);
+            }
+            batch_start = batch_end;
         }
     }
     best
@@ -151,8 +175,8 @@ impl Extremes {
 /// next one's.
 #[derive(Default)]
 struct Buckets {
-    /// The bucket of every point.
-    of_point: Vec<u32>,
+    /// The bucket of every point (one byte: there are at most [`MAX_BUCKETS`] = 256).
+    of_point: Vec<u8>,
     count: Vec<usize>,
     /// Points in the buckets before each bucket.
     count_before: Vec<usize>,
@@ -181,7 +205,7 @@ impl Buckets {
         self.extremes.resize(buckets, Extremes::EMPTY);
         for p in local {
             let j = (((p[axis] - lo) * scale) as usize).min(buckets - 1);
-            self.of_point.push(j as u32);
+            self.of_point.push(j as u8);
             self.count[j] += 1;
             self.extremes[j] = self.extremes[j].with(p[axis], p[others[0]], p[others[1]]);
         }
@@ -400,10 +424,16 @@ fn from_sortable_bits(key: u64) -> Real {
 /// About this many rows a bucket: fewer make the bounds tighter but cost more buckets.
 const ROWS_PER_BUCKET: usize = 8;
 
+/// The searched buckets' rows are gathered at most `1 / GATHER_SHARE` of a node's points (and
+/// at least [`MIN_GATHER_ROWS`]) at a time: a bound on the cut search's memory.
+const GATHER_SHARE: usize = 8;
+const MIN_GATHER_ROWS: usize = 1 << 15;
+
 /// At most this many buckets: their extremes stay in the first-level cache while the points
 /// are dropped in at random (4x faster on 100k points than a bucket per 8 rows), and the few
 /// buckets swept stay small enough to sort.
 const MAX_BUCKETS: usize = 256;
+const _: () = assert!(MAX_BUCKETS <= 1 << u8::BITS, "a bucket number fits in a byte");
 
 /// The score (cost or share, by `cut_cost`) of the best cut by trying every axis, face and value against every point, O(n^2):
 /// the reference [`best_cut`] is tested against.
