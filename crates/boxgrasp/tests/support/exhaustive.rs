@@ -5,7 +5,7 @@
 //! hemisphere, then a pattern search (steps 0.02 rad down to 1e-6 rad) from the best 12 of them.
 //!
 //! Independent of the code under test: its own 2D hull (monotone chain) and rectangles (every
-//! hull edge tried, no calipers); clouds over 20 000 points are reduced to parry's 3D hull
+//! hull edge tried, no calipers); clouds over 2000 points are reduced to parry's 3D hull
 //! (not ours), smaller ones projected whole.
 #![allow(dead_code)]
 
@@ -59,17 +59,37 @@ fn min_rectangle_area(hull: &[Vec2]) -> Real {
     best
 }
 
+/// Clouds over this many points are searched on their convex hull's vertices (the same boxes:
+/// the shadow of the hull is the hull of the shadow), smaller ones whole.
+const HULL_ABOVE: usize = 2000;
+
+/// The vertices of the convex hull of `points` by parry (not the code under test): hulls of
+/// chunks of 50 000 points, then the hull of their vertices (parry's hull costs a pass over the
+/// cloud per hull vertex, too slow on 1M points whole). The points themselves if parry fails.
+fn hull_vertices(points: &[Vec3]) -> Vec<Vec3> {
+    let hull = |p: &[Vec3]| parry3d_f64::transformation::try_convex_hull(p).ok().map(|h| h.0);
+    let mut kept = Vec::new();
+    for chunk in points.chunks(50_000) {
+        match hull(chunk) {
+            Some(vertices) => kept.extend(vertices),
+            None => kept.extend_from_slice(chunk),
+        }
+    }
+    hull(&kept).unwrap_or(kept)
+}
+
 /// The smallest box volume the exhaustive search finds for `points`, m^3.
 pub fn exhaustive_min_volume(points: &[Vec3], samples: usize) -> Real {
+    exhaustive_min_box(points, samples).0
+}
+
+/// [`exhaustive_min_volume`] and the direction of one axis of that box.
+pub fn exhaustive_min_box(points: &[Vec3], samples: usize) -> (Real, Vec3) {
     let (lo, hi) =
         points.iter().fold((points[0], points[0]), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
     let center = (lo + hi) * 0.5;
     let local: Vec<Vec3> = points.iter().map(|p| *p - center).collect();
-    let vertices = if local.len() > 20_000 {
-        parry3d_f64::transformation::try_convex_hull(&local).expect("a 3D cloud").0
-    } else {
-        local
-    };
+    let vertices = if local.len() > HULL_ABOVE { hull_vertices(&local) } else { local };
     let volume_along = |d: Vec3| -> Real {
         let (u, w) = d.any_orthonormal_pair();
         let projected: Vec<Vec2> = vertices.iter().map(|v| Vec2::new(v.dot(u), v.dot(w))).collect();
@@ -90,7 +110,7 @@ pub fn exhaustive_min_volume(points: &[Vec3], samples: usize) -> Real {
         })
         .collect();
     sampled.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut best = Real::INFINITY;
+    let mut best = (Real::INFINITY, Vec3::Z);
     for &(start_volume, start) in sampled.iter().take(12) {
         let (mut volume, mut d) = (start_volume, start);
         let mut step = 0.02;
@@ -107,7 +127,9 @@ pub fn exhaustive_min_volume(points: &[Vec3], samples: usize) -> Real {
                 None => step *= 0.5,
             }
         }
-        best = best.min(volume);
+        if volume < best.0 {
+            best = (volume, d);
+        }
     }
     best
 }
