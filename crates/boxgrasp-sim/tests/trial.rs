@@ -126,6 +126,24 @@ fn an_exploding_trial_is_invalid_not_a_failure() {
     assert_eq!(r.solver_iterations, 8);
 }
 
+/// Issue 18: a penetration the exact query confirms makes the trial invalid, by construction:
+/// the hand that holds the lying cylinder (above) presses its fingers into it by more than a
+/// penetration limit of 20 micrometres (soft contacts always sink that far), so every trial,
+/// reruns included, is invalid and says which link overlapped by how much.
+#[test]
+fn a_deep_penetration_confirmed_by_the_exact_query_makes_the_trial_invalid() {
+    let doc: toml::Table = toml::from_str(boxgrasp_sim::SOFTHAND_TOML).unwrap();
+    let mut table = doc["simulation"].as_table().unwrap().clone();
+    table.insert("max_penetration_m".into(), toml::Value::Float(2e-5));
+    let engine = RapierEngine;
+    let prepared =
+        engine.prepare(&lying_cylinder(), &hand(Some(table)), &TrialSettings::default()).unwrap();
+    let r = engine.run(&prepared.scene, &pose_from_above(0.03, 0.005));
+    let reason = r.invalid_reason.as_deref().unwrap_or("");
+    assert!(reason.contains("overlap by") && reason.contains("limit 0.0 mm"), "{r:#?}");
+    assert!(r.criteria.iter().all(|c| c.outcome == Outcome::Invalid), "{r:#?}");
+}
+
 #[test]
 fn bad_objects_are_clear_errors_or_warnings() {
     let engine = RapierEngine;
