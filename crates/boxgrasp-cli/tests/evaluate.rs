@@ -87,3 +87,61 @@ fn a_bad_object_or_output_fails_before_the_first_trial() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("does not exist"), "{err}");
 }
+
+/// Issue 18: `evaluate` gives the same table on 1, 2 and 4 threads, on 100k points (past the
+/// parallel paths of the decomposition and the planner), simulated as the hulls of its boxes.
+#[test]
+fn evaluate_of_100k_points_does_not_depend_on_the_threads() {
+    let dir = temp_dir("threads");
+    let options = boxgrasp::input::LoadOptions {
+        sample_points: Some(100_000),
+        ..boxgrasp::input::LoadOptions::default()
+    };
+    let mug = boxgrasp::input::load("builtin:mug", &options).unwrap().object;
+    let mut xyz = String::with_capacity(100_000 * 40);
+    for p in &mug.points {
+        xyz += &format!("{} {} {}\n", p.x, p.y, p.z);
+    }
+    let cloud = dir.join("mug-100k.xyz");
+    std::fs::write(&cloud, xyz).unwrap();
+    let table = |threads: &str| -> serde_json::Value {
+        let out = dir.join(format!("t{threads}"));
+        let o = boxgrasp(&[
+            "evaluate",
+            cloud.to_str().unwrap(),
+            "--units",
+            "m",
+            "--method",
+            "mvbb",
+            "--body",
+            "hulls",
+            "--boxes",
+            "1",
+            "--per-box",
+            "2",
+            "--threads",
+            threads,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+        let mut json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("table.json")).unwrap())
+                .unwrap();
+        // Wall times differ from run to run; everything else must not.
+        strip_times(&mut json);
+        json
+    };
+    let one = table("1");
+    assert_eq!(one["rows"].as_array().unwrap().len(), 3, "one object, three criteria");
+    assert_eq!(one["rows"][0]["poses"], 2, "{one}");
+    assert_eq!(one, table("2"));
+    assert_eq!(one, table("4"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `value` without its wall time (`seconds`).
+fn strip_times(value: &mut serde_json::Value) {
+    let fields = value.as_object_mut().expect("a table file");
+    assert!(fields.remove("seconds").is_some(), "the table file's wall time");
+}

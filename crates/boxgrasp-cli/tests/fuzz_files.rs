@@ -142,16 +142,30 @@ fn mutate(rng: &mut ChaCha8Rng, bytes: &mut Vec<u8>) {
                 .find(|&i| !(bytes[i].is_ascii_alphanumeric() || b"+-.".contains(&bytes[i])))
                 .unwrap_or(bytes.len());
             let tokens: [&[u8]; 16] = [
-                b"0", b"-1", b"-0", b"1e308", b"-1e308", b"1e-320", b"1e999", b"nan", b"inf",
-                b"-inf", b"NaN", b"4294967296", b"18446744073709551616", b"99999999999999999999",
-                b"null", b"\"x\"",
+                b"0",
+                b"-1",
+                b"-0",
+                b"1e308",
+                b"-1e308",
+                b"1e-320",
+                b"1e999",
+                b"nan",
+                b"inf",
+                b"-inf",
+                b"NaN",
+                b"4294967296",
+                b"18446744073709551616",
+                b"99999999999999999999",
+                b"null",
+                b"\"x\"",
             ];
             let token = tokens[rng.random_range(0..tokens.len())];
             bytes.splice(from..to, token.iter().copied());
         }
         6 => {
-            let token: &[u8] = [&b"{"[..], b"}", b"[", b"]", b"\"", b",", b"=", b"\n[[boxes]]\n", b":"]
-                [rng.random_range(0..9)];
+            let token: &[u8] =
+                [&b"{"[..], b"}", b"[", b"]", b"\"", b",", b"=", b"\n[[boxes]]\n", b":"]
+                    [rng.random_range(0..9)];
             bytes.splice(at..at, token.iter().copied());
         }
         _ => bytes.truncate(at),
@@ -185,7 +199,9 @@ fn hand_case(seed: u64) {
         assert!(hand.standoff_m.is_finite() && hand.standoff_m >= 0.0);
         for b in &hand.boxes {
             assert!(b.half_extents.is_finite() && b.half_extents.min_element() > 0.0, "{b:?}");
-            assert!(b.hand_from_box.rotation.is_finite() && b.hand_from_box.translation.is_finite());
+            assert!(
+                b.hand_from_box.rotation.is_finite() && b.hand_from_box.translation.is_finite()
+            );
             assert!((b.hand_from_box.rotation.length() - 1.0).abs() < 1e-6, "{b:?}");
         }
         // The simulator's half of the file: an error or a checked table.
@@ -251,7 +267,8 @@ fn results_case(seed: u64) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let seed_file = &corpus.results[usize::from(rng.random_range(0..4) == 0)];
     let bytes = mutated(&mut rng, seed_file);
-    let (grasps, results) = (work_dir().join("results-grasps.json"), work_dir().join("results.json"));
+    let (grasps, results) =
+        (work_dir().join("results-grasps.json"), work_dir().join("results.json"));
     if !grasps.exists() {
         std::fs::write(&grasps, &corpus.grasps).unwrap();
     }

@@ -65,9 +65,21 @@ fn min_volume_is_within_a_thousandth_of_the_exhaustive_box_on_every_scan() {
 #[test]
 #[ignore]
 fn min_volume_is_within_a_thousandth_of_the_exhaustive_box_on_100k_and_1m_samples() {
-    for n in [100_000, 1_000_000] {
-        let label = format!("{n} samples");
-        let ratios = ratios(&label, 2000, |mesh| pacman::surface_sample(mesh, n, 1));
-        assert_goal(&label, &ratios);
+    // SAMPLES=1000000 runs one size alone.
+    let sizes: Vec<usize> = match std::env::var("SAMPLES").ok().and_then(|s| s.parse().ok()) {
+        Some(n) => vec![n],
+        None => vec![100_000, 1_000_000],
+    };
+    let all: Vec<(String, Vec<(String, Real)>)> = sizes
+        .iter()
+        .map(|&n| {
+            let label = format!("{n} samples");
+            let ratios = ratios(&label, 2000, |mesh| pacman::surface_sample(mesh, n, 1));
+            (label, ratios)
+        })
+        .collect();
+    for (label, ratios) in &all {
+        assert_eq!(ratios.len(), 29, "{label}: every PaCMan laser scan");
+        assert_goal(label, ratios);
     }
 }
