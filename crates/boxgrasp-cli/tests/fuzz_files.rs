@@ -255,7 +255,7 @@ fn grasps_case(seed: u64) {
     if checked.is_err() {
         panic!("grasps case {seed}: the input is in {}", keep("grasps", seed, &bytes));
     }
-    if seed % 8 == 0 {
+    if seed.is_multiple_of(8) {
         let path = work_dir().join("grasps.json");
         std::fs::write(&path, &bytes).unwrap();
         render("grasps", seed, &path, None, &bytes);

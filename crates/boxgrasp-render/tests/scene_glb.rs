@@ -153,6 +153,9 @@ fn glb_is_written_whole_or_not_at_all() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// A change that makes a scene hold a non-finite value.
+type Spoil = fn(&mut Scene);
+
 /// Issue 15: a GLB never holds a non-finite float. A NaN or infinite point, box, hand pose, or a
 /// point beyond f32 from the centre, is an error naming it before anything is written, and the
 /// file is not made.
@@ -161,25 +164,22 @@ fn a_non_finite_value_is_refused_before_the_glb_is_written() {
     let dir = std::env::temp_dir().join(format!("boxgrasp-glb-nan-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("scene.glb");
-    let spoiled: Vec<(&str, Box<dyn Fn(&mut Scene)>)> = vec![
-        ("object point 7", Box::new(|s: &mut Scene| s.points[7].y = f64::NAN)),
-        ("object point", Box::new(|s: &mut Scene| s.points[3].x = 1e300)),
-        ("box", Box::new(|s: &mut Scene| s.boxes[0].oriented_box.half_extents.z = f64::INFINITY)),
+    let spoiled: Vec<(&str, Spoil)> = vec![
+        ("object point 7", (|s: &mut Scene| s.points[7].y = f64::NAN)),
+        ("object point", (|s: &mut Scene| s.points[3].x = 1e300)),
+        ("box", (|s: &mut Scene| s.boxes[0].oriented_box.half_extents.z = f64::INFINITY)),
+        ("hand pose", (|s: &mut Scene| s.poses[0].object_from_hand.translation.x = f64::NAN)),
         (
             "hand pose",
-            Box::new(|s: &mut Scene| s.poses[0].object_from_hand.translation.x = f64::NAN),
-        ),
-        (
-            "hand pose",
-            Box::new(|s: &mut Scene| {
+            (|s: &mut Scene| {
                 s.poses[0].object_from_hand.rotation =
                     boxgrasp::math::Quat::from_xyzw(0.0, 0.0, 0.0, 0.0)
             }),
         ),
-        ("hand box 0", Box::new(|s: &mut Scene| s.hand_boxes[0].half_extents.x = f64::NAN)),
+        ("hand box 0", (|s: &mut Scene| s.hand_boxes[0].half_extents.x = f64::NAN)),
         (
             "of `table`",
-            Box::new(|s: &mut Scene| {
+            (|s: &mut Scene| {
                 s.context.push(("table".into(), vec![Vec3::splat(f64::NEG_INFINITY)]))
             }),
         ),
