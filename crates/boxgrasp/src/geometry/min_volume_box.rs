@@ -106,13 +106,8 @@ fn search_min_volume_box(points: &[Vec3], search: &MinVolumeSearch) -> Option<Or
     if reduced {
         // The grid keeps the extremes along its own axes best: reduce again in the frame found,
         // and polish the box on that reduction.
-        // A large cloud's polish on 32^2 grids optimised the box of a reduction that misses
-        // part of the hull near the box's edges: 100k samples of the PaCMan matte mug came out
-        // 0.18% above the exhaustive search, the ceramic plate 0.11%; on 64^2 grids both are
-        // within 0.01% (every scan's samples within 0.04%), for about 30% more time.
-        let columns =
-            if points.len() > LARGE_CLOUD { 2 * search.grid_columns } else { search.grid_columns };
-        let sample = normalise(&hull_candidates(points, reference, axes, columns, search));
+        let sample =
+            normalise(&hull_candidates(points, reference, axes, search.grid_columns, search));
         if let Some(hull) = convex_hull_fast(&sample) {
             axes = HullShadow::new(&hull.vertices, &hull.triangles).polish(axes, search);
         }
@@ -217,9 +212,6 @@ fn search_axes(
 /// Hulls with fewer vertices than this are also searched from [`SMALL_HULL_DIRECTIONS`]
 /// directions spread over the sphere, polished from the best [`SMALL_HULL_STARTS`] of them.
 const SMALL_HULL_VERTICES: usize = 64;
-
-/// Clouds over this many points are polished on grids of twice `grid_columns` per side.
-const LARGE_CLOUD: usize = 50_000;
 
 /// Each pass of the pattern search stops after this many boxes tried.
 const POLISH_EVALUATIONS: usize = 200;
