@@ -4,7 +4,7 @@
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Duration;
 
-use boxgrasp::simulation::{BodyKind, Criterion, Outcome, Tally, TrialResult, TrialSettings};
+use boxgrasp::simulation::{BodyKind, SuccessCriterion, Outcome, Tally, TrialResult, TrialSettings};
 use boxgrasp_sim::TrialBatch;
 use numpy::ndarray::Array1;
 use numpy::{IntoPyArray, PyArray1};
@@ -19,14 +19,14 @@ use crate::plan::Plan;
 #[pyclass(frozen, module = "boxgrasp")]
 pub struct Simulation {
     results: Vec<TrialResult>,
-    criteria: Vec<Criterion>,
+    criteria: Vec<SuccessCriterion>,
     body: BodyKind,
     mass_kg: f64,
     warnings: Vec<String>,
 }
 
-fn criterion(name: &str) -> PyResult<Criterion> {
-    Criterion::parse(name).map(|(c, _)| c).or_py()
+fn criterion(name: &str) -> PyResult<SuccessCriterion> {
+    SuccessCriterion::parse(name).map(|(c, _)| c).or_py()
 }
 
 /// `criteria`: `"all"`, a comma-separated string, or a list of names.
@@ -37,7 +37,7 @@ pub enum Names {
 }
 
 /// The criteria of `names` (authors, release, lift, all), each once, in the order given.
-fn criteria(names: &Names) -> PyResult<Vec<Criterion>> {
+fn criteria(names: &Names) -> PyResult<Vec<SuccessCriterion>> {
     let names: Vec<&str> = match names {
         Names::One(text) => text.split(',').collect(),
         Names::Many(list) => list.iter().map(String::as_str).collect(),
@@ -45,7 +45,7 @@ fn criteria(names: &Names) -> PyResult<Vec<Criterion>> {
     let mut out = Vec::new();
     for name in names {
         let found = match name.trim() {
-            "all" => Criterion::ALL.to_vec(),
+            "all" => SuccessCriterion::ALL.to_vec(),
             other => vec![criterion(other)?],
         };
         for c in found {
@@ -139,7 +139,7 @@ impl Simulation {
 }
 
 impl Simulation {
-    fn judged(&self, name: &str) -> PyResult<Criterion> {
+    fn judged(&self, name: &str) -> PyResult<SuccessCriterion> {
         let c = criterion(name)?;
         if !self.criteria.contains(&c) {
             return Err(PyValueError::new_err(format!(

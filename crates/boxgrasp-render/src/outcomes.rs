@@ -4,7 +4,7 @@
 use std::collections::BTreeMap;
 
 use boxgrasp::output::PlanFile;
-use boxgrasp::simulation::{self, Criterion, TrialResult};
+use boxgrasp::simulation::{self, SuccessCriterion, TrialResult};
 
 /// What a physics trial of one pose concluded.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -59,7 +59,11 @@ impl From<simulation::Outcome> for Outcome {
 impl PoseOutcomes {
     /// The outcomes of `criterion` of trials run on `plan.grasps` (in that order, as
     /// `boxgrasp simulate` runs them); trials without that criterion are left out.
-    pub fn of_trials(plan: &PlanFile, results: &[TrialResult], criterion: Criterion) -> Self {
+    pub fn of_trials(
+        plan: &PlanFile,
+        results: &[TrialResult],
+        criterion: SuccessCriterion,
+    ) -> Self {
         let by_pose_id = plan
             .grasps
             .iter()

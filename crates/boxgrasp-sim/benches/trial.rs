@@ -1,7 +1,7 @@
 //! CPU time of one trial of the full hand: 3 s closing, + 2 s of one criterion but `authors`,
 //! on a closed cylinder the hand wraps and holds (every contact active to the end).
 
-use boxgrasp::simulation::{Criterion, PhysicsEngine, TrialSettings};
+use boxgrasp::simulation::{PhysicsEngine, SuccessCriterion, TrialSettings};
 use boxgrasp_sim::RapierEngine;
 use boxgrasp_sim::fixtures::{lying_cylinder, pose_above_lying_cylinder};
 use criterion::{Criterion as Bench, criterion_group, criterion_main};
@@ -13,7 +13,7 @@ fn trial(c: &mut Bench) {
     let pose = pose_above_lying_cylinder(radius, 0.03, 0.005);
     let mut group = c.benchmark_group("trial");
     group.sample_size(10);
-    for criterion in Criterion::ALL {
+    for criterion in SuccessCriterion::ALL {
         let settings = TrialSettings { criteria: vec![criterion], ..TrialSettings::default() };
         let prepared = RapierEngine.prepare(&object, &hand, &settings).expect("scene");
         // Checked once before timing: the hand holds the cylinder (the trial the time is of).

@@ -7,7 +7,7 @@ use boxgrasp::hand::HandModel;
 use boxgrasp::input::Object;
 use boxgrasp::math::Pose;
 use boxgrasp::planning::{PlanParams, plan};
-use boxgrasp::simulation::{Criterion, PhysicsEngine, TrialResult, TrialSettings};
+use boxgrasp::simulation::{PhysicsEngine, SuccessCriterion, TrialResult, TrialSettings};
 
 use crate::trials::{TrialBatch, run_trials};
 use crate::{RapierEngine, Scene};
@@ -51,7 +51,7 @@ pub fn evaluate_method(
     scene: &Scene,
     hand: &HandModel,
     params: &PlanParams,
-    criteria: &[Criterion],
+    criteria: &[SuccessCriterion],
     batch: &TrialBatch<'_>,
 ) -> Result<Vec<Row>> {
     let plan = plan(object, hand, params)?;

@@ -1,7 +1,7 @@
 //! The prepared scene: what every trial of one object and hand shares.
 
 use boxgrasp::math::Vec3;
-use boxgrasp::simulation::Criterion;
+use boxgrasp::simulation::SuccessCriterion;
 
 use crate::config::SimulationConfig;
 use crate::object_body::ObjectBody;
@@ -16,5 +16,5 @@ pub struct Scene {
     /// The object frame's origin: the point of the support plane below the root box's centre
     /// (the authors' rule reads its speed; the table is placed under it).
     pub origin: Vec3,
-    pub criteria: Vec<Criterion>,
+    pub criteria: Vec<SuccessCriterion>,
 }

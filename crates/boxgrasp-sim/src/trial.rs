@@ -6,7 +6,7 @@
 use rapier3d::prelude::*;
 
 use boxgrasp::math::{Pose as PoseF64, Quat as QuatF64, Vec3 as Vec3F64};
-use boxgrasp::simulation::{ClosingState, Criterion, CriterionResult, Outcome, TrialResult};
+use boxgrasp::simulation::{ClosingState, CriterionResult, Outcome, SuccessCriterion, TrialResult};
 
 use crate::config::SimulationConfig;
 use crate::hand_body::{
@@ -372,7 +372,7 @@ fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialR
     let hold_steps = (config.hold_s / dt).round() as usize;
     let mut simulated = w.t_s;
     for &criterion in &scene.criteria {
-        if criterion == Criterion::Authors {
+        if criterion == SuccessCriterion::Authors {
             let (outcome, reason) = judge_authors(config, closing.origin_speed_m_s);
             result.criteria.push(CriterionResult {
                 criterion,
@@ -386,7 +386,7 @@ fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialR
             continue;
         }
         let mut run = w.fork();
-        if criterion == Criterion::Lift {
+        if criterion == SuccessCriterion::Lift {
             run.world.gravity = to_f32(
                 object_from_hand.inverse().transform_vector(-scene.up * config.lift_gravity_m_s2),
             );
@@ -402,7 +402,7 @@ fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialR
             // The object must stay in place throughout: once it has left, the trial has failed
             // (and a dropped object would only fall on towards the speed limit).
             let pose = run.object_pose();
-            if criterion == Criterion::Lift
+            if criterion == SuccessCriterion::Lift
                 && ((pose.translation - closed_pose.translation).length()
                     > config.lift_max_displacement_m as f32
                     || closed_pose.rotation.angle_between(pose.rotation) > max_rotation)
@@ -458,7 +458,7 @@ fn judge_authors(config: &SimulationConfig, origin_speed_m_s: f64) -> (Outcome, 
 }
 
 fn judge(
-    criterion: Criterion,
+    criterion: SuccessCriterion,
     config: &SimulationConfig,
     displacement_m: f64,
     rotation_rad: f64,
@@ -467,8 +467,8 @@ fn judge(
 ) -> (Outcome, Option<String>) {
     let fail = |m: String| (Outcome::Failure, Some(m));
     match criterion {
-        Criterion::Authors => judge_authors(config, speed_m_s),
-        Criterion::Release => {
+        SuccessCriterion::Authors => judge_authors(config, speed_m_s),
+        SuccessCriterion::Release => {
             if links == 0 {
                 fail("no hand link touches the object".into())
             } else if speed_m_s >= config.release_max_speed_m_s {
@@ -480,7 +480,7 @@ fn judge(
                 (Outcome::Success, None)
             }
         }
-        Criterion::Lift => {
+        SuccessCriterion::Lift => {
             if displacement_m > config.lift_max_displacement_m {
                 fail(format!(
                     "the object slipped {:.1} mm in the hand (limit {:.0} mm)",
@@ -515,8 +515,8 @@ mod tests {
         let outcome = |criterion, displacement, rotation_deg: f64, speed, links| {
             judge(criterion, &c, displacement, rotation_deg.to_radians(), speed, links).0
         };
-        use Criterion::{Authors, Lift, Release};
         use Outcome::{Failure, Success};
+        use SuccessCriterion::{Authors, Lift, Release};
         // The authors' rule: strictly between 0 and 0.05 m/s, whatever touches.
         assert_eq!(outcome(Authors, 0.0, 0.0, 0.0, 3), Failure, "never touched");
         assert_eq!(outcome(Authors, 0.0, 0.0, 0.01, 0), Success, "no contact check");

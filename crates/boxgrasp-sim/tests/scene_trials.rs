@@ -10,7 +10,7 @@ use boxgrasp::math::Vec3;
 use boxgrasp::perception::synthetic::{Camera, SceneSpec, eye_around_table, render_scene};
 use boxgrasp::perception::{ObjectChoice, OneSided, SceneParams, analyse_scene};
 use boxgrasp::planning::PlanParams;
-use boxgrasp::simulation::{Criterion, Outcome, TrialSettings};
+use boxgrasp::simulation::{Outcome, SuccessCriterion, TrialSettings};
 use boxgrasp_sim::{TrialBatch, simulate};
 
 const POSES_PER_PLAN: usize = 10;
@@ -19,7 +19,8 @@ const POSES_PER_PLAN: usize = 10;
 #[ignore = "about 800 physics trials; run with --ignored"]
 fn grown_boxes_against_boxes_as_seen_in_the_physics_trial() {
     let hand = load_hand("softhand-paper").unwrap();
-    let settings = TrialSettings { criteria: vec![Criterion::Authors], ..TrialSettings::default() };
+    let settings =
+        TrialSettings { criteria: vec![SuccessCriterion::Authors], ..TrialSettings::default() };
     let mut totals = [(0usize, 0usize, 0usize); 2]; // (kept poses, tried, successes)
     for (name, _) in boxgrasp::input::BUILTINS {
         for view in 0..8 {

@@ -3,7 +3,7 @@
 
 use boxgrasp::hand::HandModel;
 use boxgrasp::math::{Mat3, Pose, Vec3};
-use boxgrasp::simulation::{Criterion, Outcome, PhysicsEngine, TrialSettings};
+use boxgrasp::simulation::{Outcome, PhysicsEngine, SuccessCriterion, TrialSettings};
 use boxgrasp_sim::fixtures::{closed_cylinder, object_from_mesh};
 use boxgrasp_sim::{RapierEngine, SimulationConfig};
 
@@ -63,11 +63,11 @@ fn the_hand_holds_a_cylinder_it_wraps_and_not_one_it_misses() {
     let closing = held.after_closing.as_ref().unwrap();
     assert!(closing.links_touching.len() >= 3, "{held:#?}");
     assert!(!closing.ejected, "{held:#?}");
-    let lift = held.get(Criterion::Lift).unwrap();
+    let lift = held.get(SuccessCriterion::Lift).unwrap();
     assert_eq!(lift.outcome, Outcome::Success, "{held:#?}");
     assert!(lift.displacement_m < 0.02 && lift.links_in_contact >= 2, "{held:#?}");
-    assert_eq!(held.get(Criterion::Release).unwrap().outcome, Outcome::Success, "{held:#?}");
-    assert_eq!(held.get(Criterion::Authors).unwrap().outcome, Outcome::Success, "{held:#?}");
+    assert_eq!(held.get(SuccessCriterion::Release).unwrap().outcome, Outcome::Success, "{held:#?}");
+    assert_eq!(held.get(SuccessCriterion::Authors).unwrap().outcome, Outcome::Success, "{held:#?}");
 
     let missed = engine.run(&prepared.scene, &pose_from_above(0.03, 0.30));
     let closing = missed.after_closing.as_ref().unwrap();
@@ -75,11 +75,11 @@ fn the_hand_holds_a_cylinder_it_wraps_and_not_one_it_misses() {
     // Never touched: exactly still, which the authors' rule does not count.
     assert_eq!(closing.origin_speed_m_s, 0.0);
     assert!(!closing.ejected);
-    for criterion in Criterion::ALL {
+    for criterion in SuccessCriterion::ALL {
         assert_eq!(missed.get(criterion).unwrap().outcome, Outcome::Failure, "{missed:#?}");
     }
     // Dropped under gravity: far below its place after the lift.
-    assert!(missed.get(Criterion::Lift).unwrap().displacement_m > 0.02);
+    assert!(missed.get(SuccessCriterion::Lift).unwrap().displacement_m > 0.02);
 }
 
 #[test]
@@ -247,7 +247,7 @@ fn a_point_cloud_is_simulated_as_the_hulls_of_its_leaf_boxes() {
     let volume = 0.5 * n * RADIUS * RADIUS * (std::f64::consts::TAU / n).sin() * HEIGHT;
     assert!((body.mass_kg - 548.0 * volume).abs() < 0.02 * body.mass_kg, "{}", body.mass_kg);
     let held = engine.run(&prepared.scene, &pose_from_above(0.03, 0.005));
-    assert_eq!(held.get(Criterion::Lift).unwrap().outcome, Outcome::Success, "{held:#?}");
+    assert_eq!(held.get(SuccessCriterion::Lift).unwrap().outcome, Outcome::Success, "{held:#?}");
 
     // A flat cloud has no volume to simulate.
     let mut flat = cloud.clone();
@@ -311,8 +311,8 @@ fn a_small_object_flicked_by_the_fingertips_is_ejected_and_the_authors_rule_stil
     let closing = r.after_closing.as_ref().unwrap();
     assert!(closing.ejected && closing.links_touching.is_empty(), "{r:#?}");
     assert!(closing.com_speed_m_s > 0.01 && closing.origin_speed_m_s < 0.05, "{r:#?}");
-    assert_eq!(r.get(Criterion::Authors).unwrap().outcome, Outcome::Success);
+    assert_eq!(r.get(SuccessCriterion::Authors).unwrap().outcome, Outcome::Success);
     assert!(r.ejected());
-    assert_eq!(r.get(Criterion::Release).unwrap().outcome, Outcome::Failure);
-    assert_eq!(r.get(Criterion::Lift).unwrap().outcome, Outcome::Failure);
+    assert_eq!(r.get(SuccessCriterion::Release).unwrap().outcome, Outcome::Failure);
+    assert_eq!(r.get(SuccessCriterion::Lift).unwrap().outcome, Outcome::Failure);
 }

@@ -3,9 +3,9 @@
 //!
 //! A trial follows method.md section 8: the hand opens at the candidate pose, a pose that touches
 //! the object within the first 10 ms fails, the hand closes for 3 s with the object on its
-//! support ([`Criterion::Authors`] is judged then), then the support is removed and each of the
-//! other requested criteria runs on for 2 s: [`Criterion::Release`] (no gravity, the object must
-//! come to rest, still touched) and [`Criterion::Lift`] (gravity along `-up`, the object must
+//! support ([`SuccessCriterion::Authors`] is judged then), then the support is removed and each of the
+//! other requested criteria runs on for 2 s: [`SuccessCriterion::Release`] (no gravity, the object must
+//! come to rest, still touched) and [`SuccessCriterion::Lift`] (gravity along `-up`, the object must
 //! stay in place in the palm frame).
 
 use serde::{Deserialize, Serialize};
@@ -21,7 +21,7 @@ use crate::math::Pose;
     Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize, Default,
 )]
 #[serde(rename_all = "lowercase")]
-pub enum Criterion {
+pub enum SuccessCriterion {
     /// How the authors scored Table I: at the end of closing, table still there, the speed of
     /// the object frame's origin (the centre of its support face) is above 0 and below
     /// 0.05 m/s. No contact check: a slow object the hand knocked away counts (see
@@ -37,14 +37,15 @@ pub enum Criterion {
     Lift,
 }
 
-impl Criterion {
-    pub const ALL: [Criterion; 3] = [Criterion::Authors, Criterion::Release, Criterion::Lift];
+impl SuccessCriterion {
+    pub const ALL: [SuccessCriterion; 3] =
+        [SuccessCriterion::Authors, SuccessCriterion::Release, SuccessCriterion::Lift];
 
     pub fn name(self) -> &'static str {
         match self {
-            Criterion::Authors => "authors",
-            Criterion::Release => "release",
-            Criterion::Lift => "lift",
+            SuccessCriterion::Authors => "authors",
+            SuccessCriterion::Release => "release",
+            SuccessCriterion::Lift => "lift",
         }
     }
 
@@ -53,12 +54,12 @@ impl Criterion {
     ///
     /// # Errors
     /// An unknown name, with the known ones listed.
-    pub fn parse(name: &str) -> Result<(Criterion, bool)> {
+    pub fn parse(name: &str) -> Result<(SuccessCriterion, bool)> {
         let criterion = match name.trim() {
-            "authors" => Criterion::Authors,
-            "release" => Criterion::Release,
-            "lift" => Criterion::Lift,
-            "paper" => return Ok((Criterion::Release, true)),
+            "authors" => SuccessCriterion::Authors,
+            "release" => SuccessCriterion::Release,
+            "lift" => SuccessCriterion::Lift,
+            "paper" => return Ok((SuccessCriterion::Release, true)),
             other => {
                 return Err(crate::Error::Parameter {
                     name: "criterion",
@@ -74,11 +75,11 @@ impl Criterion {
 
     /// Whether the criterion needs the 2 s after closing (each such criterion runs its own).
     pub fn needs_hold(self) -> bool {
-        self != Criterion::Authors
+        self != SuccessCriterion::Authors
     }
 }
 
-impl std::fmt::Display for Criterion {
+impl std::fmt::Display for SuccessCriterion {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.name())
     }
@@ -108,7 +109,7 @@ impl BodyKind {
 #[derive(Clone, Debug, PartialEq)]
 pub struct TrialSettings {
     /// Criteria to judge (each but `authors` costs its own 2 s of simulated time).
-    pub criteria: Vec<Criterion>,
+    pub criteria: Vec<SuccessCriterion>,
     /// The object's mass, kg; `None`: from its volume and the engine's density.
     pub object_mass_kg: Option<f64>,
     /// The object's body; `None`: its mesh when it has one, else the leaf hulls.
@@ -121,7 +122,7 @@ pub struct TrialSettings {
 impl Default for TrialSettings {
     fn default() -> Self {
         Self {
-            criteria: Criterion::ALL.to_vec(),
+            criteria: SuccessCriterion::ALL.to_vec(),
             object_mass_kg: None,
             body: None,
             decompose: DecomposeParams::default(),
@@ -156,7 +157,7 @@ mod measured {
 /// The result of one criterion of one trial.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CriterionResult {
-    pub criterion: Criterion,
+    pub criterion: SuccessCriterion,
     pub outcome: Outcome,
     /// Object displacement in the palm frame from the end of closing to the end, metres. This
     /// and the next two are NaN when the simulation diverged (an invalid outcome), and absent
@@ -221,7 +222,7 @@ pub struct TrialResult {
 
 impl TrialResult {
     /// The result for `criterion`, when it was run.
-    pub fn get(&self, criterion: Criterion) -> Option<&CriterionResult> {
+    pub fn get(&self, criterion: SuccessCriterion) -> Option<&CriterionResult> {
         self.criteria.iter().find(|c| c.criterion == criterion)
     }
 
@@ -277,7 +278,7 @@ impl Tally {
     /// Count `criterion` over `results` (trials without that criterion are skipped).
     pub fn of<'a>(
         results: impl IntoIterator<Item = &'a TrialResult>,
-        criterion: Criterion,
+        criterion: SuccessCriterion,
     ) -> Self {
         let mut tally = Tally::default();
         for result in results {
@@ -315,7 +316,7 @@ mod tests {
             solver_iterations: 4,
             invalid_reason: None,
             criteria: vec![CriterionResult {
-                criterion: Criterion::Lift,
+                criterion: SuccessCriterion::Lift,
                 outcome,
                 displacement_m: 0.0,
                 rotation_rad: 0.0,
@@ -335,10 +336,10 @@ mod tests {
             trial(Outcome::Invalid),
             trial(Outcome::Success),
         ];
-        let t = Tally::of(&results, Criterion::Lift);
+        let t = Tally::of(&results, SuccessCriterion::Lift);
         assert_eq!(t, Tally { poses: 4, successes: 2, invalid: 1, ejected_successes: 0 });
         assert!((t.success_rate() - 0.5).abs() < 1e-12);
-        assert_eq!(Tally::of(&results, Criterion::Authors).poses, 0);
+        assert_eq!(Tally::of(&results, SuccessCriterion::Authors).poses, 0);
         assert_eq!(Tally::default().success_rate(), 0.0);
     }
 
@@ -365,12 +366,12 @@ mod tests {
 
     #[test]
     fn criteria_parse_by_name_and_paper_is_the_old_name_of_release() {
-        assert_eq!(Criterion::parse("authors").unwrap(), (Criterion::Authors, false));
-        assert_eq!(Criterion::parse("paper").unwrap(), (Criterion::Release, true));
-        let e = Criterion::parse("grip").unwrap_err().to_string();
+        assert_eq!(SuccessCriterion::parse("authors").unwrap(), (SuccessCriterion::Authors, false));
+        assert_eq!(SuccessCriterion::parse("paper").unwrap(), (SuccessCriterion::Release, true));
+        let e = SuccessCriterion::parse("grip").unwrap_err().to_string();
         assert!(e.contains("grip") && e.contains("authors, release or lift"), "{e}");
-        let old: Criterion = serde_json::from_str("\"paper\"").unwrap();
-        assert_eq!(old, Criterion::Release);
-        assert_eq!(serde_json::to_string(&Criterion::Release).unwrap(), "\"release\"");
+        let old: SuccessCriterion = serde_json::from_str("\"paper\"").unwrap();
+        assert_eq!(old, SuccessCriterion::Release);
+        assert_eq!(serde_json::to_string(&SuccessCriterion::Release).unwrap(), "\"release\"");
     }
 }

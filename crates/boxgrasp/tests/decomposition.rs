@@ -5,7 +5,7 @@ mod support;
 
 use boxgrasp::Error;
 use boxgrasp::decomposition::{
-    BoxOrder, Criterion, CutCost, DecomposeParams, Decomposition, Fit, check_decomposition,
+    BoxOrder, CutCost, DecomposeParams, Decomposition, Fit, SplitCriterion, check_decomposition,
     decompose, order_boxes, order_boxes_by_node_ids,
 };
 use boxgrasp::geometry::OrientedBox;
@@ -18,7 +18,7 @@ use support::{pacman, shapes};
 fn all_settings() -> Vec<DecomposeParams> {
     let mut all = Vec::new();
     for fit in [Fit::Pca, Fit::MinVolume] {
-        for criterion in [Criterion::Volume, Criterion::Area] {
+        for criterion in [SplitCriterion::Volume, SplitCriterion::Area] {
             all.push(DecomposeParams { fit, criterion, ..DecomposeParams::default() });
         }
     }

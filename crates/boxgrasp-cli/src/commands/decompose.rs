@@ -40,7 +40,7 @@ struct DecomposeFile {
     /// Number of points decomposed.
     points: usize,
     fit: boxgrasp::decomposition::Fit,
-    criterion: boxgrasp::decomposition::Criterion,
+    criterion: boxgrasp::decomposition::SplitCriterion,
     threshold: f64,
     /// The box of all points, before splitting.
     root: BoxRecord,

@@ -1,7 +1,7 @@
 //! The decomposition options shared by `decompose`, `plan` and `evaluate`.
 
 use boxgrasp::decomposition::{
-    BoxOrder, Criterion, CutCost, DecomposeParams, Decomposition, Fit, order_boxes,
+    BoxOrder, CutCost, DecomposeParams, Decomposition, Fit, SplitCriterion, order_boxes,
     order_boxes_by_node_ids,
 };
 use boxgrasp::math::Vec3;
@@ -60,8 +60,8 @@ impl DecompositionArgs {
                 FitArg::MinVolume => Fit::MinVolume,
             },
             criterion: match self.criterion {
-                CriterionArg::Volume => Criterion::Volume,
-                CriterionArg::Area => Criterion::Area,
+                CriterionArg::Volume => SplitCriterion::Volume,
+                CriterionArg::Area => SplitCriterion::Area,
             },
             threshold: self.threshold,
             min_points: self.min_points,

@@ -5,7 +5,9 @@ use std::path::PathBuf;
 use anyhow::Context;
 use boxgrasp::input::Object;
 use boxgrasp::output::{self, ObjectRecord, PlanFile};
-use boxgrasp::simulation::{BodyKind, Criterion, PhysicsEngine, Tally, TrialResult, TrialSettings};
+use boxgrasp::simulation::{
+    BodyKind, PhysicsEngine, SuccessCriterion, Tally, TrialResult, TrialSettings,
+};
 use boxgrasp_sim::RapierEngine;
 use serde::Serialize;
 
@@ -65,13 +67,13 @@ struct TrialRecord<'a> {
 /// The success share of one criterion.
 #[derive(Serialize)]
 pub struct Summary {
-    pub criterion: Criterion,
+    pub criterion: SuccessCriterion,
     #[serde(flatten)]
     pub tally: Tally,
     pub success_rate: f64,
 }
 
-pub fn summaries(results: &[TrialResult], criteria: &[Criterion]) -> Vec<Summary> {
+pub fn summaries(results: &[TrialResult], criteria: &[SuccessCriterion]) -> Vec<Summary> {
     criteria
         .iter()
         .map(|&criterion| {
@@ -90,7 +92,7 @@ struct ResultsFile<'a> {
     /// `mesh` or `hulls`.
     body: BodyKind,
     object_mass_kg: f64,
-    criteria: Vec<Criterion>,
+    criteria: Vec<SuccessCriterion>,
     summary: Vec<Summary>,
     trials: Vec<TrialRecord<'a>>,
 }

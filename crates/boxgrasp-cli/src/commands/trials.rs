@@ -6,7 +6,7 @@ use std::io::IsTerminal;
 
 use boxgrasp::math::{Pose, Quat, Vec3};
 use boxgrasp::output::GraspRecord;
-use boxgrasp::simulation::{BodyKind, Criterion};
+use boxgrasp::simulation::{BodyKind, SuccessCriterion};
 use boxgrasp_sim::TrialBatch;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
@@ -16,18 +16,18 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 ///
 /// # Errors
 /// An unknown name.
-pub fn parse_criteria(flag: &str, names: &[String]) -> anyhow::Result<Vec<Criterion>> {
+pub fn parse_criteria(flag: &str, names: &[String]) -> anyhow::Result<Vec<SuccessCriterion>> {
     let mut criteria = Vec::new();
     for name in names.iter().flat_map(|n| n.split(',')) {
         let found = match name.trim() {
-            "all" => Criterion::ALL.to_vec(),
+            "all" => SuccessCriterion::ALL.to_vec(),
             "both" => {
                 eprintln!("warning: {flag} both is now release,lift (authors is a third)");
-                vec![Criterion::Release, Criterion::Lift]
+                vec![SuccessCriterion::Release, SuccessCriterion::Lift]
             }
             other => {
                 let (criterion, alias) =
-                    Criterion::parse(other).map_err(|e| anyhow::anyhow!("{flag}: {e}"))?;
+                    SuccessCriterion::parse(other).map_err(|e| anyhow::anyhow!("{flag}: {e}"))?;
                 if alias {
                     eprintln!(
                         "warning: {flag} {other} is the old name of `release` (the authors' \

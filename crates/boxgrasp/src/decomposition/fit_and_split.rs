@@ -6,7 +6,7 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::best_cut::best_cut;
-use super::{Criterion, DecomposeParams, Fit};
+use super::{DecomposeParams, Fit, SplitCriterion};
 use crate::error::{Error, Result};
 use crate::geometry::{OrientedBox, min_volume_box, min_volume_box_bound, pca_box};
 use crate::math::{Real, Vec3, lower_corner, upper_corner};
@@ -172,7 +172,7 @@ fn split(
     let local: Vec<Vec3> =
         node.indices.iter().map(|&i| box_from_world.transform_point(points[i as usize])).collect();
     let cut = best_cut(&local, params.min_points, params.cut_cost)?;
-    if params.criterion == Criterion::Area && cut.cost >= params.threshold * cut.face_area {
+    if params.criterion == SplitCriterion::Area && cut.cost >= params.threshold * cut.face_area {
         return None;
     }
     let second_count = node.indices.len() - cut.first_count;
@@ -219,7 +219,7 @@ fn split(
     if v1 < params.min_volume_m3 || v2 < params.min_volume_m3 {
         return None;
     }
-    if params.criterion == Criterion::Volume
+    if params.criterion == SplitCriterion::Volume
         && v1 + v2 >= params.threshold * node.oriented_box.volume()
     {
         return None;

@@ -16,7 +16,7 @@ pub enum Fit {
 /// When a split is accepted.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
-pub enum Criterion {
+pub enum SplitCriterion {
     /// `(V1 + V2) / V < t`: the paper's text.
     #[default]
     Volume,
@@ -42,7 +42,7 @@ pub enum CutCost {
 #[derive(Clone, Debug, PartialEq)]
 pub struct DecomposeParams {
     pub fit: Fit,
-    pub criterion: Criterion,
+    pub criterion: SplitCriterion,
     /// Threshold `t` in (0, 1].
     pub threshold: f64,
     /// A cut is not considered when a side would hold fewer points than this.
@@ -59,7 +59,7 @@ impl Default for DecomposeParams {
     fn default() -> Self {
         Self {
             fit: Fit::MinVolume,
-            criterion: Criterion::Volume,
+            criterion: SplitCriterion::Volume,
             threshold: 0.9,
             min_points: 3,
             min_volume_m3: 1e-5,
@@ -73,7 +73,7 @@ impl DecomposeParams {
     /// The paper's settings as the authors ran them (Table I): PCA boxes, the `area` criterion,
     /// t = 0.9, at least 3 points a side, children of at least 1e-5 m^3.
     pub fn paper() -> Self {
-        Self { fit: Fit::Pca, criterion: Criterion::Area, ..Self::default() }
+        Self { fit: Fit::Pca, criterion: SplitCriterion::Area, ..Self::default() }
     }
 
     /// Check the ranges.

@@ -3,7 +3,7 @@
 
 use crate::decomposition::DecomposeParams;
 use crate::evaluation::Row;
-use crate::simulation::Criterion;
+use crate::simulation::SuccessCriterion;
 
 /// Which settings an evaluation plans with.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -65,7 +65,7 @@ pub fn paper_comparison(rows: &[Row]) -> String {
             .find(|r| {
                 r.object == object
                     && r.method.as_str() == method
-                    && r.criterion == Criterion::Authors
+                    && r.criterion == SuccessCriterion::Authors
             })
             .map(|r| 100.0 * r.success_rate)
     };

@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::planning::Method;
-use crate::simulation::{BodyKind, Criterion, Tally, TrialResult};
+use crate::simulation::{BodyKind, SuccessCriterion, Tally, TrialResult};
 
 /// One row of Table I: one object, method and criterion.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -15,7 +15,7 @@ pub struct Row {
     pub body: BodyKind,
     pub object_mass_kg: f64,
     pub method: Method,
-    pub criterion: Criterion,
+    pub criterion: SuccessCriterion,
     pub poses: usize,
     pub successes: usize,
     pub invalid: usize,
@@ -29,7 +29,7 @@ pub struct Row {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Average {
     pub method: Method,
-    pub criterion: Criterion,
+    pub criterion: SuccessCriterion,
     pub objects: usize,
     pub success_rate: f64,
 }
@@ -42,7 +42,7 @@ pub fn rows_of(
     body: (BodyKind, f64),
     method: Method,
     results: &[TrialResult],
-    criteria: &[Criterion],
+    criteria: &[SuccessCriterion],
 ) -> Vec<Row> {
     criteria
         .iter()
@@ -66,7 +66,7 @@ pub fn rows_of(
 }
 
 /// Mean over objects of each method and criterion's success rate (0 over no objects).
-pub fn averages(rows: &[Row], methods: &[Method], criteria: &[Criterion]) -> Vec<Average> {
+pub fn averages(rows: &[Row], methods: &[Method], criteria: &[SuccessCriterion]) -> Vec<Average> {
     let mut out = Vec::new();
     for &method in methods {
         for &criterion in criteria {
@@ -89,14 +89,14 @@ pub fn table_markdown(
     rows: &[Row],
     average: &[Average],
     methods: &[Method],
-    criteria: &[Criterion],
+    criteria: &[SuccessCriterion],
 ) -> String {
     // After each `authors` column, its ejected successes in a column of their own.
-    let columns: Vec<(Method, Criterion, bool)> = methods
+    let columns: Vec<(Method, SuccessCriterion, bool)> = methods
         .iter()
         .flat_map(|&m| {
             criteria.iter().flat_map(move |&c| {
-                let ejected = (c == Criterion::Authors).then_some((m, c, true));
+                let ejected = (c == SuccessCriterion::Authors).then_some((m, c, true));
                 std::iter::once((m, c, false)).chain(ejected)
             })
         })
@@ -164,7 +164,7 @@ mod tests {
             body: BodyKind::Mesh,
             object_mass_kg: 0.1,
             method,
-            criterion: Criterion::Release,
+            criterion: SuccessCriterion::Release,
             poses,
             successes,
             invalid: 1,
@@ -181,11 +181,11 @@ mod tests {
             row("cup", Method::Surface, 0, 5),
         ];
         let methods = [Method::Mvbb, Method::Surface];
-        let avg = averages(&rows, &methods, &[Criterion::Release]);
+        let avg = averages(&rows, &methods, &[SuccessCriterion::Release]);
         assert!((avg[0].success_rate - 0.625).abs() < 1e-12);
         assert_eq!(avg[0].objects, 2);
         assert_eq!(avg[1].success_rate, 0.0);
-        let md = table_markdown(&rows, &avg, &methods, &[Criterion::Release]);
+        let md = table_markdown(&rows, &avg, &methods, &[SuccessCriterion::Release]);
         assert!(md.contains("| cup | 50.00% (1/2, 1 invalid) | 0.00% (0/5, 1 invalid) |"), "{md}");
         assert!(md.contains("| pot | 75.00% (3/4, 1 invalid) | - |"), "{md}");
         assert!(md.contains("**62.50%**"), "{md}");
@@ -194,11 +194,11 @@ mod tests {
     #[test]
     fn authors_rows_get_an_ejected_column_and_the_papers_numbers() {
         let mut cup = row("cup", Method::Mvbb, 21, 40);
-        cup.criterion = Criterion::Authors;
+        cup.criterion = SuccessCriterion::Authors;
         cup.ejected_successes = 5;
         let rows = [cup];
-        let avg = averages(&rows, &[Method::Mvbb], &[Criterion::Authors]);
-        let md = table_markdown(&rows, &avg, &[Method::Mvbb], &[Criterion::Authors]);
+        let avg = averages(&rows, &[Method::Mvbb], &[SuccessCriterion::Authors]);
+        let md = table_markdown(&rows, &avg, &[Method::Mvbb], &[SuccessCriterion::Authors]);
         assert!(md.contains("| object | mvbb (authors) | mvbb (authors): ejected |"), "{md}");
         assert!(md.contains("| cup | 52.50% (21/40, 1 invalid) | 5 of 21 |"), "{md}");
         let paper = paper_comparison(&rows);
@@ -214,12 +214,12 @@ mod tests {
             (BodyKind::Hulls, 0.2),
             Method::Surface,
             &[],
-            &[Criterion::Authors, Criterion::Lift],
+            &[SuccessCriterion::Authors, SuccessCriterion::Lift],
         );
         assert_eq!(rows.len(), 2);
         assert_eq!(
             (rows[1].criterion, rows[1].poses, rows[1].success_rate),
-            (Criterion::Lift, 0, 0.0)
+            (SuccessCriterion::Lift, 0, 0.0)
         );
         let json = serde_json::to_string(&rows[0]).unwrap();
         assert!(

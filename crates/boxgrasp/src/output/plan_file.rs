@@ -9,7 +9,7 @@ use crate::decomposition::BoxNode;
 use crate::input::{Object, Units};
 use crate::math::{Real, mat3_rows};
 use crate::planning::Grasp;
-use crate::simulation::{Criterion, CriterionResult, Outcome, TrialResult};
+use crate::simulation::{CriterionResult, Outcome, SuccessCriterion, TrialResult};
 
 /// What identifies the object a file was made from.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -107,7 +107,7 @@ pub struct GraspTrial {
 /// One criterion's outcome of a trial.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CriterionOutcome {
-    pub criterion: Criterion,
+    pub criterion: SuccessCriterion,
     pub outcome: Outcome,
 }
 
@@ -121,8 +121,8 @@ impl GraspTrial {
         let (max_displacement_m, max_rotation_rad) = lift_limits;
         let score = |c: &CriterionResult| match (c.criterion, c.outcome) {
             (_, Outcome::Failure | Outcome::Invalid) => 0.0,
-            (Criterion::Authors, Outcome::Success) if result.ejected() => 0.0,
-            (Criterion::Lift, Outcome::Success) => {
+            (SuccessCriterion::Authors, Outcome::Success) if result.ejected() => 0.0,
+            (SuccessCriterion::Lift, Outcome::Success) => {
                 let moved = (c.displacement_m / max_displacement_m)
                     .max(c.rotation_rad / max_rotation_rad)
                     .clamp(0.0, 1.0);
@@ -189,7 +189,7 @@ pub struct PlanFile {
 mod tests {
     use super::*;
 
-    fn result(outcomes: &[(Criterion, Outcome, f64)], ejected: bool) -> TrialResult {
+    fn result(outcomes: &[(SuccessCriterion, Outcome, f64)], ejected: bool) -> TrialResult {
         TrialResult {
             early_contact: false,
             after_closing: Some(crate::simulation::ClosingState {
@@ -219,10 +219,10 @@ mod tests {
 
     #[test]
     fn quality_is_the_mean_score_of_the_criteria_run() {
-        use Criterion::{Authors, Lift, Release};
         use Outcome::{Failure, Invalid, Success};
+        use SuccessCriterion::{Authors, Lift, Release};
         let limits = (0.02, 15f64.to_radians());
-        let q = |outcomes: &[(Criterion, Outcome, f64)], ejected| {
+        let q = |outcomes: &[(SuccessCriterion, Outcome, f64)], ejected| {
             GraspTrial::of(&result(outcomes, ejected), limits).quality
         };
         let all = [(Authors, Success, 0.0), (Release, Success, 0.0), (Lift, Success, 0.0)];
