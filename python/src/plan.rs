@@ -128,7 +128,7 @@ impl Plan {
     /// --grasps`).
     fn to_json(&self) -> PyResult<String> {
         let file =
-            boxgrasp::planning::plan_file(&self.object, &self.hand, &self.params, &self.inner);
+            boxgrasp::output::PlanFile::of(&self.object, &self.hand, &self.params, &self.inner);
         serde_json::to_string_pretty(&file)
             .map(|json| json + "\n")
             .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))

@@ -170,16 +170,9 @@ pub fn simulate(
     threads: Option<usize>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<Simulation> {
-    if obj.inner.fingerprint() != plan.object.fingerprint() {
-        return Err(PyValueError::new_err(format!(
-            "the plan was made on another object ({}, fingerprint {}; this is {}, fingerprint {}): \
-             plan on this object",
-            plan.object.source,
-            plan.object.fingerprint(),
-            obj.inner.source,
-            obj.inner.fingerprint()
-        )));
-    }
+    boxgrasp::output::ObjectRecord::of(&plan.object)
+        .check_same_object(&obj.inner, "the plan")
+        .or_py()?;
     let criteria = self::criteria(&criteria)?;
     let body = match body {
         None => None,

@@ -1,21 +1,11 @@
-//! Trial outcomes by pose id: the plain input that colours hand poses. The CLI fills it from the
-//! simulator's results file, so this crate does not depend on that file's schema.
+//! Trial outcomes by pose id: the plain input that colours hand poses, with the core's one
+//! [`Outcome`] type. The CLI fills it from the simulator's results file.
 
 use std::collections::BTreeMap;
 
 use boxgrasp::output::PlanFile;
-use boxgrasp::simulation::{self, SuccessCriterion, TrialResult};
-
-/// What a physics trial of one pose concluded.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Outcome {
-    /// The hand held the object.
-    Success,
-    /// The object slipped or was pushed away.
-    Failure,
-    /// The trial itself was unusable (NaN, explosion): neither success nor failure.
-    Invalid,
-}
+pub use boxgrasp::simulation::Outcome;
+use boxgrasp::simulation::{SuccessCriterion, TrialResult};
 
 /// Outcomes keyed by grasp (pose) id, as in the grasps file.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -46,16 +36,6 @@ impl PoseOutcomes {
     }
 }
 
-impl From<simulation::Outcome> for Outcome {
-    fn from(outcome: simulation::Outcome) -> Self {
-        match outcome {
-            simulation::Outcome::Success => Outcome::Success,
-            simulation::Outcome::Failure => Outcome::Failure,
-            simulation::Outcome::Invalid => Outcome::Invalid,
-        }
-    }
-}
-
 impl PoseOutcomes {
     /// The outcomes of `criterion` of trials run on `plan.grasps` (in that order, as
     /// `boxgrasp simulate` runs them); trials without that criterion are left out.
@@ -68,7 +48,7 @@ impl PoseOutcomes {
             .grasps
             .iter()
             .zip(results)
-            .filter_map(|(grasp, result)| Some((grasp.id, result.get(criterion)?.outcome.into())))
+            .filter_map(|(grasp, result)| Some((grasp.id, result.get(criterion)?.outcome)))
             .collect();
         Self { by_pose_id }
     }

@@ -7,7 +7,7 @@ use boxgrasp::decomposition::{BoxNode, Decomposition};
 use boxgrasp::geometry::OrientedBox;
 use boxgrasp::hand::{HandBox, HandModel};
 use boxgrasp::input::Object;
-use boxgrasp::math::{Mat3, Pose, Quat, Vec3};
+use boxgrasp::math::{Pose, Vec3};
 use boxgrasp::output::{BoxRecord, GraspRecord, PlanFile};
 use boxgrasp::planning::Plan;
 
@@ -150,16 +150,7 @@ impl Scene {
     /// The plan file was made from another object (fingerprint differs), a grasp names a box
     /// that is not in the file, or a rotation or quaternion in the file is not a rotation.
     pub fn from_plan_file(object: &Object, plan: &PlanFile, hand: &HandModel) -> Result<Self> {
-        let fingerprint = object.fingerprint();
-        if plan.object.fingerprint != fingerprint {
-            return Err(Error::Input {
-                message: format!(
-                    "the grasps file was made from {} (fingerprint {}), not from {} (fingerprint \
-                     {}): plan this object again or render the object the file was made from",
-                    plan.object.source, plan.object.fingerprint, object.source, fingerprint
-                ),
-            });
-        }
+        plan.object.check_same_object(object, "the grasps file")?;
         let boxes = plan.boxes.iter().map(scene_box).collect::<Result<Vec<_>>>()?;
         let box_ids: HashSet<usize> = boxes.iter().map(|b| b.id).collect();
         let mut poses = Vec::with_capacity(plan.grasps.len());
@@ -225,54 +216,17 @@ impl Scene {
     }
 }
 
-/// A box of a plan file as an oriented box.
+/// A box of a plan file as a scene box.
 fn scene_box(record: &BoxRecord) -> Result<SceneBox> {
-    let r = record.rotation;
-    let rotation = Mat3::from_cols(
-        Vec3::new(r[0][0], r[1][0], r[2][0]),
-        Vec3::new(r[0][1], r[1][1], r[2][1]),
-        Vec3::new(r[0][2], r[1][2], r[2][2]),
-    );
-    let orthonormal = (rotation.transpose() * rotation - Mat3::IDENTITY)
-        .to_cols_array()
-        .iter()
-        .all(|v| v.abs() < 1e-6);
-    let half_extents = Vec3::from_array(record.half_extents);
-    if !orthonormal || rotation.determinant() < 0.0 || !half_extents.is_finite() {
-        return Err(Error::Input {
-            message: format!(
-                "box {} of the grasps file has a rotation that is not a rotation or bad half \
-                 extents: the file is corrupt; write it again with `boxgrasp plan`",
-                record.id
-            ),
-        });
-    }
-    let world_from_box = Pose::from_axes(rotation, Vec3::from_array(record.center));
-    Ok(SceneBox {
-        id: record.id,
-        oriented_box: OrientedBox { world_from_box, half_extents },
-        selected: false,
-    })
+    Ok(SceneBox { id: record.id, oriented_box: record.oriented_box()?, selected: false })
 }
 
 /// A grasp of a plan file as a pose.
 fn scene_pose(record: &GraspRecord) -> Result<ScenePose> {
-    let [x, y, z, w] = record.quat_xyzw;
-    let quat = Quat::from_xyzw(x, y, z, w);
-    let position = Vec3::from_array(record.position);
-    if !(quat.length() - 1.0).abs().lt(&1e-3) || !position.is_finite() {
-        return Err(Error::Input {
-            message: format!(
-                "grasp {} of the grasps file has a quaternion that is not of unit length or a \
-                 non-finite position: the file is corrupt; write it again with `boxgrasp plan`",
-                record.id
-            ),
-        });
-    }
     Ok(ScenePose {
         id: record.id,
         box_id: record.box_id,
-        object_from_hand: Pose::new(quat, position),
+        object_from_hand: record.object_from_hand()?,
         outcome: None,
     })
 }

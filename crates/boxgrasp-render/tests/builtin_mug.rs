@@ -5,7 +5,8 @@ mod common;
 
 use boxgrasp::hand::load_hand;
 use boxgrasp::input::{LoadOptions, load};
-use boxgrasp::planning::{PlanParams, plan, plan_file};
+use boxgrasp::output::PlanFile;
+use boxgrasp::planning::{PlanParams, plan};
 use boxgrasp_render::{ImageFormat, Scene, View, render_figure, scene_glb_bytes};
 use common::{count_pixels, decode_png};
 
@@ -21,7 +22,7 @@ fn the_builtin_mug_plan_as_figures_and_scene() {
     assert!(scene.boxes.iter().any(|b| b.selected));
 
     // Drawing from the plan file gives the same scene.
-    let file = plan_file(&object, &hand, &params, &planned);
+    let file = PlanFile::of(&object, &hand, &params, &planned);
     let from_file = Scene::from_plan_file(&object, &file, &hand).unwrap();
     assert_eq!(from_file.boxes.len(), scene.boxes.len());
     assert_eq!(

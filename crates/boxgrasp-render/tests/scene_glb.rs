@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 use boxgrasp::decomposition::BoxNode;
 use boxgrasp::input::{Object, Units};
 use boxgrasp::math::Vec3;
-use boxgrasp::output::{BoxRecord, GraspRecord, HandRecord, ObjectRecord, PlanFile};
+use boxgrasp::output::{BoxRecord, GraspRecord, HandRecord, ObjectRecord, OutputFile, PlanFile};
 use boxgrasp::planning::Grasp;
 use boxgrasp_render::{Error, PoseOutcomes, Scene, scene_glb_bytes, write_scene_glb};
 use common::{mug_scene, softhand_paper};
@@ -194,10 +194,11 @@ fn plan_file(object: &Object, scene: &Scene) -> PlanFile {
                 x_t_m: 0.0,
                 alpha_t_rad: 0.0,
             };
-            GraspRecord::of(&grasp, Value::Null)
+            GraspRecord::of(&grasp, scene.poses.len())
         })
         .collect();
     PlanFile {
+        schema_version: PlanFile::SCHEMA_VERSION,
         boxgrasp_version: "test".into(),
         object: ObjectRecord::of(object),
         hand: HandRecord { name: "softhand-paper".into(), frame: String::new() },

@@ -16,6 +16,10 @@ pub enum Error {
     /// A file was read but its content is not valid for its format.
     #[error("{path}: {message}")]
     Format { path: PathBuf, message: String },
+    /// A file boxgrasp wrote and reads back (grasps, results) is not usable: another version, a
+    /// corrupt value. The message names the file when it is known.
+    #[error("{message}")]
+    File { message: String },
     /// The object is unusable (too few points, degenerate, wrong units...).
     #[error("{object}: {message}")]
     Object { object: String, message: String },

@@ -21,6 +21,7 @@ use crate::math::Pose;
     Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize, Default,
 )]
 #[serde(rename_all = "lowercase")]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum SuccessCriterion {
     /// How the authors scored Table I: at the end of closing, table still there, the speed of
     /// the object frame's origin (the centre of its support face) is above 0 and below
@@ -88,6 +89,7 @@ impl std::fmt::Display for SuccessCriterion {
 /// What the object's rigid body is made of.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum BodyKind {
     /// Convex parts of the object's triangle mesh (VHACD), weighed from the closed mesh.
     Mesh,
@@ -130,11 +132,15 @@ impl Default for TrialSettings {
     }
 }
 
-/// How one criterion ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+/// How one criterion of a trial ended: the one outcome type of the trial, its files and its
+/// figures (ordered success first, so a figure draws failures over successes).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum Outcome {
+    /// The hand held the object.
     Success,
+    /// The object slipped or was pushed away.
     Failure,
     /// The simulation itself went wrong (NaN, a body too fast, deep penetration): neither a
     /// success nor a failure, and counted apart.
@@ -156,6 +162,7 @@ mod measured {
 
 /// The result of one criterion of one trial.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct CriterionResult {
     pub criterion: SuccessCriterion,
     pub outcome: Outcome,
@@ -185,6 +192,7 @@ impl CriterionResult {
 
 /// The object at the end of closing (t = 3 s), what separates the criteria.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ClosingState {
     /// Speed of the object frame's origin (the centre of its support face), m/s: what the
     /// authors' rule reads.
@@ -200,6 +208,7 @@ pub struct ClosingState {
 
 /// The result of one trial: one entry per requested criterion.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct TrialResult {
     /// The hand touched the object within the first 10 ms (the trial fails).
     pub early_contact: bool,
@@ -265,6 +274,7 @@ pub struct Prepared<S> {
 
 /// Counts of one criterion over many trials.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Tally {
     pub poses: usize,
     pub successes: usize,

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use boxgrasp::decomposition::{Decomposition, decompose};
-use boxgrasp::output::{self, BoxRecord, ObjectRecord};
+use boxgrasp::output::{self, DecomposeFile};
 
 use super::decomposition_args::{BoxOrderArg, DecompositionArgs, parse_box_order};
 use super::object::ObjectArgs;
@@ -30,22 +30,6 @@ pub struct Args {
     /// `-` for stdout (the table then goes to stderr).
     #[arg(long, value_name = "PATH.glb|-")]
     pub scene: Option<PathBuf>,
-}
-
-/// The JSON `decompose` writes.
-#[derive(serde::Serialize)]
-struct DecomposeFile {
-    boxgrasp_version: &'static str,
-    object: ObjectRecord,
-    /// Number of points decomposed.
-    points: usize,
-    fit: boxgrasp::decomposition::Fit,
-    criterion: boxgrasp::decomposition::SplitCriterion,
-    threshold: f64,
-    /// The box of all points, before splitting.
-    root: BoxRecord,
-    /// The leaves, in the chosen order.
-    boxes: Vec<BoxRecord>,
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
@@ -86,28 +70,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         say(&table);
         return Ok(());
     };
-    let root = boxgrasp::decomposition::BoxNode {
-        node_id: 0,
-        parent: None,
-        depth: 0,
-        oriented_box: decomposition.root,
-        point_indices: Vec::new(),
-    };
-    let file = DecomposeFile {
-        boxgrasp_version: env!("CARGO_PKG_VERSION"),
-        object: ObjectRecord::of(object),
-        points: object.points.len(),
-        fit: params.fit,
-        criterion: params.criterion,
-        threshold: params.threshold,
-        root: BoxRecord { point_count: object.points.len(), ..BoxRecord::of(0, &root, false) },
-        boxes: decomposition
-            .leaves
-            .iter()
-            .enumerate()
-            .map(|(id, node)| BoxRecord::of(id, node, args.indices))
-            .collect(),
-    };
+    let file = DecomposeFile::of(object, &decomposition, &params, args.indices);
     let json = output::to_json_pretty(path, &file)?;
     output::write_file_or_stdout(path, json.as_bytes())?;
     say(&table);

@@ -5,14 +5,13 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use boxgrasp::evaluation::{Average, Protocol, Row, averages, paper_comparison, table_markdown};
+use boxgrasp::evaluation::{Protocol, averages, paper_comparison, table_markdown};
 use boxgrasp::hand;
 use boxgrasp::input::UpAxis;
-use boxgrasp::output;
+use boxgrasp::output::{self, TableFile};
 use boxgrasp::planning::{Method, PlanParams};
 use boxgrasp::simulation::{PhysicsEngine, TrialSettings};
 use boxgrasp_sim::RapierEngine;
-use serde::Serialize;
 
 use super::decomposition_args::DecompositionArgs;
 use super::object::{ObjectArgs, UnitsArg, parse_up};
@@ -119,17 +118,6 @@ impl MethodArg {
     }
 }
 
-#[derive(Serialize)]
-struct TableFile<'a> {
-    boxgrasp_version: &'static str,
-    hand: &'a str,
-    protocol: Protocol,
-    seed: u64,
-    rows: &'a [Row],
-    average: &'a [Average],
-    seconds: f64,
-}
-
 pub fn run(args: Args) -> anyhow::Result<()> {
     let start = std::time::Instant::now();
     let hand = hand::load_hand(&args.hand)?;
@@ -218,15 +206,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         print!("{text}")
     }
     if let Some(dir) = &args.out {
-        let file = TableFile {
-            boxgrasp_version: env!("CARGO_PKG_VERSION"),
-            hand: &hand.name,
-            protocol,
-            seed: args.seed,
-            rows: &rows,
-            average: &average,
-            seconds,
-        };
+        let file = TableFile::new(&hand.name, protocol, args.seed, (rows, average), seconds);
         if to_stdout {
             let json = output::to_json_pretty(dir, &file)?;
             return Ok(output::write_file_or_stdout(dir, json.as_bytes())?);

@@ -97,7 +97,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let params = args.params();
     let plan = planning::plan(object, &hand, &params)
         .with_context(|| format!("planning grasps of {}", object.source))?;
-    let file = planning::plan_file(object, &hand, &params, &plan);
+    let file = boxgrasp::output::PlanFile::of(object, &hand, &params, &plan);
     if let Some(path) = &args.scene {
         let scene = boxgrasp_render::Scene::from_plan(object, &plan, &hand);
         boxgrasp_render::write_scene_glb(path, &scene)?;

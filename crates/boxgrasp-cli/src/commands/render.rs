@@ -1,7 +1,7 @@
 //! `boxgrasp render`: draw an object, its boxes and hand poses as a figure (PNG, SVG) or a 3D
 //! scene (glTF binary).
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::Context;
 use boxgrasp::decomposition::decompose;
@@ -113,7 +113,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut plan_file = None;
     let mut scene = match &args.grasps {
         Some(path) => {
-            let plan = read_plan_file(path)?;
+            let plan: PlanFile = output::read_output_file(path)?;
             let hand = super::trials::hand_of_plan(args.hand.as_deref(), &plan)
                 .with_context(|| format!("cannot draw the hand poses of {}", path.display()))?;
             let scene = Scene::from_plan_file(object, &plan, &hand)
@@ -178,16 +178,4 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         scene.poses.len()
     );
     Ok(())
-}
-
-/// Read a grasps file of `boxgrasp plan`.
-fn read_plan_file(path: &Path) -> anyhow::Result<PlanFile> {
-    let text = String::from_utf8(boxgrasp::input::read_file(path)?)
-        .with_context(|| format!("{}: cannot read the grasps file", path.display()))?;
-    serde_json::from_str(&text).map_err(super::trials::clipped).with_context(|| {
-        format!(
-            "{}: not a grasps file of `boxgrasp plan` (write one with `boxgrasp plan --out`)",
-            path.display()
-        )
-    })
 }

@@ -3,13 +3,9 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use boxgrasp::input::Object;
-use boxgrasp::output::{self, ObjectRecord, PlanFile};
-use boxgrasp::simulation::{
-    BodyKind, PhysicsEngine, SuccessCriterion, Tally, TrialResult, TrialSettings,
-};
+use boxgrasp::output::{self, PlanFile, ResultsFile, Summary, TrialSetup};
+use boxgrasp::simulation::{PhysicsEngine, TrialSettings};
 use boxgrasp_sim::RapierEngine;
-use serde::Serialize;
 
 use super::object::ObjectArgs;
 use super::trials::{self, BodyArg};
@@ -53,79 +49,6 @@ pub struct Args {
     pub scene: Option<PathBuf>,
 }
 
-/// One trial beside its pose.
-#[derive(Serialize)]
-struct TrialRecord<'a> {
-    grasp_id: usize,
-    box_id: Option<usize>,
-    position: [f64; 3],
-    quat_xyzw: [f64; 4],
-    #[serde(flatten)]
-    result: &'a TrialResult,
-}
-
-/// The success share of one criterion.
-#[derive(Serialize)]
-pub struct Summary {
-    pub criterion: SuccessCriterion,
-    #[serde(flatten)]
-    pub tally: Tally,
-    pub success_rate: f64,
-}
-
-pub fn summaries(results: &[TrialResult], criteria: &[SuccessCriterion]) -> Vec<Summary> {
-    criteria
-        .iter()
-        .map(|&criterion| {
-            let tally = Tally::of(results, criterion);
-            Summary { criterion, tally, success_rate: tally.success_rate() }
-        })
-        .collect()
-}
-
-#[derive(Serialize)]
-struct ResultsFile<'a> {
-    boxgrasp_version: &'static str,
-    object: ObjectRecord,
-    hand: &'a str,
-    method: &'a str,
-    /// `mesh` or `hulls`.
-    body: BodyKind,
-    object_mass_kg: f64,
-    criteria: Vec<SuccessCriterion>,
-    summary: Vec<Summary>,
-    trials: Vec<TrialRecord<'a>>,
-}
-
-/// Refuse a grasps file made from another object.
-///
-/// # Errors
-/// The fingerprint or the bounds differ.
-pub fn check_same_object(plan: &PlanFile, object: &Object) -> anyhow::Result<()> {
-    let here = ObjectRecord::of(object);
-    if plan.object.fingerprint != here.fingerprint {
-        anyhow::bail!(
-            "the grasps were planned on another object (fingerprint {} from {}, this object \
-             is {}): plan again on this object with `boxgrasp plan`",
-            plan.object.fingerprint,
-            plan.object.source,
-            here.fingerprint
-        );
-    }
-    let scale = (here.bounds_max[0] - here.bounds_min[0]).abs().max(1e-9);
-    let close =
-        |a: [f64; 3], b: [f64; 3]| a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-6 * scale);
-    if !close(plan.object.bounds_min, here.bounds_min)
-        || !close(plan.object.bounds_max, here.bounds_max)
-    {
-        anyhow::bail!(
-            "the grasps file's object bounds differ from this object's (read with other \
-             --units or --up?): plan again on this object"
-        );
-    }
-    Ok(())
-}
-
 pub fn run(args: Args) -> anyhow::Result<()> {
     let to_stdout = |p: &Option<PathBuf>| p.as_deref().is_some_and(output::is_stdout);
     if to_stdout(&args.out) && to_stdout(&args.scene) {
@@ -146,17 +69,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(path) = &args.out {
         output::reserve(path)?;
     }
-    let text = String::from_utf8(boxgrasp::input::read_file(&args.grasps)?)
-        .with_context(|| format!("{}: cannot read the grasps file", args.grasps.display()))?;
-    let plan: PlanFile =
-        serde_json::from_str(&text).map_err(trials::clipped).with_context(|| {
-            format!("{}: not a grasps file written by `boxgrasp plan`", args.grasps.display())
-        })?;
+    let plan: PlanFile = output::read_output_file(&args.grasps)?;
     let loaded = args.object.load()?;
     let object = &loaded.object;
-    check_same_object(&plan, object)?;
+    plan.object.check_same_object(object, "the grasps file")?;
     let hand = trials::hand_of_plan(args.hand.as_deref(), &plan)?;
-    let poses = plan.grasps.iter().map(trials::grasp_pose).collect::<anyhow::Result<Vec<_>>>()?;
+    let poses = plan
+        .poses()
+        .with_context(|| format!("{}: a pose of the grasps file", args.grasps.display()))?;
     let criteria = trials::parse_criteria("--criterion", &args.criterion)?;
     let settings = TrialSettings {
         criteria: criteria.clone(),
@@ -177,7 +97,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         boxgrasp_sim::run_trials(&engine, &prepared.scene, &poses, batch)
     })?;
     let elapsed = start.elapsed().as_secs_f64();
-    let summary = summaries(&results, &criteria);
+    let summary = Summary::of(&results, &criteria);
     let body = &prepared.scene.object;
     say!(
         "{} trials of {} ({} poses, hand {}, object {:.0} g in {} convex parts of its {}) in \
@@ -222,7 +142,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let mut updated = plan.clone();
         for (g, result) in updated.grasps.iter_mut().zip(&results) {
             let trial = output::GraspTrial::of(result, limits);
-            g.moveit_grasp["grasp_quality"] = serde_json::json!(trial.quality);
+            g.moveit_grasp.grasp_quality = trial.quality;
             g.trial = Some(trial);
         }
         // Best first; equal qualities keep the planner's order.
@@ -236,28 +156,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         say!("  the results were not written: pass --out PATH to keep them");
     }
     if let Some(path) = &args.out {
-        let file = ResultsFile {
-            boxgrasp_version: env!("CARGO_PKG_VERSION"),
-            object: ObjectRecord::of(object),
+        let setup = TrialSetup {
             hand: &hand.name,
-            method: &plan.method,
             body: body.kind,
             object_mass_kg: body.mass_kg,
-            criteria,
-            summary,
-            trials: plan
-                .grasps
-                .iter()
-                .zip(&results)
-                .map(|(g, result)| TrialRecord {
-                    grasp_id: g.id,
-                    box_id: g.box_id,
-                    position: g.position,
-                    quat_xyzw: g.quat_xyzw,
-                    result,
-                })
-                .collect(),
+            criteria: &criteria,
         };
+        let file = ResultsFile::of(object, &plan, &setup, &results);
         output::write_file_or_stdout(path, output::to_json_pretty(path, &file)?.as_bytes())?;
         if !output::is_stdout(path) {
             say!("wrote {}", path.display());

@@ -4,8 +4,6 @@
 
 use std::io::IsTerminal;
 
-use boxgrasp::math::{Pose, Quat, Vec3};
-use boxgrasp::output::GraspRecord;
 use boxgrasp::simulation::{BodyKind, SuccessCriterion};
 use boxgrasp_sim::TrialBatch;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -67,20 +65,6 @@ impl BodyArg {
     }
 }
 
-/// The pose of a grasp record (`object_from_hand`).
-///
-/// # Errors
-/// A non-finite or zero quaternion, or a non-finite position.
-pub fn grasp_pose(record: &GraspRecord) -> anyhow::Result<Pose> {
-    let [x, y, z, w] = record.quat_xyzw;
-    let q = Quat::from_xyzw(x, y, z, w);
-    let position = Vec3::from_array(record.position);
-    if !q.is_finite() || q.length() < 1e-6 || !position.is_finite() {
-        anyhow::bail!("grasp {}: its pose is not a finite rigid transform", record.id);
-    }
-    Ok(Pose::new(q.normalize(), position))
-}
-
 /// The hand of a grasps file: `--hand` when given, else the built-in the plan names. The name
 /// in a file is never read as a path (a grasps file could name any file on the machine).
 ///
@@ -103,12 +87,6 @@ pub fn hand_of_plan(
         );
     }
     Ok(boxgrasp::hand::load_hand(name)?)
-}
-
-/// A JSON error, which can quote the file (`unknown variant `...``), clipped to 80 characters
-/// of it.
-pub fn clipped(e: serde_json::Error) -> anyhow::Error {
-    anyhow::anyhow!(boxgrasp::input::clip_message(&e.to_string()))
 }
 
 /// A pool of `threads` workers (`None`: one per core).

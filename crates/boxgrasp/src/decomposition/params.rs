@@ -5,6 +5,7 @@ use crate::error::{Error, Result};
 /// Which box fit every node of the decomposition uses.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum Fit {
     /// Principal axes (the paper's fit).
     Pca,
@@ -16,6 +17,7 @@ pub enum Fit {
 /// When a split is accepted.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum SplitCriterion {
     /// `(V1 + V2) / V < t`: the paper's text.
     #[default]

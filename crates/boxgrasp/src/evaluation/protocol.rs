@@ -8,6 +8,7 @@ use crate::simulation::SuccessCriterion;
 /// Which settings an evaluation plans with.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum Protocol {
     /// The defaults of `plan`: the caller's decomposition, 5 boxes x 40 poses.
     #[default]

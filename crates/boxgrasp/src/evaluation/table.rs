@@ -7,6 +7,7 @@ use crate::simulation::{BodyKind, SuccessCriterion, Tally, TrialResult};
 
 /// One row of Table I: one object, method and criterion.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Row {
     pub object: String,
     /// Where the object was read from.
@@ -27,6 +28,7 @@ pub struct Row {
 
 /// The mean over objects of the per-object success rates (as the paper averages).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Average {
     pub method: Method,
     pub criterion: SuccessCriterion,

@@ -5,6 +5,7 @@ use crate::math::Vec3;
 /// The length unit a file was read in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum Units {
     Millimetres,
     Metres,

@@ -1,4 +1,7 @@
-//! Output files: written whole or not at all.
+//! Output files: written whole or not at all, each JSON file with one typed home here
+//! ([`PlanFile`], [`DecomposeFile`], [`ResultsFile`], [`TableFile`], [`SceneFile`]) that carries
+//! its `schema_version` ([`OutputFile`]); with the `schema` feature, [`schemas`] gives their JSON
+//! Schemas (committed in `docs/schema/`).
 
 use std::path::Path;
 
@@ -211,18 +214,33 @@ mod tests {
 }
 
 mod cleanup;
+mod decompose_file;
 mod finite;
 pub mod pcd;
 mod plan_file;
+mod results_file;
 mod scene_file;
+#[cfg(feature = "schema")]
+mod schema;
+mod table_file;
+mod versioned;
 
 pub use cleanup::{discard_reserved, remove_temporary_files_on_signal, reserve};
 pub use finite::{check_finite, to_json_pretty};
+pub use versioned::{OutputFile, parse_output_file, read_output_file};
 
+pub use decompose_file::DecomposeFile;
 pub use plan_file::{
-    BoxRecord, CriterionOutcome, GraspRecord, GraspTrial, HandRecord, ObjectRecord, PlanFile,
+    APPROACH_DESIRED_DISTANCE_M, APPROACH_MIN_DISTANCE_M, BoxRecord, CriterionOutcome, GraspRecord,
+    GraspTrial, HandRecord, MoveitGrasp, MoveitGripperTranslation, MoveitHeader, MoveitPose,
+    MoveitPoseStamped, MoveitQuaternion, MoveitVectorStamped, MoveitXyz, OBJECT_FRAME_ID,
+    ObjectRecord, PlanFile,
 };
+pub use results_file::{ResultsFile, Summary, TrialRecord, TrialSetup};
 pub use scene_file::{
     ClusterRecord, PlaneRecord, PlannedObject, PoseRecord, SceneFile, SceneGraspRecord,
     SceneObjectRecord,
 };
+#[cfg(feature = "schema")]
+pub use schema::schemas;
+pub use table_file::TableFile;

@@ -1,30 +1,42 @@
-//! The JSON files boxgrasp writes and reads back: the boxes of `decompose` and the grasps of
-//! `plan` (read again by `simulate` and `render`). Metres, radians, the object's frame.
+//! The grasps file of `boxgrasp plan` (read again by `simulate` and `render`) and the records
+//! it shares with the other files: the object, a box, a grasp with its ROS `moveit_msgs/Grasp`.
+//! Metres, radians, the object's frame.
 
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+use super::OutputFile;
 use crate::decomposition::BoxNode;
-use crate::input::{Object, Units};
-use crate::math::{Real, mat3_rows};
-use crate::planning::Grasp;
+use crate::error::{Error, Result};
+use crate::geometry::OrientedBox;
+use crate::hand::HandModel;
+use crate::input::Object;
+use crate::math::{Mat3, Pose, Quat, Real, Vec3, mat3_rows};
+use crate::planning::{Grasp, Plan, PlanParams};
 use crate::simulation::{CriterionResult, Outcome, SuccessCriterion, TrialResult};
 
-/// What identifies the object a file was made from.
+/// What identifies the object a file was made from, so that a file is never applied to
+/// another object ([`ObjectRecord::check_same_object`]).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ObjectRecord {
+    /// Where the object was read from: a path, `builtin:NAME`, `<points>` or `<mesh>`.
     pub source: String,
     /// [`Object::fingerprint`]: files are refused for any other object.
     pub fingerprint: String,
+    /// How many points the object has.
     pub points: usize,
+    /// Axis-aligned bounds of the points, metres.
     pub bounds_min: [Real; 3],
+    /// See `bounds_min`.
     pub bounds_max: [Real; 3],
-    pub units_assumed: Units,
+    /// Unit vector pointing up, in the object frame.
     pub up: [Real; 3],
 }
 
 impl ObjectRecord {
+    /// The record of `object`.
     pub fn of(object: &Object) -> Self {
         let (lo, hi) = object.bounds();
         Self {
@@ -33,32 +45,83 @@ impl ObjectRecord {
             points: object.points.len(),
             bounds_min: lo.to_array(),
             bounds_max: hi.to_array(),
-            units_assumed: object.units_assumed,
             up: object.up.to_array(),
         }
+    }
+
+    /// The one check that a file (`what`: "the grasps file", "the results") was made from
+    /// `object`: the same fingerprint (the same points, bit for bit) and the same bounds.
+    ///
+    /// ```
+    /// use boxgrasp::input::{LoadOptions, load};
+    /// use boxgrasp::output::ObjectRecord;
+    /// let mug = load("builtin:mug", &LoadOptions::default())?.object;
+    /// let pot = load("builtin:pot", &LoadOptions::default())?.object;
+    /// let record = ObjectRecord::of(&mug);
+    /// assert!(record.check_same_object(&mug, "the grasps file").is_ok());
+    /// let e = record.check_same_object(&pot, "the grasps file").unwrap_err().to_string();
+    /// assert!(e.contains("fingerprint"), "{e}");
+    /// # Ok::<(), boxgrasp::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// The fingerprint or the bounds differ; the message says to give the object the file was
+    /// made from, or to make the file again on this object.
+    pub fn check_same_object(&self, object: &Object, what: &str) -> Result<()> {
+        let here = ObjectRecord::of(object);
+        let differ =
+            |message: String| Err(Error::Object { object: object.source.clone(), message });
+        if self.fingerprint != here.fingerprint {
+            return differ(format!(
+                "{what} was made from another object ({}, fingerprint {}; this object's \
+                 fingerprint is {}): give the object it was made from, or make it again on \
+                 this object",
+                self.source, self.fingerprint, here.fingerprint
+            ));
+        }
+        let scale = (0..3).map(|i| here.bounds_max[i] - here.bounds_min[i]).fold(1e-9, Real::max);
+        let close = |a: [Real; 3], b: [Real; 3]| {
+            a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-6 * scale)
+        };
+        if !close(self.bounds_min, here.bounds_min) || !close(self.bounds_max, here.bounds_max) {
+            return differ(format!(
+                "{what} names other object bounds than this object's (read with other --units \
+                 or --up?): read the object as it was read then, or make the file again"
+            ));
+        }
+        Ok(())
     }
 }
 
 /// One box, as written by `decompose` and `plan`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct BoxRecord {
     /// Position in the chosen order (0 = first to grasp).
     pub id: usize,
-    /// Breadth-first index of the node in the decomposition tree, and its parent's.
+    /// Breadth-first index of the node in the decomposition tree.
     pub node_id: usize,
+    /// The parent node's `node_id` (`None` for the root).
     pub parent: Option<usize>,
+    /// Depth in the tree (root = 0).
     pub depth: u32,
+    /// Centre, metres.
     pub center: [Real; 3],
     /// Rows of the matrix whose columns are the box axes, longest first.
     pub rotation: [[Real; 3]; 3],
+    /// Half the side along each axis, metres.
     pub half_extents: [Real; 3],
+    /// m^3.
     pub volume: Real,
+    /// Points in the box's node.
     pub point_count: usize,
+    /// The node's point indices (`decompose --indices` only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub point_indices: Option<Vec<u32>>,
 }
 
 impl BoxRecord {
+    /// The record of `node`, `id`-th in the order; its point indices when `with_indices`.
     pub fn of(id: usize, node: &BoxNode, with_indices: bool) -> Self {
         let b = &node.oriented_box;
         Self {
@@ -74,12 +137,178 @@ impl BoxRecord {
             point_indices: with_indices.then(|| node.point_indices.clone()),
         }
     }
+
+    /// The box this record describes: the one decoding of a file's box.
+    ///
+    /// # Errors
+    /// A rotation that is not a rotation (to 1e-6) or non-finite half extents or centre.
+    pub fn oriented_box(&self) -> Result<OrientedBox> {
+        let r = self.rotation;
+        let rotation = Mat3::from_cols(
+            Vec3::new(r[0][0], r[1][0], r[2][0]),
+            Vec3::new(r[0][1], r[1][1], r[2][1]),
+            Vec3::new(r[0][2], r[1][2], r[2][2]),
+        );
+        let orthonormal = (rotation.transpose() * rotation - Mat3::IDENTITY)
+            .to_cols_array()
+            .iter()
+            .all(|v| v.abs() < 1e-6);
+        let half_extents = Vec3::from_array(self.half_extents);
+        let center = Vec3::from_array(self.center);
+        if !orthonormal
+            || rotation.determinant() < 0.0
+            || !half_extents.is_finite()
+            || !center.is_finite()
+        {
+            return Err(Error::File {
+                message: format!(
+                    "box {} has a rotation that is not a rotation, or a non-finite centre or \
+                     half extents: the file is corrupt; write it again",
+                    self.id
+                ),
+            });
+        }
+        Ok(OrientedBox { world_from_box: Pose::from_axes(rotation, center), half_extents })
+    }
+}
+
+/// A ROS `std_msgs/Header`, of which the files fill the frame only.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct MoveitHeader {
+    /// The frame the pose is expressed in (`object`, or a scene's `--frame-id`).
+    pub frame_id: String,
+}
+
+/// A ROS `geometry_msgs/Point` or `Vector3`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct MoveitXyz {
+    /// x, metres (or a unit vector's component).
+    pub x: Real,
+    /// y.
+    pub y: Real,
+    /// z.
+    pub z: Real,
+}
+
+/// A ROS `geometry_msgs/Quaternion`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct MoveitQuaternion {
+    /// x.
+    pub x: Real,
+    /// y.
+    pub y: Real,
+    /// z.
+    pub z: Real,
+    /// w.
+    pub w: Real,
+}
+
+/// A ROS `geometry_msgs/Pose`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct MoveitPose {
+    /// Metres.
+    pub position: MoveitXyz,
+    /// Unit quaternion.
+    pub orientation: MoveitQuaternion,
+}
+
+/// A ROS `geometry_msgs/PoseStamped`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct MoveitPoseStamped {
+    /// Its frame.
+    pub header: MoveitHeader,
+    /// The hand pose in that frame.
+    pub pose: MoveitPose,
+}
+
+/// A ROS `geometry_msgs/Vector3Stamped`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct MoveitVectorStamped {
+    /// Its frame.
+    pub header: MoveitHeader,
+    /// A unit direction in that frame.
+    pub vector: MoveitXyz,
+}
+
+/// A ROS `moveit_msgs/GripperTranslation`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct MoveitGripperTranslation {
+    /// The approach direction: the hand's z (palm normal, towards the object).
+    pub direction: MoveitVectorStamped,
+    /// Metres.
+    pub desired_distance: Real,
+    /// Metres.
+    pub min_distance: Real,
+}
+
+/// A grasp as a ROS `moveit_msgs/Grasp`, with that message's field names only (those the
+/// planner knows), so that a ROS user loads it with no adapter.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct MoveitGrasp {
+    /// `grasp_N`.
+    pub id: String,
+    /// The hand pose.
+    pub grasp_pose: MoveitPoseStamped,
+    /// In (0, 1], higher first: the planner's order (`1 - id / count`), or the physics trial's
+    /// quality after `simulate --update-grasps`.
+    pub grasp_quality: Real,
+    /// How the hand approaches before closing.
+    pub pre_grasp_approach: MoveitGripperTranslation,
+}
+
+/// The frame every pose of a grasps file is expressed in (`header.frame_id`).
+pub const OBJECT_FRAME_ID: &str = "object";
+/// How far the hand should travel along its approach before the grasp, metres.
+pub const APPROACH_DESIRED_DISTANCE_M: f64 = 0.10;
+/// The least approach travel that still counts, metres.
+pub const APPROACH_MIN_DISTANCE_M: f64 = 0.02;
+
+impl MoveitGrasp {
+    /// `grasp` (one of `count`) with the pose `frame_from_hand` in the frame named `frame_id`
+    /// (a grasps file's are in [`OBJECT_FRAME_ID`], a scene's in the camera frame). The
+    /// approach is along the hand's z; `grasp_quality` is `1 - id / count`.
+    pub fn of(frame_id: &str, frame_from_hand: &Pose, grasp: &Grasp, count: usize) -> Self {
+        let [x, y, z, w] = frame_from_hand.quat_xyzw();
+        let p = frame_from_hand.translation;
+        let a = frame_from_hand.rotation_matrix().z_axis;
+        let header = MoveitHeader { frame_id: frame_id.to_string() };
+        Self {
+            id: format!("grasp_{}", grasp.id),
+            grasp_pose: MoveitPoseStamped {
+                header: header.clone(),
+                pose: MoveitPose {
+                    position: MoveitXyz { x: p.x, y: p.y, z: p.z },
+                    orientation: MoveitQuaternion { x, y, z, w },
+                },
+            },
+            grasp_quality: 1.0 - grasp.id as f64 / count.max(1) as f64,
+            pre_grasp_approach: MoveitGripperTranslation {
+                direction: MoveitVectorStamped {
+                    header,
+                    vector: MoveitXyz { x: a.x, y: a.y, z: a.z },
+                },
+                desired_distance: APPROACH_DESIRED_DISTANCE_M,
+                min_distance: APPROACH_MIN_DISTANCE_M,
+            },
+        }
+    }
 }
 
 /// One grasp, as written by `plan`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct GraspRecord {
+    /// Index in the file's grasps as planned (kept when `--update-grasps` reorders them).
     pub id: usize,
+    /// The box it was aligned to (`None` for the surface baseline).
     pub box_id: Option<usize>,
     /// Hand frame origin in the object frame, metres.
     pub position: [Real; 3],
@@ -87,10 +316,12 @@ pub struct GraspRecord {
     pub quat_xyzw: [Real; 4],
     /// `object_from_hand`, 4x4 row-major.
     pub transform: [[Real; 4]; 4],
+    /// Translation along the hand's x from the aligned pose, metres.
     pub x_t_m: Real,
+    /// Rotation about the hand's x from the aligned pose, radians.
     pub alpha_t_rad: Real,
     /// The same pose as a ROS `moveit_msgs/Grasp` (its field names only).
-    pub moveit_grasp: serde_json::Value,
+    pub moveit_grasp: MoveitGrasp,
     /// What the physics trial made of this pose (written by `simulate --update-grasps`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub trial: Option<GraspTrial>,
@@ -98,16 +329,21 @@ pub struct GraspRecord {
 
 /// A pose's trial outcomes and the quality measured from them.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct GraspTrial {
     /// In [0, 1]: see [`GraspTrial::of`].
     pub quality: Real,
+    /// One per criterion run.
     pub outcomes: Vec<CriterionOutcome>,
 }
 
 /// One criterion's outcome of a trial.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct CriterionOutcome {
+    /// The criterion.
     pub criterion: SuccessCriterion,
+    /// How it ended.
     pub outcome: Outcome,
 }
 
@@ -145,8 +381,8 @@ impl GraspTrial {
 }
 
 impl GraspRecord {
-    /// `moveit` is the `moveit_msgs/Grasp` object for this grasp (built by the planner).
-    pub fn of(grasp: &Grasp, moveit: serde_json::Value) -> Self {
+    /// The record of `grasp`, one of `count` in the object frame.
+    pub fn of(grasp: &Grasp, count: usize) -> Self {
         let pose = &grasp.object_from_hand;
         Self {
             id: grasp.id,
@@ -156,15 +392,38 @@ impl GraspRecord {
             transform: pose.to_rows4(),
             x_t_m: grasp.x_t_m,
             alpha_t_rad: grasp.alpha_t_rad,
-            moveit_grasp: moveit,
+            moveit_grasp: MoveitGrasp::of(OBJECT_FRAME_ID, pose, grasp, count),
             trial: None,
         }
+    }
+
+    /// The hand pose `object_from_hand`: the one decoding of a file's pose. The quaternion is
+    /// normalised when its length is within 1e-3 of 1 (rounded by hand or by another tool).
+    ///
+    /// # Errors
+    /// A non-finite position, or a quaternion that is not of unit length.
+    pub fn object_from_hand(&self) -> Result<Pose> {
+        let [x, y, z, w] = self.quat_xyzw;
+        let q = Quat::from_xyzw(x, y, z, w);
+        let position = Vec3::from_array(self.position);
+        if !q.is_finite() || (q.length() - 1.0).abs() >= 1e-3 || !position.is_finite() {
+            return Err(Error::File {
+                message: format!(
+                    "grasp {} has a quaternion that is not of unit length or a non-finite \
+                     position: the file is corrupt; write it again with `boxgrasp plan`",
+                    self.id
+                ),
+            });
+        }
+        Ok(Pose::new(q.normalize(), position))
     }
 }
 
 /// The hand a plan was made for.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct HandRecord {
+    /// A preset name or a hand file's name.
     pub name: String,
     /// The hand frame convention in words.
     pub frame: String,
@@ -172,17 +431,69 @@ pub struct HandRecord {
 
 /// The whole output of `boxgrasp plan` (and the input of `simulate` and `render`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PlanFile {
+    /// The layout's version, [`PlanFile::SCHEMA_VERSION`].
+    #[cfg_attr(feature = "schema", schemars(extend("const" = 1)))]
+    pub schema_version: u32,
+    /// The boxgrasp that wrote it.
     pub boxgrasp_version: String,
+    /// The object planned on.
     pub object: ObjectRecord,
+    /// The hand planned for.
     pub hand: HandRecord,
     /// `mvbb` or `surface`.
     pub method: String,
+    /// The seed of the planner's random choices.
     pub seed: u64,
+    /// The boxes, in order.
     pub boxes: Vec<BoxRecord>,
+    /// The kept poses.
     pub grasps: Vec<GraspRecord>,
     /// Rejected poses, counted by reason.
     pub rejections: BTreeMap<String, u64>,
+}
+
+impl OutputFile for PlanFile {
+    const KIND: &'static str = "grasps file";
+    const WRITTEN_BY: &'static str = "boxgrasp plan";
+    const SCHEMA_VERSION: u32 = 1;
+    const SCHEMA_NAME: &'static str = "plan";
+    fn schema_version(&self) -> u32 {
+        self.schema_version
+    }
+}
+
+impl PlanFile {
+    /// The file of `plan`, made for `object` and `hand` with `params`.
+    pub fn of(object: &Object, hand: &HandModel, params: &PlanParams, plan: &Plan) -> Self {
+        let count = plan.grasps.len();
+        PlanFile {
+            schema_version: Self::SCHEMA_VERSION,
+            boxgrasp_version: env!("CARGO_PKG_VERSION").to_string(),
+            object: ObjectRecord::of(object),
+            hand: HandRecord { name: hand.name.clone(), frame: hand.frame.clone() },
+            method: plan.method.as_str().to_string(),
+            seed: params.seed,
+            boxes: plan
+                .decomposition
+                .leaves
+                .iter()
+                .enumerate()
+                .map(|(id, node)| BoxRecord::of(id, node, false))
+                .collect(),
+            grasps: plan.grasps.iter().map(|g| GraspRecord::of(g, count)).collect(),
+            rejections: plan.rejections.clone(),
+        }
+    }
+
+    /// Every grasp's pose, in the file's order.
+    ///
+    /// # Errors
+    /// As [`GraspRecord::object_from_hand`].
+    pub fn poses(&self) -> Result<Vec<Pose>> {
+        self.grasps.iter().map(GraspRecord::object_from_hand).collect()
+    }
 }
 
 #[cfg(test)]

@@ -3,19 +3,24 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::{MoveitGrasp, OutputFile, PlanFile};
 use crate::math::{Pose, Real};
-use crate::output::PlanFile;
 use crate::perception::{ClusterKind, SceneCounts};
 
 /// A rigid transform as position and (x, y, z, w) quaternion, with its 4x4 row-major matrix.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PoseRecord {
+    /// Metres.
     pub position: [Real; 3],
+    /// Unit quaternion (x, y, z, w).
     pub quat_xyzw: [Real; 4],
+    /// The same transform, 4x4 row-major.
     pub transform: [[Real; 4]; 4],
 }
 
 impl PoseRecord {
+    /// The record of `pose`.
     pub fn of(pose: &Pose) -> Self {
         Self {
             position: pose.translation.to_array(),
@@ -27,8 +32,11 @@ impl PoseRecord {
 
 /// The support plane: `p . normal = offset_m` in the cloud's frame, normal up.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PlaneRecord {
+    /// Unit normal, pointing up.
     pub normal: [Real; 3],
+    /// Metres.
     pub offset_m: Real,
     /// Downsampled points within the threshold of it.
     pub inliers: usize,
@@ -36,43 +44,63 @@ pub struct PlaneRecord {
 
 /// One cluster of points on the support.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ClusterRecord {
+    /// Its index, nearest to the camera first.
     pub id: usize,
+    /// What it is.
+    #[cfg_attr(feature = "schema", schemars(with = "mirror::ClusterKind"))]
     pub kind: ClusterKind,
+    /// Its points after cleaning.
     pub points: usize,
     /// Cloud frame, metres.
     pub centroid: [Real; 3],
     /// Axis-aligned extent in the cloud frame, metres.
     pub size_m: [Real; 3],
+    /// Its highest point above the support, metres.
     pub height_m: Real,
+    /// From the camera to its centroid, metres.
     pub distance_m: Real,
 }
 
 /// A grasp in the camera frame (and the world frame when known).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SceneGraspRecord {
     /// The grasp's id in the object's plan.
     pub id: usize,
+    /// The hand pose in the camera frame.
     pub camera_from_hand: PoseRecord,
+    /// The hand pose in the world, when it is known.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub world_from_hand: Option<PoseRecord>,
     /// The grasp as a ROS `moveit_msgs/Grasp` in the camera frame (`header.frame_id` is the
     /// cloud's frame name, `--frame-id`).
-    pub moveit_grasp: serde_json::Value,
+    pub moveit_grasp: MoveitGrasp,
 }
 
 /// One chosen object: its cluster, its plan (cloud frame) and its grasps (camera frame).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SceneObjectRecord {
+    /// Its cluster's id.
     pub cluster: usize,
+    /// Its plan, in the cloud's frame.
     pub plan: PlanFile,
+    /// Its grasps, in the camera's frame.
     pub grasps: Vec<SceneGraspRecord>,
 }
 
-/// The whole file.
+/// The whole output of `boxgrasp scene --out`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SceneFile {
+    /// The layout's version, [`SceneFile::SCHEMA_VERSION`].
+    #[cfg_attr(feature = "schema", schemars(extend("const" = 1)))]
+    pub schema_version: u32,
+    /// The boxgrasp that wrote it.
     pub boxgrasp_version: String,
+    /// The cloud read.
     pub source: String,
     /// The frame name the MoveIt grasps are stamped with.
     pub frame_id: String,
@@ -87,16 +115,72 @@ pub struct SceneFile {
     pub allow_unseen: bool,
     /// `extend` or `as_seen` (`--one-sided`).
     pub one_sided: String,
+    /// How many points each step kept.
+    #[cfg_attr(feature = "schema", schemars(with = "mirror::SceneCounts"))]
     pub counts: SceneCounts,
+    /// The table.
     pub support_plane: PlaneRecord,
+    /// Every cluster on it.
     pub clusters: Vec<ClusterRecord>,
+    /// The chosen objects and their grasps.
     pub objects: Vec<SceneObjectRecord>,
+}
+
+impl OutputFile for SceneFile {
+    const KIND: &'static str = "scene file";
+    const WRITTEN_BY: &'static str = "boxgrasp scene --out";
+    const SCHEMA_VERSION: u32 = 1;
+    const SCHEMA_NAME: &'static str = "scene";
+    fn schema_version(&self) -> u32 {
+        self.schema_version
+    }
+}
+
+/// The schemas of the perception types the file holds, which serialise as these do (a test
+/// checks a real scene file against the schema).
+#[cfg(feature = "schema")]
+mod mirror {
+    /// What a cluster is.
+    #[allow(dead_code)]
+    #[derive(schemars::JsonSchema)]
+    #[serde(rename_all = "snake_case")]
+    pub enum ClusterKind {
+        /// An object standing on the support.
+        Object,
+        /// Structure, not an object.
+        TooLarge,
+        /// It does not stand on the support.
+        NotOnSupport,
+    }
+
+    /// How many points each step kept.
+    #[allow(dead_code)]
+    #[derive(schemars::JsonSchema)]
+    pub struct SceneCounts {
+        /// In the cloud.
+        pub points: usize,
+        /// Finite.
+        pub finite: usize,
+        /// After the crop.
+        pub cropped: usize,
+        /// After downsampling.
+        pub downsampled: usize,
+        /// On the support plane.
+        pub support_inliers: usize,
+        /// Above it.
+        pub above_support: usize,
+        /// Removed as outliers.
+        pub outliers_removed: usize,
+    }
 }
 
 /// One planned object of a scene, as [`SceneFile::of`] takes it.
 pub struct PlannedObject<'a> {
+    /// Its cluster's id.
     pub cluster: usize,
+    /// The cluster as an object, cloud frame.
     pub object: &'a crate::input::Object,
+    /// Its plan.
     pub plan: &'a crate::planning::Plan,
 }
 
@@ -127,24 +211,20 @@ impl SceneFile {
                             camera_from_hand: PoseRecord::of(&camera_from_hand),
                             world_from_hand: world_from_cloud
                                 .map(|w| PoseRecord::of(&(w * g.object_from_hand))),
-                            moveit_grasp: crate::planning::moveit_grasp_in(
-                                frame_id,
-                                &camera_from_hand,
-                                g,
-                                count,
-                            ),
+                            moveit_grasp: MoveitGrasp::of(frame_id, &camera_from_hand, g, count),
                         }
                     })
                     .collect();
                 SceneObjectRecord {
                     cluster: p.cluster,
-                    plan: crate::planning::plan_file(p.object, hand, params, p.plan),
+                    plan: PlanFile::of(p.object, hand, params, p.plan),
                     grasps,
                 }
             })
             .collect();
         let plane = scene.support.plane;
         SceneFile {
+            schema_version: Self::SCHEMA_VERSION,
             boxgrasp_version: env!("CARGO_PKG_VERSION").to_string(),
             source: scene.source.clone(),
             frame_id: frame_id.to_string(),

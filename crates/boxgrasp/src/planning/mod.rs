@@ -3,7 +3,6 @@
 
 mod alignment;
 mod collision;
-mod plan_record;
 mod point_tree;
 mod rejection;
 mod surface;
@@ -14,7 +13,6 @@ mod tests;
 
 pub use alignment::{Alignment, align_hand, align_over_edges, varied_pose};
 pub use collision::{CollisionChecker, SeenSpace, brute_force_check};
-pub use plan_record::{moveit_grasp, moveit_grasp_in, plan_file};
 pub use point_tree::{BoxQuery, PointTree};
 pub use rejection::Rejection;
 pub use surface::{mesh_vertex_normals, surface_poses};
@@ -51,6 +49,7 @@ pub struct Grasp {
 /// How poses are proposed.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum Method {
     /// Hand aligned to the decomposition's boxes, collision filtered (the paper's method).
     #[default]

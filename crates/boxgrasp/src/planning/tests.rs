@@ -257,7 +257,7 @@ fn the_plan_file_carries_moveit_grasps() {
     let hand = load_hand("softhand-paper").unwrap();
     let params = one_box();
     let plan = plan(&object, &hand, &params).unwrap();
-    let file = plan_file(&object, &hand, &params, &plan);
+    let file = crate::output::PlanFile::of(&object, &hand, &params, &plan);
     assert_eq!(file.grasps.len(), plan.grasps.len());
     assert_eq!(file.method, "mvbb");
     let json = serde_json::to_value(&file).unwrap();
