@@ -111,10 +111,8 @@ pub fn decompose(
     let inner = py
         .detach(|| {
             let mut d = boxgrasp::decompose(&object.points, &decompose)?;
-            decomposition::order_boxes(&mut d, order, object.center(), object.up);
-            if let Some(ids) = &ids {
-                decomposition::order_boxes_by_node_ids(&mut d, ids)?;
-            }
+            let frame = (object.center(), object.up);
+            decomposition::select_boxes(&mut d, order, ids.as_deref(), 1, frame)?;
             Ok::<_, boxgrasp::Error>(d)
         })
         .or_py()?;

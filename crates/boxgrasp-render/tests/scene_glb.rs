@@ -6,7 +6,7 @@ mod common;
 use std::collections::BTreeMap;
 
 use boxgrasp::decomposition::BoxNode;
-use boxgrasp::input::{Object, Units};
+use boxgrasp::input::{LoadOptions, Object, Units};
 use boxgrasp::math::Vec3;
 use boxgrasp::output::{BoxRecord, GraspRecord, HandRecord, ObjectRecord, OutputFile, PlanFile};
 use boxgrasp::planning::Grasp;
@@ -156,16 +156,10 @@ fn glb_is_written_whole_or_not_at_all() {
 fn mug_object() -> Object {
     let (mut points, handle) = common::mug_points(2000);
     points.extend(handle);
-    Object {
-        source: "test mug".into(),
-        points,
-        mesh: None,
-        units_assumed: Units::Metres,
-        units_guessed: false,
-        up: Vec3::Z,
-        support_height_m: 0.0,
-        dropped_non_finite: 0,
-    }
+    let options = LoadOptions { units: Some(Units::Metres), ..LoadOptions::default() };
+    let mut object = Object::from_points(points, &options).unwrap().object;
+    object.source = "test mug".into();
+    object
 }
 
 fn plan_file(object: &Object, scene: &Scene) -> PlanFile {

@@ -125,7 +125,14 @@ impl SimulationConfig {
     /// No table for a non-softhand hand, or a malformed table.
     pub fn of_hand(hand: &HandModel) -> Result<Self> {
         match &hand.simulation {
-            Some(table) => Self::from_table(&hand.name, table.clone()),
+            Some(table) => {
+                let table: toml::Table =
+                    toml::from_str(table.as_toml()).map_err(|e| Error::Hand {
+                        hand: hand.name.clone(),
+                        message: format!("[simulation] table: {e}"),
+                    })?;
+                Self::from_table(&hand.name, table)
+            }
             None if hand.name.starts_with("softhand") => Self::softhand(),
             None => Err(Error::Hand {
                 hand: hand.name.clone(),

@@ -1,7 +1,7 @@
 //! Closed test objects made in code, for tests and benchmarks (the built-in objects of the
 //! readers are richer; these only need to be closed and known exactly).
 
-use boxgrasp::input::{Object, TriMesh, Units};
+use boxgrasp::input::{LoadOptions, Object, TriMesh, Units};
 use boxgrasp::math::{Mat3, Pose, Vec3};
 
 /// A closed cylinder standing on z = 0 with its axis along z: `segments` sides, outward faces.
@@ -48,14 +48,10 @@ pub fn lying_cylinder(radius_m: f64, length_m: f64, segments: u32) -> Object {
 
 /// An object made of `mesh`, standing on z = 0 with z up.
 pub fn object_from_mesh(name: &str, mesh: TriMesh) -> Object {
-    Object {
-        source: format!("test:{name}"),
-        points: mesh.vertices.clone(),
-        mesh: Some(mesh),
-        units_assumed: Units::Metres,
-        units_guessed: false,
-        up: Vec3::Z,
-        support_height_m: 0.0,
-        dropped_non_finite: 0,
-    }
+    let options = LoadOptions { units: Some(Units::Metres), ..LoadOptions::default() };
+    let mut object = Object::from_mesh(mesh.vertices, mesh.triangles, &options)
+        .expect("a test mesh is a valid object")
+        .object;
+    object.source = format!("test:{name}");
+    object
 }

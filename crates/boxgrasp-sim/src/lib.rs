@@ -20,7 +20,6 @@ pub use config::{SOFTHAND_TOML, SimulationConfig};
 pub use evaluation::{Simulation, evaluate_method, simulate};
 pub use free_closing::free_closing;
 pub use object_body::ObjectBody;
-pub use object_body::{is_closed, signed_volume};
 pub use scene::Scene;
 pub use trials::{TrialBatch, run_trials};
 

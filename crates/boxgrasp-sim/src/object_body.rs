@@ -7,7 +7,7 @@ use rapier3d::prelude::{MassProperties, Pose, SharedShape, Vector};
 
 use boxgrasp::decomposition::Decomposition;
 use boxgrasp::error::{Error, Result};
-use boxgrasp::input::{Object, TriMesh};
+use boxgrasp::input::Object;
 use boxgrasp::simulation::BodyKind;
 
 use crate::config::SimulationConfig;
@@ -21,7 +21,8 @@ pub struct ObjectBody {
     /// Mass, centre of mass and inertia in the object frame.
     pub mass_properties: MassProperties,
     pub mass_kg: f64,
-    /// Whether the mesh is closed (every edge shared by exactly two triangles); true for hulls.
+    /// Whether the mesh is closed ([`boxgrasp::input::TriMesh::is_closed`]: every edge once in each direction);
+    /// true for hulls.
     pub closed: bool,
     pub kind: BodyKind,
 }
@@ -127,10 +128,11 @@ impl ObjectBody {
             return Err(bad(format!("triangle index {i} is out of range of the mesh vertices")));
         }
         let vertices = to_f32(&mesh.vertices);
-        let closed = is_closed(mesh);
+        // The core's one closed-mesh test: every edge twice, in opposite directions.
+        let closed = mesh.is_closed();
         let density = config.object_density_kg_m3 as f32;
         let unit_props = if closed {
-            let volume = signed_volume(mesh);
+            let volume = mesh.signed_volume();
             let triangles: Vec<[u32; 3]> = if volume < 0.0 {
                 mesh.triangles.iter().map(|t| [t[0], t[2], t[1]]).collect()
             } else {
@@ -190,37 +192,32 @@ fn scale_mass(props: MassProperties, factor: f32) -> MassProperties {
     )
 }
 
-/// Whether every undirected edge is used by exactly two triangles.
-pub fn is_closed(mesh: &TriMesh) -> bool {
-    let mut edges: Vec<(u32, u32)> = mesh
-        .triangles
-        .iter()
-        .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
-        .map(|(a, b)| (a.min(b), a.max(b)))
-        .collect();
-    edges.sort_unstable();
-    let mut i = 0;
-    while i < edges.len() {
-        let mut j = i;
-        while j < edges.len() && edges[j] == edges[i] {
-            j += 1;
-        }
-        if j - i != 2 {
-            return false;
-        }
-        i = j;
-    }
-    !edges.is_empty()
-}
+#[cfg(test)]
+mod closed_mesh_tests {
+    use super::*;
+    use crate::fixtures::object_from_mesh;
+    use boxgrasp::input::TriMesh;
+    use boxgrasp::math::Vec3;
 
-/// The signed volume of a closed mesh, m^3 (negative when its triangles face inwards).
-pub fn signed_volume(mesh: &TriMesh) -> f64 {
-    let o = mesh.vertices[0];
-    mesh.triangles
-        .iter()
-        .map(|t| {
-            let [a, b, c] = t.map(|i| mesh.vertices[i as usize] - o);
-            a.dot(b.cross(c)) / 6.0
-        })
-        .sum()
+    /// A tetrahedron with one face turned inwards: every edge is used twice (the sim's old
+    /// test called it closed, and weighed its wrong signed volume), but not in opposite
+    /// directions (the core's test: not closed). The body now takes the hull's mass, with a
+    /// warning, as for any open mesh.
+    #[test]
+    fn regression_a_mesh_with_one_face_turned_inwards_is_not_closed_for_the_trial() {
+        let mesh = TriMesh {
+            vertices: vec![Vec3::ZERO, Vec3::X * 0.1, Vec3::Y * 0.1, Vec3::Z * 0.1],
+            triangles: vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 3, 2]],
+        };
+        assert!(!mesh.is_closed());
+        let config = crate::SimulationConfig::softhand().unwrap();
+        let mut warnings = Vec::new();
+        let body = ObjectBody::new(&object_from_mesh("tetra", mesh), &config, None, &mut warnings)
+            .unwrap();
+        assert!(!body.closed);
+        assert!(warnings.iter().any(|w| w.contains("not closed")), "{warnings:?}");
+        // The hull of the tetrahedron is itself: 0.1^3 / 6 m^3 at the configured density.
+        let expected_kg = config.object_density_kg_m3 * 1e-3 / 6.0;
+        assert!((body.mass_kg - expected_kg).abs() < 1e-3 * expected_kg, "{}", body.mass_kg);
+    }
 }

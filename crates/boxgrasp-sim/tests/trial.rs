@@ -14,8 +14,9 @@ const HEIGHT: f64 = 0.10;
 /// replacing that table.
 fn hand(simulation: Option<toml::Table>) -> HandModel {
     let mut hand = boxgrasp::hand::load_hand("softhand-paper").unwrap();
-    if simulation.is_some() {
-        hand.simulation = simulation;
+    if let Some(table) = simulation {
+        let text = toml::to_string(&table).unwrap();
+        hand.simulation = Some(boxgrasp::hand::SimulationTable::from_toml(&text).unwrap());
     }
     hand
 }
@@ -143,7 +144,7 @@ fn bad_objects_are_clear_errors_or_warnings() {
     let mut open = cylinder();
     let mut mesh = open.mesh.take().unwrap();
     mesh.triangles.pop();
-    assert!(!boxgrasp_sim::is_closed(&mesh));
+    assert!(!mesh.is_closed());
     open.mesh = Some(mesh);
     let prepared = engine.prepare(&open, &hand(None), &TrialSettings::default()).unwrap();
     assert!(prepared.warnings.iter().any(|w| w.contains("not closed")), "{:?}", prepared.warnings);

@@ -245,7 +245,7 @@ fn non_finite_points_are_dropped_and_counted() {
     let path = file("some_nan.xyz", text.as_bytes());
     let loaded = input::load(path.to_str().unwrap(), &LoadOptions::default()).unwrap();
     assert_eq!(loaded.object.points.len(), 4);
-    assert_eq!(loaded.object.dropped_non_finite, 2);
+    assert_eq!(loaded.dropped_non_finite, 2);
     assert!(loaded.warnings.iter().any(|w| w.contains("dropped 2 of 6")));
 }
 
@@ -256,8 +256,8 @@ fn units_that_cannot_be_right() {
     let metres = LoadOptions { units: Some(Units::Metres), ..LoadOptions::default() };
     error_with(&path, &metres, "pass --units mm");
     let guessed = input::load(path.to_str().unwrap(), &LoadOptions::default()).unwrap();
-    assert_eq!(guessed.object.units_assumed, Units::Millimetres);
-    assert!(guessed.object.units_guessed);
+    assert_eq!(guessed.units_assumed, Units::Millimetres);
+    assert!(guessed.units_guessed);
     assert!(guessed.warnings.iter().any(|w| w.contains("assumed millimetres")));
     let small: Vec<[f64; 3]> = TETRA.iter().map(|p| p.map(f64::from)).collect();
     let path = file("small.xyz", points_text(&small).as_bytes());

@@ -177,16 +177,11 @@ fn same_output_every_run_and_whatever_the_threads() {
 #[test]
 fn decompose_and_plan_of_100k_points_do_not_depend_on_the_threads() {
     let points = shapes::pot_with_handle(100_000, 5);
-    let object = boxgrasp::input::Object {
-        source: "pot-100k".into(),
-        points: points.clone(),
-        mesh: None,
-        units_assumed: boxgrasp::input::Units::Metres,
-        units_guessed: false,
-        up: boxgrasp::math::Vec3::Z,
-        support_height_m: points.iter().map(|p| p.z).fold(f64::INFINITY, f64::min),
-        dropped_non_finite: 0,
+    let metres = boxgrasp::input::LoadOptions {
+        units: Some(boxgrasp::input::Units::Metres),
+        ..Default::default()
     };
+    let object = boxgrasp::input::Object::from_points(points.clone(), &metres).unwrap().object;
     let hand = boxgrasp::hand::load_hand("softhand-paper").unwrap();
     let run = |threads: usize| {
         rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| {

@@ -27,7 +27,7 @@ fn every_format_reads_the_same_kettle() {
             .unwrap_or_else(|e| panic!("{source}: {e}"));
         let object = &loaded.object;
         assert_eq!(object.points.len(), 8041, "{source}");
-        assert_eq!(object.dropped_non_finite, 0, "{source}");
+        assert_eq!(loaded.dropped_non_finite, 0, "{source}");
         let sum_x_mm: f64 = object.points.iter().map(|p| p.x * 1000.0).sum();
         // Text formats keep 6 to 9 significant digits: 1e-6 relative over 8041 points.
         assert!(
@@ -35,8 +35,8 @@ fn every_format_reads_the_same_kettle() {
             "{source}: sum of x {sum_x_mm} mm, expected {KETTLE_SUM_X_MM}"
         );
         let shl = path.extension().unwrap() == "shl";
-        assert_eq!(object.units_assumed, if shl { Units::Metres } else { Units::Millimetres });
-        assert_eq!(object.units_guessed, !shl, "{source}");
+        assert_eq!(loaded.units_assumed, if shl { Units::Metres } else { Units::Millimetres });
+        assert_eq!(loaded.units_guessed, !shl, "{source}");
         let meshes = ["obj", "stl"].contains(&path.extension().unwrap().to_str().unwrap())
             || (path.extension().unwrap() == "ply" && !source.contains("points"));
         let triangles = object.mesh.as_ref().map_or(0, |m| m.triangles.len());
@@ -82,7 +82,7 @@ fn every_pacman_scan_reads() {
             let loaded = input::load(source, &options).unwrap_or_else(|e| panic!("{e}"));
             let object = &loaded.object;
             assert!(object.points.len() > 1000, "{source}: {} points", object.points.len());
-            assert_eq!(object.units_assumed, Units::Millimetres, "{source}");
+            assert_eq!(loaded.units_assumed, Units::Millimetres, "{source}");
             let (lo, hi) = object.bounds();
             let size = (hi - lo).max_element();
             assert!(size > 0.02 && size < 0.6, "{source}: {size} m across");

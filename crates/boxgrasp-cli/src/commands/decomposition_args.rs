@@ -1,8 +1,7 @@
 //! The decomposition options shared by `decompose`, `plan` and `evaluate`.
 
 use boxgrasp::decomposition::{
-    BoxOrder, CutCost, DecomposeParams, Decomposition, Fit, SplitCriterion, order_boxes,
-    order_boxes_by_node_ids,
+    BoxOrder, CutCost, DecomposeParams, Decomposition, Fit, SplitCriterion, select_boxes,
 };
 use boxgrasp::math::Vec3;
 
@@ -123,16 +122,11 @@ impl BoxOrderArg {
         center: Vec3,
         up: Vec3,
     ) -> boxgrasp::Result<()> {
-        match self {
-            BoxOrderArg::Criterion(order) => {
-                order_boxes(decomposition, *order, center, up);
-                Ok(())
-            }
-            BoxOrderArg::Nodes(ids) => {
-                order_boxes(decomposition, BoxOrder::Outermost, center, up);
-                order_boxes_by_node_ids(decomposition, ids)
-            }
-        }
+        let (order, node_ids) = match self {
+            BoxOrderArg::Criterion(order) => (*order, None),
+            BoxOrderArg::Nodes(ids) => (BoxOrder::Outermost, Some(ids.as_slice())),
+        };
+        select_boxes(decomposition, order, node_ids, 1, (center, up)).map(|_| ())
     }
 }
 

@@ -34,6 +34,30 @@ pub fn order_boxes(decomposition: &mut Decomposition, order: BoxOrder, center: V
     decomposition.leaves.sort_by(|a, b| key(a).total_cmp(&key(b)).then(a.node_id.cmp(&b.node_id)));
 }
 
+/// The one box-selection rule (of `plan`, `decompose`, `render` and the Python package): order
+/// the leaves by `order` (ties in breadth-first order), then, when `node_ids` are given, put
+/// those leaves first in that order. Returns how many leading boxes are selected for grasping:
+/// `node_ids.len()` when given, else `boxes`.
+///
+/// # Errors
+/// As [`order_boxes_by_node_ids`].
+pub fn select_boxes(
+    decomposition: &mut Decomposition,
+    order: BoxOrder,
+    node_ids: Option<&[usize]>,
+    boxes: usize,
+    (center, up): (Vec3, Vec3),
+) -> Result<usize> {
+    order_boxes(decomposition, order, center, up);
+    match node_ids {
+        Some(ids) => {
+            order_boxes_by_node_ids(decomposition, ids)?;
+            Ok(ids.len())
+        }
+        None => Ok(boxes),
+    }
+}
+
 /// Put the leaves with the given `node_ids` first, in the given order (a user's choice of
 /// boxes); the other leaves follow in their current order.
 ///

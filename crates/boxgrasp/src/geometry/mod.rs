@@ -1,5 +1,6 @@
 //! Geometry: the oriented box type and the fits that produce it (principal axes and minimum
-//! volume), with their 2D building blocks (convex hull, minimum-area rectangle).
+//! volume), with their 2D building blocks (convex hull, minimum-area rectangle), and the point
+//! tree that answers box and nearest-neighbour queries on a cloud.
 
 mod convex_hull;
 mod convex_hull_2d;
@@ -7,6 +8,7 @@ mod min_area_rectangle;
 mod min_volume_box;
 mod oriented_box;
 mod pca_box;
+mod point_tree;
 mod quickhull;
 mod symmetric_eigen;
 
@@ -19,4 +21,5 @@ pub use min_volume_box::{
 };
 pub use oriented_box::OrientedBox;
 pub use pca_box::{pca_box, principal_axes};
+pub use point_tree::{BoxQuery, PointTree};
 pub use symmetric_eigen::{SymmetricEigen, symmetric_eigen};

@@ -119,7 +119,12 @@ pub fn parse_hand_toml(text: &str, origin: &str) -> Result<HandModel> {
         finger_width_m,
         boxes,
         thin_boxes,
-        simulation: record.simulation,
+        simulation: record
+            .simulation
+            .as_ref()
+            .map(super::SimulationTable::of_table)
+            .transpose()
+            .map_err(|e| fail(e.to_string()))?,
     })
 }
 

@@ -36,7 +36,50 @@ pub struct HandModel {
     /// How the hand takes a thin box standing on edge (`None`: like any other box).
     pub thin_boxes: Option<ThinBoxGrasp>,
     /// The `[simulation]` table of the hand file, read by the physics crate (`None` when absent).
-    pub simulation: Option<toml::Table>,
+    pub simulation: Option<SimulationTable>,
+}
+
+/// The `[simulation]` table of a hand file, kept as TOML text: the core does not read it (the
+/// physics crate does), and its public API names no `toml` type, so that the two crates need
+/// not agree on a `toml` version.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimulationTable {
+    toml: String,
+}
+
+impl SimulationTable {
+    /// A table from its TOML text (the table's content, without the `[simulation]` header).
+    ///
+    /// ```
+    /// use boxgrasp::hand::SimulationTable;
+    /// let table = SimulationTable::from_toml("time_step_s = 0.005")?;
+    /// assert!(table.as_toml().contains("time_step_s"));
+    /// assert!(SimulationTable::from_toml("time_step_s = ").is_err());
+    /// # Ok::<(), boxgrasp::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// The text is not a TOML table.
+    pub fn from_toml(text: &str) -> Result<Self> {
+        let table: toml::Table = toml::from_str(text).map_err(|e| Error::Hand {
+            hand: "[simulation]".into(),
+            message: format!("not a TOML table: {}", e.message()),
+        })?;
+        Self::of_table(&table)
+    }
+
+    /// The table's TOML text, for the physics crate to parse into its own records.
+    pub fn as_toml(&self) -> &str {
+        &self.toml
+    }
+
+    pub(crate) fn of_table(table: &toml::Table) -> Result<Self> {
+        let toml = toml::to_string(table).map_err(|e| Error::Hand {
+            hand: "[simulation]".into(),
+            message: format!("cannot keep the table: {e}"),
+        })?;
+        Ok(Self { toml })
+    }
 }
 
 /// A thin box standing on edge (a slice of a cup's wall, a rim) is taken over its free edge,

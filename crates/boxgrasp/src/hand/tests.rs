@@ -92,7 +92,7 @@ fn a_file_with_rpy_and_a_simulation_table_parses() {
     assert!((hand.finger_width_m - 0.02).abs() < 1e-12);
     let x = hand.boxes[0].hand_from_box.rotation_matrix().x_axis;
     assert!((x - Vec3::Y).length() < 1e-12);
-    assert!(hand.simulation.unwrap().contains_key("anything"));
+    assert!(hand.simulation.unwrap().as_toml().contains("anything"));
 }
 
 #[test]

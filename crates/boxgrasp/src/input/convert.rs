@@ -123,16 +123,10 @@ pub(crate) fn to_object(source: &str, records: Records, options: &LoadOptions) -
     };
 
     Ok(Loaded {
-        object: Object {
-            source: source.to_string(),
-            points,
-            mesh,
-            units_assumed: choice.units,
-            units_guessed: choice.guessed,
-            up,
-            support_height_m,
-            dropped_non_finite,
-        },
+        object: Object { source: source.to_string(), points, mesh, up, support_height_m },
+        units_assumed: choice.units,
+        units_guessed: choice.guessed,
+        dropped_non_finite,
         warnings,
     })
 }

@@ -102,7 +102,7 @@ mod tests {
         points.push([0.0, f64::INFINITY, 0.0]);
         let loaded = Object::from_points(points, &metres()).unwrap();
         assert_eq!(loaded.object.points.len(), 4);
-        assert_eq!(loaded.object.dropped_non_finite, 2);
+        assert_eq!(loaded.dropped_non_finite, 2);
         assert!(loaded.warnings.iter().any(|w| w.contains("dropped 2 of 6")), "{:?}", loaded);
     }
 
@@ -126,8 +126,8 @@ mod tests {
     fn millimetres_become_metres_and_a_guess_is_said() {
         let points = [[0.0, 0.0, 0.0], [100.0, 0.0, 0.0], [0.0, 50.0, 0.0], [0.0, 0.0, 20.0]];
         let loaded = Object::from_points(points, &LoadOptions::default()).unwrap();
-        assert_eq!(loaded.object.units_assumed, Units::Millimetres);
-        assert!(loaded.object.units_guessed);
+        assert_eq!(loaded.units_assumed, Units::Millimetres);
+        assert!(loaded.units_guessed);
         assert_eq!(loaded.object.bounds().1, Vec3::new(0.1, 0.05, 0.02));
         assert!(loaded.warnings.iter().any(|w| w.contains("assumed millimetres")));
     }

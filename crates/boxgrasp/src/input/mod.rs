@@ -116,7 +116,14 @@ impl Default for LoadOptions {
 /// An object and what the user should know about how it was read.
 #[derive(Clone, Debug)]
 pub struct Loaded {
+    /// The object read.
     pub object: Object,
+    /// The units the file was read in (for points in memory: the units given or guessed).
+    pub units_assumed: Units,
+    /// Whether the units were guessed from the object's size rather than given.
+    pub units_guessed: bool,
+    /// Non-finite points dropped while reading.
+    pub dropped_non_finite: usize,
     /// Human-readable notes: units guessed, points dropped...
     pub warnings: Vec<String>,
 }

@@ -18,8 +18,12 @@ pub struct TriMesh {
     pub triangles: Vec<[u32; 3]>,
 }
 
-/// A clean object in metres, in the object frame chosen at the boundary (see `--up`).
+/// A clean object in metres, in the object frame chosen at the boundary (see `--up`). How it was
+/// read (units, dropped points) is on the [`Loaded`](crate::input::Loaded) record, not here: an
+/// object made in memory has no file. Made by [`crate::input::load`], [`Object::from_points`]
+/// or [`Object::from_mesh`], which check what every later stage assumes (`non_exhaustive`).
 #[derive(Clone, Debug)]
+#[non_exhaustive]
 pub struct Object {
     /// Where it came from: a file path or `builtin:NAME`.
     pub source: String,
@@ -27,16 +31,10 @@ pub struct Object {
     pub points: Vec<Vec3>,
     /// The mesh, when the source has one (needed by the physics trial).
     pub mesh: Option<TriMesh>,
-    /// The units the file was read in.
-    pub units_assumed: Units,
-    /// Whether the units were guessed from the object's size rather than given.
-    pub units_guessed: bool,
     /// Unit vector pointing up (away from the support), in the object frame.
     pub up: Vec3,
     /// Height of the support plane along `up`: points satisfy `p.dot(up) >= support_height_m`.
     pub support_height_m: f64,
-    /// Non-finite points dropped while reading.
-    pub dropped_non_finite: usize,
 }
 
 impl Object {

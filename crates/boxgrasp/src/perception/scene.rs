@@ -414,11 +414,8 @@ impl Scene {
             source: format!("{}#cluster{id}", self.source),
             points: self.clusters[id].points.clone(),
             mesh: None,
-            units_assumed: crate::input::Units::Metres,
-            units_guessed: false,
             up: plane.normal,
             support_height_m: plane.offset_m,
-            dropped_non_finite: 0,
         }
     }
 

@@ -4,8 +4,8 @@
 
 use std::sync::Arc;
 
-use super::point_tree::{BoxQuery, PointTree};
 use super::rejection::Rejection;
+use crate::geometry::{BoxQuery, PointTree};
 use crate::hand::HandModel;
 use crate::input::Object;
 use crate::math::{Pose, Vec3};

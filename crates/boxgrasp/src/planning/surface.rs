@@ -5,7 +5,7 @@
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use super::point_tree::PointTree;
+use crate::geometry::PointTree;
 use crate::input::Object;
 use crate::math::{Mat3, Pose, Vec3};
 
@@ -114,19 +114,10 @@ fn estimated_normal(points: &[Vec3], tree: &PointTree, p: Vec3, center: Vec3, up
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::input::{TriMesh, Units};
+    use crate::input::TriMesh;
 
     fn object(points: Vec<Vec3>, mesh: Option<TriMesh>) -> Object {
-        Object {
-            source: "test".into(),
-            points,
-            mesh,
-            units_assumed: Units::Metres,
-            units_guessed: false,
-            up: Vec3::Z,
-            support_height_m: 0.0,
-            dropped_non_finite: 0,
-        }
+        Object { source: "test".into(), points, mesh, up: Vec3::Z, support_height_m: 0.0 }
     }
 
     #[test]

@@ -1,9 +1,16 @@
 //! Planning on clouds made in code: a box lying flat, a box standing upright.
 
+use std::collections::BTreeMap;
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
 use super::*;
-use crate::hand::load_hand;
-use crate::input::Units;
-use crate::math::Vec3;
+use crate::decomposition::DecomposeParams;
+use crate::error::Error;
+use crate::hand::{HandModel, load_hand};
+use crate::input::Object;
+use crate::math::{Pose, Vec3};
 
 /// Points on the six faces of an axis-aligned box of full `size` resting on z = 0, centred on
 /// the z axis, `spacing` apart.
@@ -27,16 +34,7 @@ fn box_cloud(size: Vec3, spacing: f64) -> Vec<Vec3> {
 }
 
 fn object_of(points: Vec<Vec3>) -> Object {
-    Object {
-        source: "test-box".into(),
-        points,
-        mesh: None,
-        units_assumed: Units::Metres,
-        units_guessed: false,
-        up: Vec3::Z,
-        support_height_m: 0.0,
-        dropped_non_finite: 0,
-    }
+    Object { source: "test-box".into(), points, mesh: None, up: Vec3::Z, support_height_m: 0.0 }
 }
 
 fn lying_box() -> Object {
