@@ -77,11 +77,28 @@ fn grasps_and_results_are_drawn_and_foreign_results_refused() {
             let outcome = if id % 2 == 0 { "success" } else { "failure" };
             serde_json::json!({
                 "grasp_id": id,
-                "criteria": [{ "criterion": "paper", "outcome": outcome }],
+                "box_id": null,
+                "position": [0.0, 0.0, 0.0],
+                "quat_xyzw": [0.0, 0.0, 0.0, 1.0],
+                "early_contact": false,
+                "criteria": [{ "criterion": "paper", "outcome": outcome, "links_in_contact": 2 }],
+                "simulated_s": 7.0,
+                "time_step_s": 0.005,
             })
         })
         .collect();
-    let results_json = serde_json::json!({ "object": plan["object"], "trials": trials });
+    let results_json = serde_json::json!({
+        "schema_version": 1,
+        "boxgrasp_version": "test",
+        "object": plan["object"],
+        "hand": "softhand-paper",
+        "method": "mvbb",
+        "body": "mesh",
+        "object_mass_kg": 0.1,
+        "criteria": ["release"],
+        "summary": [],
+        "trials": trials,
+    });
     std::fs::write(&results, serde_json::to_string(&results_json).unwrap()).unwrap();
     let g = grasps.to_str().unwrap();
     let r = results.to_str().unwrap();
