@@ -4,7 +4,9 @@
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Duration;
 
-use boxgrasp::simulation::{BodyKind, SuccessCriterion, Outcome, Tally, TrialResult, TrialSettings};
+use boxgrasp::simulation::{
+    BodyKind, Outcome, SuccessCriterion, Tally, TrialResult, TrialSettings,
+};
 use boxgrasp_sim::TrialBatch;
 use numpy::ndarray::Array1;
 use numpy::{IntoPyArray, PyArray1};
