@@ -6,9 +6,9 @@ mod common;
 use std::collections::BTreeMap;
 
 use boxgrasp::decomposition::BoxNode;
-use boxgrasp::input::{Object, Units};
+use boxgrasp::input::{LoadOptions, Object, Units};
 use boxgrasp::math::Vec3;
-use boxgrasp::output::{BoxRecord, GraspRecord, HandRecord, ObjectRecord, PlanFile};
+use boxgrasp::output::{BoxRecord, GraspRecord, HandRecord, ObjectRecord, OutputFile, PlanFile};
 use boxgrasp::planning::Grasp;
 use boxgrasp_render::{Error, PoseOutcomes, Scene, scene_glb_bytes, write_scene_glb};
 use common::{mug_scene, softhand_paper};
@@ -205,16 +205,10 @@ fn a_non_finite_value_is_refused_before_the_glb_is_written() {
 fn mug_object() -> Object {
     let (mut points, handle) = common::mug_points(2000);
     points.extend(handle);
-    Object {
-        source: "test mug".into(),
-        points,
-        mesh: None,
-        units_assumed: Units::Metres,
-        units_guessed: false,
-        up: Vec3::Z,
-        support_height_m: 0.0,
-        dropped_non_finite: 0,
-    }
+    let options = LoadOptions { units: Some(Units::Metres), ..LoadOptions::default() };
+    let mut object = Object::from_points(points, &options).unwrap().object;
+    object.source = "test mug".into();
+    object
 }
 
 fn plan_file(object: &Object, scene: &Scene) -> PlanFile {
@@ -243,10 +237,11 @@ fn plan_file(object: &Object, scene: &Scene) -> PlanFile {
                 x_t_m: 0.0,
                 alpha_t_rad: 0.0,
             };
-            GraspRecord::of(&grasp, Value::Null)
+            GraspRecord::of(&grasp, scene.poses.len())
         })
         .collect();
     PlanFile {
+        schema_version: PlanFile::SCHEMA_VERSION,
         boxgrasp_version: "test".into(),
         object: ObjectRecord::of(object),
         hand: HandRecord { name: "softhand-paper".into(), frame: String::new() },
