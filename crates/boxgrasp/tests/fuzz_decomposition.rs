@@ -14,7 +14,7 @@
 mod fuzz_budget;
 
 use boxgrasp::decomposition::{
-    Criterion, CutCost, DecomposeParams, Fit, check_decomposition, decompose,
+    CutCost, DecomposeParams, Fit, SplitCriterion, check_decomposition, decompose,
 };
 use boxgrasp::geometry::{OrientedBox, min_volume_box, pca_box};
 use boxgrasp::math::{Quat, Real, Vec3};
@@ -129,7 +129,7 @@ fn cloud(rng: &mut ChaCha8Rng) -> Vec<Vec3> {
 fn params(rng: &mut ChaCha8Rng) -> DecomposeParams {
     DecomposeParams {
         fit: if rng.random_bool(0.5) { Fit::MinVolume } else { Fit::Pca },
-        criterion: if rng.random_bool(0.5) { Criterion::Volume } else { Criterion::Area },
+        criterion: if rng.random_bool(0.5) { SplitCriterion::Volume } else { SplitCriterion::Area },
         threshold: match rng.random_range(0..4) {
             0 => 1.0,
             1 => f64::MIN_POSITIVE,
