@@ -96,3 +96,37 @@ fn a_plan_that_keeps_no_pose_exits_3_and_still_writes_its_file() {
     assert!(json["grasps"].as_array().unwrap().is_empty());
     std::fs::remove_file(&out).unwrap();
 }
+
+/// Issue 18: a write that fails midway keeps the old file and leaves no temporary file. The
+/// failure is made by construction: the child runs under a 4 KiB file-size limit
+/// (`RLIMIT_FSIZE`, with SIGXFSZ ignored so the write returns `EFBIG`), and the plan file is
+/// larger than that.
+#[cfg(unix)]
+#[test]
+fn a_write_that_fails_midway_keeps_the_old_file_and_leaves_no_temporary_file() {
+    use std::os::unix::process::CommandExt;
+    let out = temp_path("efbig");
+    let dir = out.parent().unwrap().to_path_buf();
+    std::fs::write(&out, b"the old plan\n").unwrap();
+    let mut command = Command::new(env!("CARGO_BIN_EXE_boxgrasp"));
+    command.args(["plan", "builtin:mug", "--out", out.to_str().unwrap()]);
+    // SAFETY: only async-signal-safe calls (setrlimit, signal) between fork and exec.
+    unsafe {
+        command.pre_exec(|| {
+            let limit = libc::rlimit { rlim_cur: 4096, rlim_max: 4096 };
+            if libc::setrlimit(libc::RLIMIT_FSIZE, &limit) != 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
+            Ok(())
+        });
+    }
+    let output = command.output().expect("the binary runs");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("plan.json"), "the error names the file: {stderr}");
+    assert_eq!(std::fs::read(&out).unwrap(), b"the old plan\n", "the old file is kept");
+    let left: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(left, vec![std::ffi::OsString::from("plan.json")], "no temporary file");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
