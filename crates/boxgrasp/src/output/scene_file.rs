@@ -49,7 +49,6 @@ pub struct ClusterRecord {
     /// Its index, nearest to the camera first.
     pub id: usize,
     /// What it is.
-    #[cfg_attr(feature = "schema", schemars(with = "mirror::ClusterKind"))]
     pub kind: ClusterKind,
     /// Its points after cleaning.
     pub points: usize,
@@ -116,7 +115,6 @@ pub struct SceneFile {
     /// `extend` or `as_seen` (`--one-sided`).
     pub one_sided: String,
     /// How many points each step kept.
-    #[cfg_attr(feature = "schema", schemars(with = "mirror::SceneCounts"))]
     pub counts: SceneCounts,
     /// The table.
     pub support_plane: PlaneRecord,
@@ -133,44 +131,6 @@ impl OutputFile for SceneFile {
     const SCHEMA_NAME: &'static str = "scene";
     fn schema_version(&self) -> u32 {
         self.schema_version
-    }
-}
-
-/// The schemas of the perception types the file holds, which serialise as these do (a test
-/// checks a real scene file against the schema).
-#[cfg(feature = "schema")]
-mod mirror {
-    /// What a cluster is.
-    #[allow(dead_code)]
-    #[derive(schemars::JsonSchema)]
-    #[serde(rename_all = "snake_case")]
-    pub enum ClusterKind {
-        /// An object standing on the support.
-        Object,
-        /// Structure, not an object.
-        TooLarge,
-        /// It does not stand on the support.
-        NotOnSupport,
-    }
-
-    /// How many points each step kept.
-    #[allow(dead_code)]
-    #[derive(schemars::JsonSchema)]
-    pub struct SceneCounts {
-        /// In the cloud.
-        pub points: usize,
-        /// Finite.
-        pub finite: usize,
-        /// After the crop.
-        pub cropped: usize,
-        /// After downsampling.
-        pub downsampled: usize,
-        /// On the support plane.
-        pub support_inliers: usize,
-        /// Above it.
-        pub above_support: usize,
-        /// Removed as outliers.
-        pub outliers_removed: usize,
     }
 }
 

@@ -74,6 +74,7 @@ impl Default for SceneParams {
 
 /// What a cluster is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum ClusterKind {
     /// An object standing on the support: planned on.
@@ -104,13 +105,21 @@ pub struct Cluster {
 
 /// How many points each step kept.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SceneCounts {
+    /// In the cloud.
     pub points: usize,
+    /// Finite.
     pub finite: usize,
+    /// After the crop.
     pub cropped: usize,
+    /// After downsampling.
     pub downsampled: usize,
+    /// On the support plane.
     pub support_inliers: usize,
+    /// Above it.
     pub above_support: usize,
+    /// Removed as outliers.
     pub outliers_removed: usize,
 }
 
