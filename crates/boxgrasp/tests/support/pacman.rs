@@ -11,7 +11,7 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 #[path = "shared_data.rs"]
-mod shared_data;
+pub mod shared_data;
 
 /// `shared/data/pacman/laser` (see [`shared_data::shared_data`]), if present.
 pub fn laser_dir() -> Option<PathBuf> {

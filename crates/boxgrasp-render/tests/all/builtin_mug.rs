@@ -1,7 +1,7 @@
 //! Every output of the real pipeline on the built-in mug: decomposition and plan (with the
 //! `softhand-paper` preset) drawn as PNG, SVG and GLB, and a plan round-tripped through its file.
 
-mod common;
+use crate::common;
 
 use boxgrasp::hand::load_hand;
 use boxgrasp::input::{LoadOptions, load};

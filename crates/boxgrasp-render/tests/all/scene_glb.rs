@@ -1,7 +1,7 @@
 //! The glTF binary scene, parsed back: header, chunks and padding, the JSON's named nodes,
 //! accessor bounds that match the binary data; and scenes built from plan files.
 
-mod common;
+use crate::common;
 
 use std::collections::BTreeMap;
 

@@ -76,8 +76,7 @@ fn bad_input_is_a_clear_error() {
     assert!(out.contains("/no/such/dir/plan.json"), "{out}");
 }
 
-#[path = "../../boxgrasp/tests/support/shared_data.rs"]
-mod shared_data;
+use crate::shared_data;
 
 #[test]
 fn a_plan_that_keeps_no_pose_exits_3_and_still_writes_its_file() {

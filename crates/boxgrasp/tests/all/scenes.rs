@@ -10,8 +10,7 @@ use boxgrasp::input::{LoadOptions, TriMesh, Units, UpAxis, builtin};
 use boxgrasp::math::{Pose, Quat, Vec3};
 use boxgrasp::perception::synthetic::{Camera, SceneSpec, eye_around_table, render_scene};
 
-#[path = "support/pacman.rs"]
-mod pacman;
+use crate::support::pacman;
 use boxgrasp::perception::{ClusterKind, ObjectChoice, OneSided, SceneParams, analyse_scene};
 use boxgrasp::planning::{PlanParams, Rejection};
 

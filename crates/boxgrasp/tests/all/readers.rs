@@ -4,8 +4,7 @@ use std::path::PathBuf;
 
 use boxgrasp::input::{self, LoadOptions, Units, UpAxis};
 
-#[path = "support/shared_data.rs"]
-mod shared_data;
+use crate::support::shared_data;
 use shared_data::shared_data as data_dir;
 
 /// The kettle's sum of x over its vertices, millimetres (formats/README.md).

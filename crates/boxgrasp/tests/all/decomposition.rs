@@ -1,7 +1,7 @@
 //! Fit-and-split: leaves partition the input and hold their points, behaviour on shapes made in
 //! code and on the PaCMan scans, orders, determinism, and bad input.
 
-mod support;
+use crate::support;
 
 use boxgrasp::Error;
 use boxgrasp::decomposition::{

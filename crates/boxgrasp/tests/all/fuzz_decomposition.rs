@@ -7,11 +7,10 @@
 //! fits of the same cloud must hold every point too.
 //!
 //! The default run takes a few seconds; the long run is
-//! `FUZZ_SECONDS=600 cargo test -p boxgrasp --release --test fuzz_decomposition -- --ignored --nocapture`
+//! `FUZZ_SECONDS=600 cargo test -p boxgrasp --release --test all -- fuzz_decomposition:: --ignored --nocapture`
 //! (BENCHMARKS.md records it). `FUZZ_SEED=i` runs case `i` alone.
 
-#[path = "support/fuzz_budget.rs"]
-mod fuzz_budget;
+use crate::support::fuzz_budget;
 
 use boxgrasp::decomposition::{
     CutCost, DecomposeParams, Fit, SplitCriterion, check_decomposition, decompose,

@@ -52,7 +52,7 @@ fn the_committed_schemas_are_the_ones_generated_from_the_types() {
     assert!(
         stale.is_empty(),
         "{stale:?} differ from the schemas of the types: run `BOXGRASP_BLESS=1 cargo test \
-         --release -p boxgrasp-cli --test schemas` and commit docs/schema/"
+         --release -p boxgrasp-cli --test all schemas::` and commit docs/schema/"
     );
     // No schema of a file that is gone.
     let mut committed: Vec<String> = std::fs::read_dir(schema_dir())

@@ -3,10 +3,10 @@
 //! none of the code under test) on every PaCMan laser scan (its vertices; in the default run
 //! when the shared data is there) and on 100k and 1M surface samples of every scan's mesh (an
 //! `--ignored` test, minutes:
-//! `cargo test -p boxgrasp --release --test issue_15_min_volume_on_pacman -- --ignored --nocapture`).
+//! `cargo test -p boxgrasp --release --test all -- issue_15_min_volume_on_pacman:: --ignored --nocapture`).
 //! Each prints its worst ratio, which BENCHMARKS.md records.
 
-mod support;
+use crate::support;
 
 use boxgrasp::geometry::min_volume_box;
 use boxgrasp::math::{Real, Vec3};

@@ -4,8 +4,7 @@
 //! swapped chunks, numbers changed in text), from small files made here and from the real
 //! kettle files. Each run must give an error or valid records, never a panic.
 
-#[path = "support/shared_data.rs"]
-mod shared_data;
+use crate::support::shared_data;
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 

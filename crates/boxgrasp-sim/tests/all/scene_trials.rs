@@ -2,7 +2,7 @@
 //! from 8 cameras (as `boxgrasp make-scene` does); the nearest cluster is planned on with its
 //! boxes as seen and grown away from the camera; the first poses of each plan are tried in the
 //! physics trial on the object's true, whole mesh (authors' rule). Slow (about 800 trials):
-//! `cargo test -p boxgrasp-sim --release --test scene_trials -- --ignored --nocapture`.
+//! `cargo test -p boxgrasp-sim --release --test all -- scene_trials:: --ignored --nocapture`.
 
 use boxgrasp::hand::load_hand;
 use boxgrasp::input::{LoadOptions, Object, Units, UpAxis, builtin};

@@ -1,7 +1,7 @@
 //! Figures of a scene and the success map, checked as real PNG and SVG files: sizes, the
 //! colours drawn, the elements present, and that bad output paths leave nothing behind.
 
-mod common;
+use crate::common;
 
 use boxgrasp_render::{
     Error, ImageFormat, Outcome, PoseOutcomes, SuccessSample, View, render_figure,

@@ -4,7 +4,7 @@
 //! apart, and the rotating calipers stalled on them. The root box must not depend on how the
 //! object is turned, and must match the exhaustive search.
 
-mod support;
+use crate::support;
 
 use boxgrasp::geometry::{convex_hull, min_volume_box};
 use boxgrasp::input::{LoadOptions, load};

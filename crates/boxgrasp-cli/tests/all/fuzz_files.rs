@@ -14,11 +14,10 @@
 //!
 //! A process must exit 0 or 1 (a panic exits 101) within 60 s. The default run takes seconds;
 //! the long runs, one per file kind:
-//! `FUZZ_SECONDS=600 cargo test -p boxgrasp-cli --release --test fuzz_files -- --ignored --nocapture --test-threads 1`.
+//! `FUZZ_SECONDS=600 cargo test -p boxgrasp-cli --release --test all -- fuzz_files:: --ignored --nocapture --test-threads 1`.
 //! `FUZZ_SEED=i` runs case `i` alone.
 
-#[path = "../../boxgrasp/tests/support/fuzz_budget.rs"]
-mod fuzz_budget;
+use crate::fuzz_budget;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

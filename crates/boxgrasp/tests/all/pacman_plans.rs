@@ -5,8 +5,7 @@ use boxgrasp::hand::load_hand;
 use boxgrasp::input::{self, LoadOptions, Units, UpAxis};
 use boxgrasp::planning::{self, PlanParams, Rejection, brute_force_check};
 
-#[path = "support/shared_data.rs"]
-mod shared_data;
+use crate::support::shared_data;
 
 const OBJECTS: [&str; 4] = [
     "11_Pot_with_lid/pot",

@@ -63,8 +63,7 @@ fn every_truncation_and_byte_change_of_small_files() {
     }
 }
 
-#[path = "support/shared_data.rs"]
-mod shared_data;
+use crate::support::shared_data;
 
 #[test]
 fn truncated_real_files() {

@@ -1,7 +1,7 @@
 //! Box fits and their 2D building blocks: invariants on random clouds (proptest), degenerate
 //! input, and the real PaCMan scans.
 
-mod support;
+use crate::support;
 
 use boxgrasp::geometry::{
     OrientedBox, check_convex_hull_2d, convex_hull_2d, min_area_rectangle,

@@ -1,0 +1,8 @@
+//! The figures' integration tests in one test binary (one link instead of one a file).
+
+#[path = "../common/mod.rs"]
+mod common;
+
+mod builtin_mug;
+mod figures;
+mod scene_glb;

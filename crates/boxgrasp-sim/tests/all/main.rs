@@ -1,0 +1,4 @@
+//! The simulator's integration tests in one test binary (one link instead of one a file).
+
+mod scene_trials;
+mod trial;
