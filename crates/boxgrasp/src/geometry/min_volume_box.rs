@@ -213,7 +213,7 @@ fn search_axes(
 /// directions spread over the sphere, polished from the best [`SMALL_HULL_STARTS`] of them.
 const SMALL_HULL_VERTICES: usize = 64;
 
-/// Each pass of the pattern search stops after this many boxes tried.
+/// The pattern search stops after this many boxes tried.
 const POLISH_EVALUATIONS: usize = 200;
 const SMALL_HULL_DIRECTIONS: usize = 128;
 const SMALL_HULL_STARTS: usize = 3;
@@ -500,27 +500,15 @@ impl<'a> HullShadow<'a> {
 
     /// The pattern search from the direction `start`: the volume and axes it ends on.
     ///
-    /// Each pass goes from `initial_step_rad` down to `final_step_rad`, moving the direction
-    /// about the two axes across it, or also about their diagonals. The volume as a function
-    /// of the direction has creases (where the extreme hull vertex or the rectangle's flush edge
-    /// changes), and a crease oblique to both axes stops an axes-only pass at a corner no axis
-    /// move improves: on the PaCMan soup spoon 0.22 degrees from the best box and 0.19% above
-    /// it. So two searches run: the axes-only pass continued by a pass with diagonals (never
-    /// worse than the axes-only pass alone), and a pass with diagonals from the start (which
-    /// follows another path); the smaller box wins.
+    /// It goes from `initial_step_rad` down to `final_step_rad`, moving the direction about the
+    /// two axes across it and about their diagonals. The volume as a function of the direction
+    /// has creases (where the extreme hull vertex or the rectangle's flush edge changes), and a
+    /// crease oblique to both axes stops an axes-only search at a corner no axis move improves
+    /// (on the PaCMan soup spoon 0.22 degrees from the best box and 0.19% above it); the
+    /// diagonal moves walk along it. Measured on the 29 PaCMan scans (BENCHMARKS.md), this one
+    /// search is as tight at the worst scan as an axes-only search continued with diagonals
+    /// and a diagonal search run side by side, for 40% fewer instructions.
     fn polish_from(&self, start: Vec3, search: &MinVolumeSearch) -> Option<(Real, Mat3)> {
-        let continued = self.pattern_search(start, search, &[false, true])?;
-        let diagonal = self.pattern_search(start, search, &[true])?;
-        Some(if diagonal.0 < continued.0 { diagonal } else { continued })
-    }
-
-    /// The passes of [`Self::polish_from`] in turn from `start` (`true`: with diagonals).
-    fn pattern_search(
-        &self,
-        start: Vec3,
-        search: &MinVolumeSearch,
-        passes: &[bool],
-    ) -> Option<(Real, Mat3)> {
         let mut scratch = Scratch::default();
         // Every direction tried lies within a few steps of the last improvement: test only the
         // part of the hull that can matter there, rebuilt when the search walks out of it.
@@ -528,44 +516,42 @@ impl<'a> HullShadow<'a> {
         let mut near = self.neighbourhood(start, radius);
         let (mut volume, mut found) = self.box_along_near(start, &near, &mut scratch)?;
         let mut d = start;
-        for &diagonals in passes {
-            let mut step = search.initial_step_rad;
-            let mut evaluations = 0;
-            while step >= search.final_step_rad && evaluations < POLISH_EVALUATIONS {
-                let mut improved = false;
-                let (u, w) = d.any_orthonormal_pair();
-                let (p, q) = (
-                    (u + w) * std::f64::consts::FRAC_1_SQRT_2,
-                    (u - w) * std::f64::consts::FRAC_1_SQRT_2,
-                );
-                let moves = [
-                    (u, 1.0),
-                    (u, -1.0),
-                    (w, 1.0),
-                    (w, -1.0),
-                    (p, 1.0),
-                    (p, -1.0),
-                    (q, 1.0),
-                    (q, -1.0),
-                ];
-                for &(axis, sign) in &moves[..if diagonals { 8 } else { 4 }] {
-                    let candidate =
-                        (crate::math::Quat::from_axis_angle(axis, sign * step) * d).normalize();
-                    evaluations += 1;
-                    if (candidate - near.anchor).length() > near.radius {
-                        near = self.neighbourhood(d, radius.max(2.0 * step));
-                    }
-                    if let Some((v, a)) = self.box_along_near(candidate, &near, &mut scratch)
-                        && v < volume
-                    {
-                        (volume, d, found) = (v, candidate, a);
-                        improved = true;
-                        break;
-                    }
+        let mut step = search.initial_step_rad;
+        let mut evaluations = 0;
+        while step >= search.final_step_rad && evaluations < POLISH_EVALUATIONS {
+            let mut improved = false;
+            let (u, w) = d.any_orthonormal_pair();
+            let (p, q) = (
+                (u + w) * std::f64::consts::FRAC_1_SQRT_2,
+                (u - w) * std::f64::consts::FRAC_1_SQRT_2,
+            );
+            let moves = [
+                (u, 1.0),
+                (u, -1.0),
+                (w, 1.0),
+                (w, -1.0),
+                (p, 1.0),
+                (p, -1.0),
+                (q, 1.0),
+                (q, -1.0),
+            ];
+            for &(axis, sign) in &moves {
+                let candidate =
+                    (crate::math::Quat::from_axis_angle(axis, sign * step) * d).normalize();
+                evaluations += 1;
+                if (candidate - near.anchor).length() > near.radius {
+                    near = self.neighbourhood(d, radius.max(2.0 * step));
                 }
-                if !improved {
-                    step *= 0.5;
+                if let Some((v, a)) = self.box_along_near(candidate, &near, &mut scratch)
+                    && v < volume
+                {
+                    (volume, d, found) = (v, candidate, a);
+                    improved = true;
+                    break;
                 }
+            }
+            if !improved {
+                step *= 0.5;
             }
         }
         Some((volume, found))
