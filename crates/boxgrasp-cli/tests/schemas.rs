@@ -79,7 +79,8 @@ fn assert_valid(name: &str, path: &Path) {
         .map(|e| format!("{} at {}", e, e.instance_path()))
         .collect();
     assert!(errors.is_empty(), "{} against {name}: {errors:#?}", path.display());
-    assert_eq!(file["schema_version"], 1, "{}", path.display());
+    let version = &schema["properties"]["schema_version"]["const"];
+    assert_eq!(&file["schema_version"], version, "{}", path.display());
 }
 
 #[test]
@@ -142,9 +143,9 @@ fn a_grasps_or_results_file_of_another_schema_version_is_refused_with_what_to_do
     let grasps = temp("versioned-grasps.json");
     run(&["plan", "builtin:box", "--boxes", "1", "--per-box", "1", "--out", &s(&grasps)]);
     let text = std::fs::read_to_string(&grasps).unwrap();
-    assert!(text.contains("\"schema_version\": 1,"), "{text}");
+    assert!(text.contains("\"schema_version\": 2,"), "{text}");
     let newer = temp("newer-grasps.json");
-    std::fs::write(&newer, text.replacen("\"schema_version\": 1,", "\"schema_version\": 2,", 1))
+    std::fs::write(&newer, text.replacen("\"schema_version\": 2,", "\"schema_version\": 3,", 1))
         .unwrap();
     for command in ["simulate", "render"] {
         let mut args = vec![command, "builtin:box", "--grasps"];
@@ -157,10 +158,10 @@ fn a_grasps_or_results_file_of_another_schema_version_is_refused_with_what_to_do
         let o = boxgrasp(&args);
         assert_eq!(o.status.code(), Some(1), "{command}");
         let e = String::from_utf8_lossy(&o.stderr);
-        assert!(e.contains("schema_version 2") && e.contains("update boxgrasp"), "{command}: {e}");
+        assert!(e.contains("schema_version 3") && e.contains("update boxgrasp"), "{command}: {e}");
     }
     let older = temp("older-grasps.json");
-    std::fs::write(&older, text.replacen("\"schema_version\": 1,", "", 1)).unwrap();
+    std::fs::write(&older, text.replacen("\"schema_version\": 2,", "", 1)).unwrap();
     let o = boxgrasp(&["simulate", "builtin:box", "--grasps", &s(&older)]);
     assert_eq!(o.status.code(), Some(1));
     let e = String::from_utf8_lossy(&o.stderr);

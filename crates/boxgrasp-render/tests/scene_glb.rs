@@ -212,6 +212,8 @@ fn mug_object() -> Object {
 }
 
 fn plan_file(object: &Object, scene: &Scene) -> PlanFile {
+    let hand = common::softhand_paper();
+    let frames = boxgrasp::output::MoveitFrames::new(&hand, &Default::default()).unwrap();
     let boxes = scene
         .boxes
         .iter()
@@ -237,14 +239,14 @@ fn plan_file(object: &Object, scene: &Scene) -> PlanFile {
                 x_t_m: 0.0,
                 alpha_t_rad: 0.0,
             };
-            GraspRecord::of(&grasp, scene.poses.len())
+            GraspRecord::of(&grasp, scene.poses.len(), &frames, object.up)
         })
         .collect();
     PlanFile {
         schema_version: PlanFile::SCHEMA_VERSION,
         boxgrasp_version: "test".into(),
         object: ObjectRecord::of(object),
-        hand: HandRecord { name: "softhand-paper".into(), frame: String::new() },
+        hand: HandRecord::of(&hand, &frames),
         method: "mvbb".into(),
         seed: 0,
         boxes,

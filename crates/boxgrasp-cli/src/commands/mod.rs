@@ -5,6 +5,7 @@ pub mod decomposition_args;
 pub mod evaluate;
 pub mod info;
 pub mod make_scene;
+pub mod moveit_args;
 pub mod object;
 pub mod plan;
 pub mod render;

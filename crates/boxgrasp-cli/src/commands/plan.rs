@@ -10,6 +10,7 @@ use boxgrasp::output;
 use boxgrasp::planning::{self, Method, Plan, PlanParams, Rejection};
 
 use super::decomposition_args::{BoxOrderArg, DecompositionArgs, parse_box_order};
+use super::moveit_args::MoveitArgs;
 use super::object::ObjectArgs;
 
 /// Options of `boxgrasp plan`.
@@ -49,6 +50,8 @@ pub struct Args {
     pub scene: Option<PathBuf>,
     #[command(flatten)]
     pub decomposition: DecompositionArgs,
+    #[command(flatten)]
+    pub moveit: MoveitArgs,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
@@ -92,12 +95,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     output::reserve(&out)?;
     let hand = hand::load_hand(&args.hand)?;
+    let frames = args.moveit.frames(&hand)?;
     let loaded = args.object.load()?;
     let object = &loaded.object;
     let params = args.params();
     let plan = planning::plan(object, &hand, &params)
         .with_context(|| format!("planning grasps of {}", object.source))?;
-    let file = boxgrasp::output::PlanFile::of(object, &hand, &params, &plan);
+    let file = boxgrasp::output::PlanFile::with_moveit(object, &hand, &params, &plan, &frames);
     if let Some(path) = &args.scene {
         let scene = boxgrasp_render::Scene::from_plan(object, &plan, &hand);
         boxgrasp_render::write_scene_glb(path, &scene)?;

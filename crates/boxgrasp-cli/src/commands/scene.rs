@@ -61,8 +61,12 @@ pub struct Args {
     #[arg(long, value_enum, default_value = "as-seen")]
     pub one_sided: OneSidedArg,
     /// The frame name of the MoveIt grasps (the cloud's `header.frame_id`).
-    #[arg(long, default_value = "camera")]
+    #[arg(long, default_value = "camera", value_parser = super::moveit_args::parse_frame_name)]
     pub frame_id: String,
+    /// The hand frame whose pose `grasp_pose` gives: the hand file's parent link (the default)
+    /// or `palm` (the planner's palm frame).
+    #[arg(long, value_name = "LINK", value_parser = super::moveit_args::parse_frame_name)]
+    pub hand_frame: Option<String>,
     /// A built-in hand (softhand-paper, softhand-urdf, parallel-gripper) or a hand TOML file.
     #[arg(long, default_value = "softhand-paper")]
     pub hand: String,
@@ -155,6 +159,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     output::reserve(&out)?;
     let hand = hand::load_hand(&args.hand)?;
+    let frames = boxgrasp::output::MoveitFrames::new(
+        &hand,
+        &boxgrasp::output::MoveitOptions {
+            frame_id: args.frame_id.clone(),
+            hand_frame: args.hand_frame.clone(),
+            ..Default::default()
+        },
+    )?;
     let units = args.units.map(Units::from);
     let limits = Limits { max_points: args.max_points, ..Limits::default() };
     let cloud = SensorCloud::read(&args.cloud, units, args.camera_from_world, &limits)?;
@@ -214,7 +226,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         &records,
         &hand,
         &plan_params,
-        &args.frame_id,
+        &frames,
         (args.allow_unseen, one_sided),
     );
     let json = output::to_json_pretty(&out, &file)?;

@@ -21,6 +21,7 @@ struct HandRecord {
     boxes: Vec<HandBoxRecord>,
     thin_boxes: Option<ThinBoxRecord>,
     simulation: Option<toml::Table>,
+    moveit: Option<super::moveit::MoveitRecord>,
 }
 
 #[derive(Deserialize)]
@@ -53,7 +54,8 @@ struct AxisAngleRecord {
 ///
 /// # Errors
 /// [`Error::Hand`] for malformed TOML, a missing or unknown field, a non-finite number, a zero or
-/// negative size, a negative standoff, duplicate box names, or a rotation that is not one.
+/// negative size, a negative standoff, duplicate box names, a rotation that is not one, or a
+/// `[moveit]` field out of its range.
 pub fn parse_hand_toml(text: &str, origin: &str) -> Result<HandModel> {
     let fail = |message: String| Error::Hand { hand: origin.to_string(), message };
     let record: HandRecord = toml::from_str(text).map_err(|e| {
@@ -112,6 +114,7 @@ pub fn parse_hand_toml(text: &str, origin: &str) -> Result<HandModel> {
         }
         None => None,
     };
+    let moveit = record.moveit.unwrap_or_default().into_moveit().map_err(fail)?;
     Ok(HandModel {
         name: record.name,
         frame: record.frame,
@@ -125,6 +128,7 @@ pub fn parse_hand_toml(text: &str, origin: &str) -> Result<HandModel> {
             .map(super::SimulationTable::of_table)
             .transpose()
             .map_err(|e| fail(e.to_string()))?,
+        moveit,
     })
 }
 

@@ -2,9 +2,11 @@
 //! section, read from a TOML file or a built-in preset (format: `docs/hand-format.md`).
 
 mod hand_file;
+mod moveit;
 mod presets;
 
 pub use hand_file::parse_hand_toml;
+pub use moveit::{MoveitHand, PALM_FRAME, check_frame_name};
 pub use presets::{PRESET_NAMES, preset_toml};
 
 use crate::error::{Error, Result};
@@ -37,6 +39,8 @@ pub struct HandModel {
     pub thin_boxes: Option<ThinBoxGrasp>,
     /// The `[simulation]` table of the hand file, read by the physics crate (`None` when absent).
     pub simulation: Option<SimulationTable>,
+    /// The `[moveit]` table: what a `moveit_msgs/Grasp` needs of the hand (defaults when absent).
+    pub moveit: MoveitHand,
 }
 
 /// The `[simulation]` table of a hand file, kept as TOML text: the core does not read it (the

@@ -190,3 +190,44 @@ fn the_documented_example_parses() {
     assert_eq!(hand.boxes.len(), 2);
     assert!(hand.simulation.is_some());
 }
+
+#[test]
+fn the_moveit_table_has_defaults_and_refuses_bad_values() {
+    // A hand file without `[moveit]` (as every file before it) keeps working, with defaults.
+    let gripper = load_hand("parallel-gripper").unwrap();
+    assert_eq!(gripper.moveit, MoveitHand::default());
+    assert_eq!(gripper.moveit.frames(), ["palm"]);
+    let base = preset_toml("parallel-gripper").unwrap();
+    let with = |table: &str| parse_hand_toml(&format!("{base}\n[moveit]\n{table}\n"), "t.toml");
+    let hand =
+        with("joint_names = [\"finger_joint\"]\nopen_positions = [0.0]\nclosed_positions = [0.8]")
+            .unwrap();
+    assert_eq!(hand.moveit.closed_positions, [0.8]);
+    for (table, says) in [
+        ("parent_link = \"my wrist\"", "space"),
+        ("joint_names = [\"a\"]\nopen_positions = []\nclosed_positions = [1.0]", "one per joint"),
+        ("approach_min_distance_m = 0.2", "cannot exceed"),
+        ("retreat_desired_distance_m = -1.0", "distance >= 0"),
+        ("close_time_s = nan", "seconds"),
+        ("link_from_palm = { translation_m = [0, 0, 0], quat_xyzw = [0, 0, 0, 2] }", "unit"),
+        ("wrist = 1", "unknown field"),
+    ] {
+        let e = with(table).unwrap_err().to_string();
+        assert!(e.contains(says), "{table}: {e}");
+    }
+}
+
+#[test]
+fn the_softhand_urdf_link_from_palm_is_the_presets_frame_conversion() {
+    // The preset's comment: a point converts as p_H = (y_U, z_U - 113.4, x_U - 11.6) mm.
+    let hand = load_hand("softhand-urdf").unwrap();
+    assert_eq!(hand.moveit.parent_link, "soft_hand_palm_link");
+    assert_eq!(hand.moveit.joint_names, ["soft_hand_synergy_joint"]);
+    for p_h in [Vec3::ZERO, Vec3::new(0.01, -0.02, 0.03), Vec3::new(-0.05, 0.07, -0.004)] {
+        let p_u = hand.moveit.link_from_palm.transform_point(p_h);
+        let back = Vec3::new(p_u.y, p_u.z - 0.1134, p_u.x - 0.0116);
+        assert!((back - p_h).length() < 1e-12, "{p_h} -> {p_u}");
+    }
+    // softhand-paper shares it (its palm frame sits where softhand-urdf's does).
+    assert_eq!(load_hand("softhand-paper").unwrap().moveit, hand.moveit);
+}

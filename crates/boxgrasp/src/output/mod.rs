@@ -216,6 +216,7 @@ mod tests {
 mod cleanup;
 mod decompose_file;
 mod finite;
+mod moveit;
 pub mod pcd;
 mod plan_file;
 mod results_file;
@@ -230,11 +231,14 @@ pub use finite::{check_finite, to_json_pretty};
 pub use versioned::{OutputFile, parse_output_file, read_output_file};
 
 pub use decompose_file::DecomposeFile;
+pub use moveit::{
+    MoveitFrames, MoveitGrasp, MoveitGripperTranslation, MoveitHeader, MoveitJointTrajectory,
+    MoveitJointTrajectoryPoint, MoveitOptions, MoveitPose, MoveitPoseStamped, MoveitQuaternion,
+    MoveitSolidPrimitive, MoveitVectorStamped, MoveitXyz, OBJECT_FRAME_ID, RosTime,
+    SOLID_PRIMITIVE_BOX,
+};
 pub use plan_file::{
-    APPROACH_DESIRED_DISTANCE_M, APPROACH_MIN_DISTANCE_M, BoxRecord, CriterionOutcome, GraspRecord,
-    GraspTrial, HandRecord, MoveitGrasp, MoveitGripperTranslation, MoveitHeader, MoveitPose,
-    MoveitPoseStamped, MoveitQuaternion, MoveitVectorStamped, MoveitXyz, OBJECT_FRAME_ID,
-    ObjectRecord, PlanFile,
+    BoxRecord, CriterionOutcome, GraspRecord, GraspTrial, HandRecord, ObjectRecord, PlanFile,
 };
 pub use results_file::{ResultsFile, Summary, TrialRecord, TrialSetup};
 pub use scene_file::{

@@ -1,12 +1,14 @@
 //! The grasps file of `boxgrasp plan` (read again by `simulate` and `render`) and the records
-//! it shares with the other files: the object, a box, a grasp with its ROS `moveit_msgs/Grasp`.
-//! Metres, radians, the object's frame.
+//! it shares with the other files: the object, a box (with its ROS `shape_msgs/SolidPrimitive`),
+//! a grasp with its ROS `moveit_msgs/Grasp` (see [`super::moveit`]). Metres, radians, the
+//! object's frame.
 
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
 use super::OutputFile;
+use super::moveit::{MoveitFrames, MoveitGrasp, MoveitOptions, MoveitPose, MoveitSolidPrimitive};
 use crate::decomposition::BoxNode;
 use crate::error::{Error, Result};
 use crate::geometry::OrientedBox;
@@ -118,6 +120,12 @@ pub struct BoxRecord {
     /// The node's point indices (`decompose --indices` only).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub point_indices: Option<Vec<u32>>,
+    /// The box as a ROS `shape_msgs/SolidPrimitive` (`BOX`, full side lengths), for planners
+    /// that take cuboids (a `moveit_msgs/CollisionObject`'s `primitives`).
+    pub solid_primitive: MoveitSolidPrimitive,
+    /// Its `geometry_msgs/Pose` in the file's frame (the object's), the centre and axes of the
+    /// box (a `CollisionObject`'s `primitive_poses`).
+    pub primitive_pose: MoveitPose,
 }
 
 impl BoxRecord {
@@ -135,6 +143,8 @@ impl BoxRecord {
             volume: b.volume(),
             point_count: node.point_indices.len(),
             point_indices: with_indices.then(|| node.point_indices.clone()),
+            solid_primitive: MoveitSolidPrimitive::boxed(b.half_extents),
+            primitive_pose: MoveitPose::of(&b.world_from_box),
         }
     }
 
@@ -172,136 +182,6 @@ impl BoxRecord {
     }
 }
 
-/// A ROS `std_msgs/Header`, of which the files fill the frame only.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-pub struct MoveitHeader {
-    /// The frame the pose is expressed in (`object`, or a scene's `--frame-id`).
-    pub frame_id: String,
-}
-
-/// A ROS `geometry_msgs/Point` or `Vector3`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-pub struct MoveitXyz {
-    /// x, metres (or a unit vector's component).
-    pub x: Real,
-    /// y.
-    pub y: Real,
-    /// z.
-    pub z: Real,
-}
-
-/// A ROS `geometry_msgs/Quaternion`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-pub struct MoveitQuaternion {
-    /// x.
-    pub x: Real,
-    /// y.
-    pub y: Real,
-    /// z.
-    pub z: Real,
-    /// w.
-    pub w: Real,
-}
-
-/// A ROS `geometry_msgs/Pose`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-pub struct MoveitPose {
-    /// Metres.
-    pub position: MoveitXyz,
-    /// Unit quaternion.
-    pub orientation: MoveitQuaternion,
-}
-
-/// A ROS `geometry_msgs/PoseStamped`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-pub struct MoveitPoseStamped {
-    /// Its frame.
-    pub header: MoveitHeader,
-    /// The hand pose in that frame.
-    pub pose: MoveitPose,
-}
-
-/// A ROS `geometry_msgs/Vector3Stamped`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-pub struct MoveitVectorStamped {
-    /// Its frame.
-    pub header: MoveitHeader,
-    /// A unit direction in that frame.
-    pub vector: MoveitXyz,
-}
-
-/// A ROS `moveit_msgs/GripperTranslation`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-pub struct MoveitGripperTranslation {
-    /// The approach direction: the hand's z (palm normal, towards the object).
-    pub direction: MoveitVectorStamped,
-    /// Metres.
-    pub desired_distance: Real,
-    /// Metres.
-    pub min_distance: Real,
-}
-
-/// A grasp as a ROS `moveit_msgs/Grasp`, with that message's field names only (those the
-/// planner knows), so that a ROS user loads it with no adapter.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-pub struct MoveitGrasp {
-    /// `grasp_N`.
-    pub id: String,
-    /// The hand pose.
-    pub grasp_pose: MoveitPoseStamped,
-    /// In (0, 1], higher first: the planner's order (`1 - id / count`), or the physics trial's
-    /// quality after `simulate --update-grasps`.
-    pub grasp_quality: Real,
-    /// How the hand approaches before closing.
-    pub pre_grasp_approach: MoveitGripperTranslation,
-}
-
-/// The frame every pose of a grasps file is expressed in (`header.frame_id`).
-pub const OBJECT_FRAME_ID: &str = "object";
-/// How far the hand should travel along its approach before the grasp, metres.
-pub const APPROACH_DESIRED_DISTANCE_M: f64 = 0.10;
-/// The least approach travel that still counts, metres.
-pub const APPROACH_MIN_DISTANCE_M: f64 = 0.02;
-
-impl MoveitGrasp {
-    /// `grasp` (one of `count`) with the pose `frame_from_hand` in the frame named `frame_id`
-    /// (a grasps file's are in [`OBJECT_FRAME_ID`], a scene's in the camera frame). The
-    /// approach is along the hand's z; `grasp_quality` is `1 - id / count`.
-    pub fn of(frame_id: &str, frame_from_hand: &Pose, grasp: &Grasp, count: usize) -> Self {
-        let [x, y, z, w] = frame_from_hand.quat_xyzw();
-        let p = frame_from_hand.translation;
-        let a = frame_from_hand.rotation_matrix().z_axis;
-        let header = MoveitHeader { frame_id: frame_id.to_string() };
-        Self {
-            id: format!("grasp_{}", grasp.id),
-            grasp_pose: MoveitPoseStamped {
-                header: header.clone(),
-                pose: MoveitPose {
-                    position: MoveitXyz { x: p.x, y: p.y, z: p.z },
-                    orientation: MoveitQuaternion { x, y, z, w },
-                },
-            },
-            grasp_quality: 1.0 - grasp.id as f64 / count.max(1) as f64,
-            pre_grasp_approach: MoveitGripperTranslation {
-                direction: MoveitVectorStamped {
-                    header,
-                    vector: MoveitXyz { x: a.x, y: a.y, z: a.z },
-                },
-                desired_distance: APPROACH_DESIRED_DISTANCE_M,
-                min_distance: APPROACH_MIN_DISTANCE_M,
-            },
-        }
-    }
-}
-
 /// One grasp, as written by `plan`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
@@ -320,7 +200,8 @@ pub struct GraspRecord {
     pub x_t_m: Real,
     /// Rotation about the hand's x from the aligned pose, radians.
     pub alpha_t_rad: Real,
-    /// The same pose as a ROS `moveit_msgs/Grasp` (its field names only).
+    /// The same pose as a complete ROS `moveit_msgs/Grasp`: the pose of the hand's parent link
+    /// (the file's `hand.moveit_link`), stamped with the file's `--frame-id`.
     pub moveit_grasp: MoveitGrasp,
     /// What the physics trial made of this pose (written by `simulate --update-grasps`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -381,8 +262,9 @@ impl GraspTrial {
 }
 
 impl GraspRecord {
-    /// The record of `grasp`, one of `count` in the object frame.
-    pub fn of(grasp: &Grasp, count: usize) -> Self {
+    /// The record of `grasp`, one of `count` in the object frame, whose up is `up`; its MoveIt
+    /// message in `frames`.
+    pub fn of(grasp: &Grasp, count: usize, frames: &MoveitFrames, up: Vec3) -> Self {
         let pose = &grasp.object_from_hand;
         Self {
             id: grasp.id,
@@ -392,7 +274,7 @@ impl GraspRecord {
             transform: pose.to_rows4(),
             x_t_m: grasp.x_t_m,
             alpha_t_rad: grasp.alpha_t_rad,
-            moveit_grasp: MoveitGrasp::of(OBJECT_FRAME_ID, pose, grasp, count),
+            moveit_grasp: MoveitGrasp::of(frames, pose, up, grasp, count),
             trial: None,
         }
     }
@@ -427,6 +309,24 @@ pub struct HandRecord {
     pub name: String,
     /// The hand frame convention in words.
     pub frame: String,
+    /// The link whose pose the grasps' `moveit_grasp.grasp_pose` gives: the hand file's
+    /// `moveit.parent_link`, or `palm` (the planner's palm frame, `--hand-frame palm`).
+    pub moveit_link: String,
+    /// The planner's palm frame (the grasps' `position` and `quat_xyzw`) in that link:
+    /// `p_in_link = link_from_palm * p_in_palm`.
+    pub link_from_palm: super::PoseRecord,
+}
+
+impl HandRecord {
+    /// The record of `hand`, its MoveIt link that of `frames`.
+    pub fn of(hand: &HandModel, frames: &MoveitFrames) -> Self {
+        Self {
+            name: hand.name.clone(),
+            frame: hand.frame.clone(),
+            moveit_link: frames.link.clone(),
+            link_from_palm: super::PoseRecord::of(&frames.link_from_palm),
+        }
+    }
 }
 
 /// The whole output of `boxgrasp plan` (and the input of `simulate` and `render`).
@@ -434,7 +334,7 @@ pub struct HandRecord {
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PlanFile {
     /// The layout's version, [`PlanFile::SCHEMA_VERSION`].
-    #[cfg_attr(feature = "schema", schemars(extend("const" = 1)))]
+    #[cfg_attr(feature = "schema", schemars(extend("const" = 2)))]
     pub schema_version: u32,
     /// The boxgrasp that wrote it.
     pub boxgrasp_version: String,
@@ -457,7 +357,8 @@ pub struct PlanFile {
 impl OutputFile for PlanFile {
     const KIND: &'static str = "grasps file";
     const WRITTEN_BY: &'static str = "boxgrasp plan";
-    const SCHEMA_VERSION: u32 = 1;
+    // 2: complete MoveIt grasps of the hand's parent link (1: the palm's pose, fewer fields).
+    const SCHEMA_VERSION: u32 = 2;
     const SCHEMA_NAME: &'static str = "plan";
     fn schema_version(&self) -> u32 {
         self.schema_version
@@ -465,14 +366,31 @@ impl OutputFile for PlanFile {
 }
 
 impl PlanFile {
-    /// The file of `plan`, made for `object` and `hand` with `params`.
+    /// The file of `plan`, made for `object` and `hand` with `params`, its MoveIt grasps with
+    /// the default [`MoveitOptions`] (frame `object`, the hand's parent link).
+    ///
+    /// # Panics
+    /// Never: the default options hold for every hand (see [`PlanFile::with_moveit`]).
     pub fn of(object: &Object, hand: &HandModel, params: &PlanParams, plan: &Plan) -> Self {
+        let frames = MoveitFrames::new(hand, &MoveitOptions::default())
+            .expect("the default MoveIt options hold for every hand");
+        Self::with_moveit(object, hand, params, plan, &frames)
+    }
+
+    /// [`PlanFile::of`] with the MoveIt grasps in `frames` (see [`MoveitFrames::new`]).
+    pub fn with_moveit(
+        object: &Object,
+        hand: &HandModel,
+        params: &PlanParams,
+        plan: &Plan,
+        frames: &MoveitFrames,
+    ) -> Self {
         let count = plan.grasps.len();
         PlanFile {
             schema_version: Self::SCHEMA_VERSION,
             boxgrasp_version: env!("CARGO_PKG_VERSION").to_string(),
             object: ObjectRecord::of(object),
-            hand: HandRecord { name: hand.name.clone(), frame: hand.frame.clone() },
+            hand: HandRecord::of(hand, frames),
             method: plan.method.as_str().to_string(),
             seed: params.seed,
             boxes: plan
@@ -482,7 +400,11 @@ impl PlanFile {
                 .enumerate()
                 .map(|(id, node)| BoxRecord::of(id, node, false))
                 .collect(),
-            grasps: plan.grasps.iter().map(|g| GraspRecord::of(g, count)).collect(),
+            grasps: plan
+                .grasps
+                .iter()
+                .map(|g| GraspRecord::of(g, count, frames, object.up))
+                .collect(),
             rejections: plan.rejections.clone(),
         }
     }

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{MoveitGrasp, OutputFile, PlanFile};
+use super::{MoveitFrames, MoveitGrasp, OutputFile, PlanFile};
 use crate::math::{Pose, Real};
 use crate::perception::{ClusterKind, SceneCounts};
 
@@ -74,7 +74,7 @@ pub struct SceneGraspRecord {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub world_from_hand: Option<PoseRecord>,
     /// The grasp as a ROS `moveit_msgs/Grasp` in the camera frame (`header.frame_id` is the
-    /// cloud's frame name, `--frame-id`).
+    /// cloud's frame name, `--frame-id`), the object it may touch named `cluster_N`.
     pub moveit_grasp: MoveitGrasp,
 }
 
@@ -95,7 +95,7 @@ pub struct SceneObjectRecord {
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SceneFile {
     /// The layout's version, [`SceneFile::SCHEMA_VERSION`].
-    #[cfg_attr(feature = "schema", schemars(extend("const" = 1)))]
+    #[cfg_attr(feature = "schema", schemars(extend("const" = 2)))]
     pub schema_version: u32,
     /// The boxgrasp that wrote it.
     pub boxgrasp_version: String,
@@ -127,7 +127,8 @@ pub struct SceneFile {
 impl OutputFile for SceneFile {
     const KIND: &'static str = "scene file";
     const WRITTEN_BY: &'static str = "boxgrasp scene --out";
-    const SCHEMA_VERSION: u32 = 1;
+    // 2: the plans' and grasps' complete MoveIt messages (as the grasps file's version 2).
+    const SCHEMA_VERSION: u32 = 2;
     const SCHEMA_NAME: &'static str = "scene";
     fn schema_version(&self) -> u32 {
         self.schema_version
@@ -145,21 +146,27 @@ pub struct PlannedObject<'a> {
 }
 
 impl SceneFile {
-    /// The file of `scene` and its planned objects, MoveIt grasps stamped `frame_id`.
+    /// The file of `scene` and its planned objects, MoveIt grasps in `frames` (stamped with
+    /// its `frame_id`, the camera's).
     pub fn of(
         scene: &crate::perception::Scene,
         planned: &[PlannedObject<'_>],
         hand: &crate::hand::HandModel,
         params: &crate::planning::PlanParams,
-        frame_id: &str,
+        frames: &MoveitFrames,
         (allow_unseen, one_sided): (bool, crate::perception::OneSided),
     ) -> SceneFile {
         let camera_from_cloud = scene.cloud_from_camera.inverse();
         let world_from_cloud = scene.cloud_from_world.map(|p| p.inverse());
+        let up_in_camera = camera_from_cloud.transform_vector(scene.support.plane.normal);
         let objects = planned
             .iter()
             .map(|p| {
                 let count = p.plan.grasps.len();
+                let frames = MoveitFrames {
+                    allowed_touch_objects: vec![format!("cluster_{}", p.cluster)],
+                    ..frames.clone()
+                };
                 let grasps = p
                     .plan
                     .grasps
@@ -171,13 +178,26 @@ impl SceneFile {
                             camera_from_hand: PoseRecord::of(&camera_from_hand),
                             world_from_hand: world_from_cloud
                                 .map(|w| PoseRecord::of(&(w * g.object_from_hand))),
-                            moveit_grasp: MoveitGrasp::of(frame_id, &camera_from_hand, g, count),
+                            moveit_grasp: MoveitGrasp::of(
+                                &frames,
+                                &camera_from_hand,
+                                up_in_camera,
+                                g,
+                                count,
+                            ),
                         }
                     })
                     .collect();
                 SceneObjectRecord {
                     cluster: p.cluster,
-                    plan: PlanFile::of(p.object, hand, params, p.plan),
+                    // The plan's poses are in the cloud's frame, not the camera's.
+                    plan: PlanFile::with_moveit(
+                        p.object,
+                        hand,
+                        params,
+                        p.plan,
+                        &MoveitFrames { frame_id: super::OBJECT_FRAME_ID.into(), ..frames.clone() },
+                    ),
                     grasps,
                 }
             })
@@ -187,7 +207,7 @@ impl SceneFile {
             schema_version: Self::SCHEMA_VERSION,
             boxgrasp_version: env!("CARGO_PKG_VERSION").to_string(),
             source: scene.source.clone(),
-            frame_id: frame_id.to_string(),
+            frame_id: frames.frame_id.clone(),
             cloud_from_camera: PoseRecord::of(&scene.cloud_from_camera),
             cloud_from_world: scene.cloud_from_world.as_ref().map(PoseRecord::of),
             seen_space: if scene.seen_space_organised { "organised" } else { "projected" }

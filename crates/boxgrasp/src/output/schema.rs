@@ -9,7 +9,7 @@ use super::{DecomposeFile, OutputFile, PlanFile, ResultsFile, SceneFile, TableFi
 /// let schemas = boxgrasp::output::schemas();
 /// let (name, plan) = &schemas[0];
 /// assert_eq!(*name, "plan");
-/// assert_eq!(plan["properties"]["schema_version"]["const"], 1);
+/// assert_eq!(plan["properties"]["schema_version"]["const"], 2);
 /// ```
 pub fn schemas() -> Vec<(&'static str, serde_json::Value)> {
     fn one<T: OutputFile + schemars::JsonSchema>() -> (&'static str, serde_json::Value) {

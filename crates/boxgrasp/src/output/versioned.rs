@@ -109,13 +109,13 @@ mod tests {
         let parse = |text: &str| parse_output_file::<PlanFile>(text, "g.json").unwrap_err();
         let e = parse("{}").to_string();
         assert!(e.contains("no `schema_version`") && e.contains("boxgrasp plan"), "{e}");
-        let e = parse(r#"{"schema_version": 2}"#).to_string();
-        assert!(e.contains("schema_version 2") && e.contains("update boxgrasp"), "{e}");
-        let e = parse(r#"{"schema_version": 0}"#).to_string();
-        assert!(e.contains("schema_version 0") && e.contains("write it again"), "{e}");
+        let e = parse(r#"{"schema_version": 3}"#).to_string();
+        assert!(e.contains("schema_version 3") && e.contains("update boxgrasp"), "{e}");
+        let e = parse(r#"{"schema_version": 1}"#).to_string();
+        assert!(e.contains("schema_version 1") && e.contains("write it again"), "{e}");
         let e = parse(r#"{"schema_version": 1.5}"#).to_string();
         assert!(e.contains("schema_version 1.5"), "{e}");
-        let e = parse(r#"{"schema_version": 1}"#).to_string();
+        let e = parse(r#"{"schema_version": 2}"#).to_string();
         assert!(e.contains("not a grasps file") && e.contains("missing field"), "{e}");
         let e = parse("[1, 2").to_string();
         assert!(e.starts_with("g.json: not a grasps file"), "{e}");

@@ -263,8 +263,11 @@ fn the_plan_file_carries_moveit_grasps() {
     let m = &g["moveit_grasp"];
     assert_eq!(m["id"], "grasp_0");
     assert_eq!(m["grasp_pose"]["header"]["frame_id"], "object");
-    assert_eq!(m["grasp_pose"]["pose"]["position"]["x"], g["position"][0]);
-    assert_eq!(m["grasp_pose"]["pose"]["orientation"]["w"], g["quat_xyzw"][3]);
+    // The pose of the hand's parent link, whose frame the hand file gives.
+    let link = plan.grasps[0].object_from_hand * hand.moveit.link_from_palm.inverse();
+    assert_eq!(m["grasp_pose"]["pose"]["position"]["x"], link.translation.x);
+    assert_eq!(m["grasp_pose"]["pose"]["orientation"]["w"], link.quat_xyzw()[3]);
+    assert_eq!(json["hand"]["moveit_link"], "soft_hand_palm_link");
     assert_eq!(m["grasp_quality"], 1.0);
     let approach = &m["pre_grasp_approach"]["direction"]["vector"];
     let z = plan.grasps[0].object_from_hand.rotation_matrix().z_axis;
