@@ -2,7 +2,7 @@
 
 mod commands;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
 /// Grasp planning for soft hands by bounding-box object decomposition.
 #[derive(Parser)]
@@ -10,6 +10,16 @@ use clap::{Parser, Subcommand};
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Print only warnings and errors (no summary, no `wrote PATH` lines, no progress bar).
+    #[arg(long, short = 'q', global = true, conflicts_with = "verbose")]
+    quiet: bool,
+    /// Also print what was read and chosen (object, hand, frames) and the run's time, on stderr.
+    #[arg(long, short = 'v', global = true)]
+    verbose: bool,
+    /// Print one JSON object on one line instead of the summary, for scripts: the command, its
+    /// exit code (and error), the outputs written and the command's counts.
+    #[arg(long, global = true)]
+    json_summary: bool,
 }
 
 #[derive(Subcommand)]
@@ -30,10 +40,20 @@ enum Command {
     Scene(commands::scene::Args),
     /// Render a synthetic depth frame of an object on a table (an organised PCD), to try `scene` on.
     MakeScene(commands::make_scene::Args),
+    /// Print the shell completion script of bash, zsh or fish.
+    Completions(commands::completions::Args),
+    /// Print the man page (roff) of boxgrasp or of a subcommand, or write them all.
+    Man(commands::man::Args),
 }
 
 fn main() -> std::process::ExitCode {
-    let cli = Cli::parse();
+    let args: Vec<std::ffi::OsString> = std::env::args_os().collect();
+    commands::help::warn_renamed_flags(&args);
+    let matches = commands::help::decorate(Cli::command()).get_matches_from(&args);
+    let name = matches.subcommand_name().unwrap_or_default().to_string();
+    let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
+    commands::report::configure(cli.quiet, cli.verbose, cli.json_summary);
+    let start = std::time::Instant::now();
     boxgrasp::output::remove_temporary_files_on_signal();
     let result = match cli.command {
         Command::Info(args) => commands::info::run(args),
@@ -44,17 +64,25 @@ fn main() -> std::process::ExitCode {
         Command::Render(args) => commands::render::run(args),
         Command::Scene(args) => commands::scene::run(args),
         Command::MakeScene(args) => commands::make_scene::run(args),
+        Command::Completions(args) => {
+            commands::completions::run(args, commands::help::decorate(Cli::command()))
+        }
+        Command::Man(args) => commands::man::run(args, commands::help::decorate(Cli::command())),
     };
+    commands::report::detail(&format!("{name}: {:.2} s", start.elapsed().as_secs_f64()));
     // Output files reserved before the work and not written (a failed run).
     boxgrasp::output::discard_reserved();
     match result {
-        Ok(()) => std::process::ExitCode::SUCCESS,
+        Ok(()) => {
+            commands::report::finish(&name, 0, None);
+            std::process::ExitCode::SUCCESS
+        }
         Err(error) => {
-            eprintln!("error: {error:#}");
-            match error.downcast_ref::<commands::Exit>() {
-                Some(exit) => std::process::ExitCode::from(exit.code),
-                None => std::process::ExitCode::FAILURE,
-            }
+            let message = format!("{error:#}");
+            eprintln!("error: {message}");
+            let code = error.downcast_ref::<commands::Exit>().map_or(1, |exit| exit.code);
+            commands::report::finish(&name, code, Some(&message));
+            std::process::ExitCode::from(code)
         }
     }
 }

@@ -345,3 +345,147 @@ mod up {
         }
     }
 }
+
+mod flags {
+    use super::*;
+
+    #[test]
+    fn one_name_per_criterion_and_the_old_name_still_works_with_a_warning() {
+        let o = boxgrasp(&["decompose", "builtin:box", "--split-criterion", "area"]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        assert!(stderr(&o).is_empty(), "{}", stderr(&o));
+        let o = boxgrasp(&["decompose", "builtin:box", "--criterion", "area"]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        assert!(stderr(&o).contains("--criterion is now --split-criterion"), "{}", stderr(&o));
+        let help = stdout(&boxgrasp(&["simulate", "--help"]));
+        assert!(help.contains("--success-criterion") && !help.contains("--criterion "), "{help}");
+        let help = stdout(&boxgrasp(&["plan", "--help"]));
+        assert!(help.contains("--split-criterion") && !help.contains("--criterion "), "{help}");
+        let o = boxgrasp(&["simulate", "builtin:box", "--grasps", "x.json", "--criterion", "lift"]);
+        assert!(stderr(&o).contains("--criterion is now --success-criterion"), "{}", stderr(&o));
+    }
+
+    #[test]
+    fn quiet_verbose_and_a_json_summary_line() {
+        let out = temp("quiet.json");
+        let plan = [
+            "plan",
+            "builtin:box",
+            "--boxes",
+            "1",
+            "--per-box",
+            "2",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        let o = boxgrasp(&[&plan[..], &["--quiet"]].concat());
+        assert_eq!(o.status.code(), Some(0));
+        assert!(o.stdout.is_empty() && o.stderr.is_empty(), "{}{}", stdout(&o), stderr(&o));
+        assert_eq!(read_json(&out)["grasps"].as_array().unwrap().len(), 2);
+        let o = boxgrasp(&[&plan[..], &["--verbose"]].concat());
+        assert!(
+            stderr(&o).contains("read builtin:box") && stderr(&o).contains("plan: "),
+            "{}",
+            stderr(&o)
+        );
+        assert!(stdout(&o).contains("poses kept"), "{}", stdout(&o));
+        let o = boxgrasp(&[&plan[..], &["--json-summary"]].concat());
+        let lines: Vec<&str> = std::str::from_utf8(&o.stdout).unwrap().lines().collect();
+        assert_eq!(lines.len(), 1, "{lines:?}");
+        let summary: serde_json::Value = serde_json::from_str(lines[0]).unwrap();
+        assert_eq!(summary["command"], "plan");
+        assert_eq!(summary["exit_code"], 0);
+        assert_eq!(summary["poses_kept"], 2);
+        assert_eq!(summary["outputs"], serde_json::json!([out.to_str().unwrap()]));
+        // The data on stdout: the summary line on stderr.
+        let o =
+            boxgrasp(&["plan", "builtin:box", "--boxes", "1", "--per-box", "1", "--json-summary"]);
+        let file: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert_eq!(file["grasps"].as_array().unwrap().len(), 1);
+        let summary: serde_json::Value = serde_json::from_str(stderr(&o).trim()).unwrap();
+        assert_eq!(summary["outputs"], serde_json::json!(["-"]));
+        // A failure says so in the line too.
+        let o = boxgrasp(&["plan", "no-such-file.ply", "--json-summary"]);
+        assert_eq!(o.status.code(), Some(1));
+        let summary: serde_json::Value = serde_json::from_str(stdout(&o).trim()).unwrap();
+        assert_eq!(summary["exit_code"], 1);
+        assert!(summary["error"].as_str().unwrap().contains("no-such-file.ply"), "{summary}");
+    }
+
+    #[test]
+    fn every_output_takes_a_dash_for_stdout() {
+        let o = boxgrasp(&["make-scene", "builtin:pot", "--size", "160x120", "--out", "-"]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        assert!(o.stdout.starts_with(b"# .PCD"), "{}", stderr(&o));
+        assert!(stderr(&o).contains("the PCD to stdout"), "{}", stderr(&o));
+        let cloud = temp("pot.pcd");
+        std::fs::write(&cloud, &o.stdout).unwrap();
+        let out = temp("pot-scene.json");
+        let o = boxgrasp(&[
+            "scene",
+            cloud.to_str().unwrap(),
+            "--per-box",
+            "2",
+            "--out",
+            out.to_str().unwrap(),
+            "--figure",
+            "-",
+        ]);
+        assert!(matches!(o.status.code(), Some(0 | 3)), "{}", stderr(&o));
+        assert!(o.stdout.starts_with(b"\x89PNG"), "{}", stderr(&o));
+        assert_eq!(read_json(&out)["schema_version"], 2);
+        let o = boxgrasp(&["scene", cloud.to_str().unwrap(), "--figure", "-"]);
+        assert_eq!(o.status.code(), Some(1));
+        assert!(stderr(&o).contains("only one of --out, --scene and --figure"), "{}", stderr(&o));
+    }
+}
+
+mod help {
+    use super::*;
+
+    #[test]
+    fn every_subcommand_ends_its_help_with_examples_and_the_exit_codes() {
+        let top = stdout(&boxgrasp(&["--help"]));
+        assert!(
+            top.contains("Exit codes:") && top.contains("3  a plan that kept no pose"),
+            "{top}"
+        );
+        for command in
+            ["info", "decompose", "plan", "simulate", "evaluate", "render", "scene", "make-scene"]
+        {
+            let help = stdout(&boxgrasp(&[command, "--help"]));
+            let examples =
+                help.split("Examples:").nth(1).unwrap_or_else(|| panic!("{command}: {help}"));
+            let runs = examples.lines().filter(|l| l.trim_start().starts_with("boxgrasp ")).count();
+            assert!((2..=3).contains(&runs), "{command}: {examples}");
+            assert!(help.contains("Exit codes:"), "{command}");
+        }
+    }
+
+    #[test]
+    fn completions_for_bash_zsh_and_fish_and_a_man_page() {
+        for shell in ["bash", "zsh", "fish"] {
+            let o = boxgrasp(&["completions", shell]);
+            assert_eq!(o.status.code(), Some(0), "{shell}: {}", stderr(&o));
+            let script = stdout(&o);
+            assert!(script.contains("make-scene") && script.contains("split-criterion"), "{shell}");
+        }
+        let o = boxgrasp(&["completions", "powershell"]);
+        assert_eq!(o.status.code(), Some(2));
+        let page = stdout(&boxgrasp(&["man"]));
+        assert!(page.starts_with(".ie") || page.contains(".TH boxgrasp"), "{page}");
+        assert!(page.contains("Exit codes"), "{page}");
+        let page = stdout(&boxgrasp(&["man", "plan"]));
+        assert!(page.contains(".TH boxgrasp-plan 1") && page.contains("frame\\-id"), "{page}");
+        let o = boxgrasp(&["man", "plans"]);
+        assert_eq!(o.status.code(), Some(1));
+        assert!(stderr(&o).contains("no subcommand `plans`"), "{}", stderr(&o));
+        let dir = temp("man");
+        std::fs::create_dir_all(&dir).unwrap();
+        let o = boxgrasp(&["man", "--out", dir.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        for page in ["boxgrasp.1", "boxgrasp-plan.1", "boxgrasp-make-scene.1", "boxgrasp-man.1"] {
+            assert!(dir.join(page).is_file(), "{page}");
+        }
+    }
+}

@@ -166,7 +166,7 @@ fn bad_criteria_and_masses_are_clear_errors() {
     assert_eq!(o.status.code(), Some(1));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
-        err.contains("--criterion") && err.contains("grip") && err.contains("release"),
+        err.contains("--success-criterion") && err.contains("grip") && err.contains("release"),
         "{err}"
     );
     let o = boxgrasp(&["simulate", "builtin:mug", "--grasps", g, "--mass", "0"]);

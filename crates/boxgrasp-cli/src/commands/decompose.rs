@@ -45,13 +45,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         output::reserve(path)?;
     }
     // The table goes where the data does not.
-    let say = |text: &str| {
-        if to_stdout(&args.json) || to_stdout(&args.scene) {
-            eprint!("{text}");
-        } else {
-            print!("{text}");
-        }
-    };
+    if to_stdout(&args.json) || to_stdout(&args.scene) {
+        super::report::data_on_stdout();
+    }
+    let say = |text: &str| super::report::say(text);
     let loaded = args.object.load()?;
     let object = &loaded.object;
     let params = args.decomposition.params();
@@ -62,21 +59,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(path) = &args.scene {
         let scene = boxgrasp_render::Scene::from_decomposition(object, &decomposition);
         boxgrasp_render::write_scene_glb(path, &scene)?;
-        if !output::is_stdout(path) {
-            eprintln!("wrote {}", path.display());
-        }
+        super::report::wrote(path)?;
     }
+    super::report::set("boxes", decomposition.leaves.len());
     let Some(path) = &args.json else {
-        say(&table);
+        say(&table)?;
         return Ok(());
     };
     let file = DecomposeFile::of(object, &decomposition, &params, args.indices);
     let json = output::to_json_pretty(path, &file)?;
     output::write_file_or_stdout(path, json.as_bytes())?;
-    say(&table);
-    if !output::is_stdout(path) {
-        say(&format!("wrote {}\n", path.display()));
-    }
+    say(&table)?;
+    super::report::wrote(path)?;
     Ok(())
 }
 

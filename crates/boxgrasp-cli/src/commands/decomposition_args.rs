@@ -12,7 +12,8 @@ pub struct DecompositionArgs {
     #[arg(long, value_enum, default_value = "min-volume")]
     pub fit: FitArg,
     /// Split acceptance: `volume` ((V1+V2)/V < t, the paper's text) or `area` (the authors' code).
-    #[arg(long, value_enum, default_value = "volume")]
+    /// (`--criterion`, its old name, is a hidden alias.)
+    #[arg(long = "split-criterion", alias = "criterion", value_enum, default_value = "volume")]
     pub criterion: CriterionArg,
     /// Split threshold t in (0, 1].
     #[arg(short = 't', long = "threshold", default_value_t = 0.9, allow_negative_numbers = true)]

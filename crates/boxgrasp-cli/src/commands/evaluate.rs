@@ -183,12 +183,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     )
                 })
                 .with_context(|| format!("planning {} grasps of {source}", method.as_str()))?;
-            eprintln!(
-                "{name} {}: {} poses simulated ({:.0} s so far)",
+            super::report::say_on_stderr(&format!(
+                "{name} {}: {} poses simulated ({:.0} s so far)\n",
                 method.as_str(),
                 new_rows.first().map_or(0, |r| r.poses),
                 start.elapsed().as_secs_f64()
-            );
+            ))?;
             rows.extend(new_rows);
         }
     }
@@ -201,10 +201,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let to_stdout = args.out.as_deref().is_some_and(output::is_stdout);
     let text = format!("{markdown}{} objects in {seconds:.0} s\n", args.objects.len());
     if to_stdout {
-        eprint!("{text}")
-    } else {
-        print!("{text}")
+        super::report::data_on_stdout();
     }
+    super::report::say(&text)?;
+    super::report::set("rows", rows.len());
     if let Some(dir) = &args.out {
         let file = TableFile::new(&hand.name, protocol, args.seed, (rows, average), seconds);
         if to_stdout {
@@ -214,11 +214,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         output::write_atomic(&dir.join("table.md"), markdown.as_bytes())?;
         let json = output::to_json_pretty(&dir.join("table.json"), &file)?;
         output::write_atomic(&dir.join("table.json"), json.as_bytes())?;
-        println!(
-            "wrote {} and {}",
-            dir.join("table.md").display(),
-            dir.join("table.json").display()
-        );
+        super::report::wrote(&dir.join("table.md"))?;
+        super::report::wrote(&dir.join("table.json"))?;
     }
     Ok(())
 }

@@ -82,11 +82,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         &rendered.world_from_camera,
     );
     output::write_file_or_stdout(&args.out, &bytes)?;
-    eprintln!(
-        "wrote {} ({width}x{height}, {} of {} pixels with a return; world frame, table top z = 0, camera in VIEWPOINT)",
-        args.out.display(),
+    if output::is_stdout(&args.out) {
+        super::report::data_on_stdout();
+    }
+    super::report::set("outputs", [args.out.display().to_string()]);
+    super::report::say_on_stderr(&format!(
+        "wrote {} ({width}x{height}, {} of {} pixels with a return; world frame, table top z = 0, camera in VIEWPOINT)\n",
+        if output::is_stdout(&args.out) {
+            "the PCD to stdout".to_string()
+        } else {
+            args.out.display().to_string()
+        },
         rendered.cloud.finite_count(),
         width * height
-    );
+    ))?;
     Ok(())
 }

@@ -1,14 +1,18 @@
 //! One file per subcommand; `object` holds the options every command that reads an object shares.
 
+pub mod completions;
 pub mod decompose;
 pub mod decomposition_args;
 pub mod evaluate;
+pub mod help;
 pub mod info;
 pub mod make_scene;
+pub mod man;
 pub mod moveit_args;
 pub mod object;
 pub mod plan;
 pub mod render;
+pub mod report;
 pub mod scene;
 pub mod simulate;
 pub mod trials;

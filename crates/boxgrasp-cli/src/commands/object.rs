@@ -96,6 +96,15 @@ impl ObjectArgs {
         for warning in &loaded.warnings {
             eprintln!("warning: {}: {warning}", self.object);
         }
+        let o = &loaded.object;
+        super::report::detail(&format!(
+            "read {}: {} points, up ({:.4}, {:.4}, {:.4})",
+            o.source,
+            o.points.len(),
+            o.up.x,
+            o.up.y,
+            o.up.z
+        ));
         Ok(loaded)
     }
 }

@@ -96,6 +96,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     output::reserve(&out)?;
     let hand = hand::load_hand(&args.hand)?;
     let frames = args.moveit.frames(&hand)?;
+    super::report::detail(&format!(
+        "hand {}: grasp poses of `{}`, stamped `{}`",
+        hand.name, frames.link, frames.frame_id
+    ));
     let loaded = args.object.load()?;
     let object = &loaded.object;
     let params = args.params();
@@ -105,20 +109,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(path) = &args.scene {
         let scene = boxgrasp_render::Scene::from_plan(object, &plan, &hand);
         boxgrasp_render::write_scene_glb(path, &scene)?;
-        if !scene_to_stdout {
-            eprintln!("wrote {}", path.display());
-        }
+        super::report::wrote(path)?;
     }
     let json = output::to_json_pretty(&out, &file)?;
     let summary = summary(&plan, &hand);
     output::write_file_or_stdout(&out, json.as_bytes())?;
-    if output::is_stdout(&out) {
-        super::emit(&mut std::io::stderr(), &summary)?;
-    } else if scene_to_stdout {
-        super::emit(&mut std::io::stderr(), &format!("{summary}wrote {}\n", out.display()))?;
-    } else {
-        super::emit(&mut std::io::stdout(), &format!("{summary}wrote {}\n", out.display()))?;
+    if output::is_stdout(&out) || scene_to_stdout {
+        super::report::data_on_stdout();
     }
+    super::report::say(&summary)?;
+    super::report::wrote(&out)?;
+    super::report::set("poses_kept", plan.grasps.len());
+    super::report::set("poses_wanted", plan.poses_wanted);
+    super::report::set("rejections", &plan.rejections);
     if plan.grasps.is_empty() {
         let message = "no pose was kept (the reasons are above; the file is written)".into();
         return Err(super::Exit { code: super::NO_GRASPS, message }.into());

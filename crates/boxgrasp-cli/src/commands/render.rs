@@ -102,6 +102,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         _ => ImageFormat::Svg,
     };
     output::reserve(&args.out)?;
+    if output::is_stdout(&args.out) {
+        super::report::data_on_stdout();
+    }
     if args.success_map && format == OutputFormat::Glb {
         anyhow::bail!(
             "{}: a success map is a figure: write it as .png or .svg",
@@ -153,11 +156,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let skipped = outcomes.len() - samples.len();
         let bytes = boxgrasp_render::render_success_map(&object.source, &samples, image_format)?;
         output::write_file_or_stdout(&args.out, &bytes)?;
-        eprintln!(
-            "wrote {} ({} simulated poses; {skipped} invalid or without a box left out)",
+        super::report::set("simulated_poses", samples.len());
+        super::report::say_on_stderr(&format!(
+            "wrote {} ({} simulated poses; {skipped} invalid or without a box left out)\n",
             args.out.display(),
             samples.len()
-        );
+        ))?;
+        super::report::set("outputs", [args.out.display().to_string()]);
         return Ok(());
     }
     if let Some(max) = args.max_poses {
@@ -171,12 +176,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
     };
     output::write_file_or_stdout(&args.out, &bytes)?;
-    eprintln!(
-        "wrote {} ({} points, {} boxes, {} hand poses)",
+    super::report::say_on_stderr(&format!(
+        "wrote {} ({} points, {} boxes, {} hand poses)\n",
         args.out.display(),
         scene.points.len(),
         scene.boxes.len(),
         scene.poses.len()
-    );
+    ))?;
+    super::report::set("hand_poses", scene.poses.len());
+    super::report::set("boxes", scene.boxes.len());
+    // Counted in the summary's outputs; the line above already told a person.
+    if output::is_stdout(&args.out) {
+        super::report::data_on_stdout();
+    }
+    super::report::set("outputs", [args.out.display().to_string()]);
     Ok(())
 }

@@ -143,19 +143,32 @@ fn parse_vector(text: &str) -> Result<Vec3, String> {
 
 pub fn run(args: Args) -> anyhow::Result<()> {
     let out = args.out.clone().unwrap_or_else(|| PathBuf::from("-"));
+    // One output may go to stdout (`-`); a figure there is a PNG.
+    let on_stdout = [Some(&out), args.scene.as_ref(), args.figure.as_ref()]
+        .into_iter()
+        .flatten()
+        .filter(|p| output::is_stdout(p))
+        .count();
+    if on_stdout > 1 {
+        anyhow::bail!(
+            "only one of --out, --scene and --figure can go to stdout (`-`; --out is stdout \
+             unless given): give the others files"
+        );
+    }
     if let Some(path) = &args.scene {
-        if output::is_stdout(path) {
-            anyhow::bail!("--scene needs a file: the JSON goes to stdout unless --out FILE");
-        }
         boxgrasp_render::check_scene_path(path)?;
         output::reserve(path)?;
     }
+    let figure_format = match &args.figure {
+        Some(path) if output::is_stdout(path) => Some(boxgrasp_render::ImageFormat::Png),
+        Some(path) => Some(boxgrasp_render::ImageFormat::from_path(path)?),
+        None => None,
+    };
     if let Some(path) = &args.figure {
-        if output::is_stdout(path) {
-            anyhow::bail!("--figure needs a file: the JSON goes to stdout unless --out FILE");
-        }
-        boxgrasp_render::ImageFormat::from_path(path)?;
         output::reserve(path)?;
+    }
+    if on_stdout > 0 {
+        super::report::data_on_stdout();
     }
     output::reserve(&out)?;
     let hand = hand::load_hand(&args.hand)?;
@@ -210,11 +223,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         }
         if let Some(path) = &args.scene {
             boxgrasp_render::write_scene_glb(path, &picture)?;
-            eprintln!("wrote {}", path.display());
+            super::report::wrote(path)?;
         }
-        if let Some(path) = &args.figure {
-            boxgrasp_render::write_figure(path, &picture, &boxgrasp_render::View::STANDARD)?;
-            eprintln!("wrote {}", path.display());
+        if let (Some(path), Some(format)) = (&args.figure, figure_format) {
+            let bytes =
+                boxgrasp_render::render_figure(&picture, &boxgrasp_render::View::STANDARD, format)?;
+            output::write_file_or_stdout(path, &bytes)?;
+            super::report::wrote(path)?;
         }
     }
     let records: Vec<PlannedObject> = planned
@@ -232,11 +247,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let json = output::to_json_pretty(&out, &file)?;
     let summary = summary(&scene, &planned, &hand);
     output::write_file_or_stdout(&out, json.as_bytes())?;
-    if output::is_stdout(&out) {
-        super::emit(&mut std::io::stderr(), &summary)?;
-    } else {
-        super::emit(&mut std::io::stdout(), &format!("{summary}wrote {}\n", out.display()))?;
-    }
+    super::report::say(&summary)?;
+    super::report::wrote(&out)?;
+    super::report::set("clusters", scene.clusters.len());
+    let kept: Vec<serde_json::Value> = planned
+        .iter()
+        .map(|(id, _, plan)| {
+            serde_json::json!({ "cluster": id, "poses_kept": plan.grasps.len(), "poses_wanted": plan.poses_wanted })
+        })
+        .collect();
+    super::report::set("objects", kept);
     if planned.iter().all(|(_, _, plan)| plan.grasps.is_empty()) {
         let message = "no pose was kept (the reasons are above; the file is written)".into();
         return Err(super::Exit { code: super::NO_GRASPS, message }.into());

@@ -20,7 +20,13 @@ pub struct Args {
     pub grasps: PathBuf,
     /// Success criteria, comma-separated: `authors` (the authors' Table I rule, at the end of
     /// closing), `release` (2 s more without table or gravity), `lift` (2 s under gravity), `all`.
-    #[arg(long, value_name = "LIST", default_value = "all")]
+    /// (`--criterion`, its old name, is a hidden alias.)
+    #[arg(
+        long = "success-criterion",
+        alias = "criterion",
+        value_name = "LIST",
+        default_value = "all"
+    )]
     pub criterion: Vec<String>,
     /// The object's body: `mesh` (default for meshes) or `hulls` (one convex hull per leaf box;
     /// the default, and the only body, of a point cloud).
@@ -55,10 +61,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         anyhow::bail!("--out - and --scene - cannot both go to stdout: give one a file");
     }
     // The summary goes where the data does not.
-    let quiet_stdout = to_stdout(&args.out) || to_stdout(&args.scene);
+    if to_stdout(&args.out) || to_stdout(&args.scene) {
+        super::report::data_on_stdout();
+    }
     macro_rules! say {
         ($($t:tt)*) => {
-            if quiet_stdout { eprintln!($($t)*) } else { println!($($t)*) }
+            super::report::say(&(format!($($t)*) + "\n"))?
         };
     }
     // Refused now, not after every trial; the files' temporary files made now.
@@ -77,7 +85,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let poses = plan
         .poses()
         .with_context(|| format!("{}: a pose of the grasps file", args.grasps.display()))?;
-    let criteria = trials::parse_criteria("--criterion", &args.criterion)?;
+    let criteria = trials::parse_criteria("--success-criterion", &args.criterion)?;
     let settings = TrialSettings {
         criteria: criteria.clone(),
         object_mass_kg: args.mass_kg,
@@ -127,15 +135,28 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let ejected = results.iter().filter(|r| r.ejected()).count();
     say!("  {ejected} of {} objects ejected at the end of closing", results.len());
+    super::report::set("trials", results.len());
+    super::report::set("ejected", ejected);
+    let rates: serde_json::Map<String, serde_json::Value> = summary
+        .iter()
+        .map(|s| {
+            let tally = serde_json::json!({
+                "successes": s.tally.successes,
+                "poses": s.tally.poses,
+                "invalid": s.tally.invalid,
+                "success_rate": s.success_rate,
+            });
+            (s.criterion.name().to_string(), tally)
+        })
+        .collect();
+    super::report::set("criteria", rates);
     if let (Some(path), Some(&criterion)) = (&args.scene, criteria.first()) {
         let mut scene = boxgrasp_render::Scene::from_plan_file(object, &plan, &hand)?;
         scene.apply_outcomes(&boxgrasp_render::PoseOutcomes::of_trials(
             &plan, &results, criterion,
         ))?;
         boxgrasp_render::write_scene_glb(path, &scene)?;
-        if !output::is_stdout(path) {
-            say!("wrote {}", path.display());
-        }
+        super::report::wrote(path)?;
     }
     if args.update_grasps {
         let limits = prepared.scene.config.lift_limits();
@@ -151,6 +172,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let json = output::to_json_pretty(&args.grasps, &updated)?;
         output::write_atomic(&args.grasps, json.as_bytes())?;
         say!("updated {} (best pose first)", args.grasps.display());
+        super::report::set("updated_grasps", args.grasps.display().to_string());
     }
     if args.out.is_none() {
         say!("  the results were not written: pass --out PATH to keep them");
@@ -164,9 +186,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         };
         let file = ResultsFile::of(object, &plan, &setup, &results);
         output::write_file_or_stdout(path, output::to_json_pretty(path, &file)?.as_bytes())?;
-        if !output::is_stdout(path) {
-            say!("wrote {}", path.display());
-        }
+        super::report::wrote(path)?;
     }
     Ok(())
 }

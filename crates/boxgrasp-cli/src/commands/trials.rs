@@ -108,7 +108,7 @@ pub fn with_progress<T>(
     work: impl FnOnce(&TrialBatch<'_>) -> T,
 ) -> T {
     let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
-    if !std::io::stderr().is_terminal() {
+    if !std::io::stderr().is_terminal() || !super::report::progress() {
         bar.set_draw_target(ProgressDrawTarget::hidden());
     }
     let style =

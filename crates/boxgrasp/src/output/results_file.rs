@@ -150,7 +150,7 @@ impl ResultsFile {
                 Some(c) => Ok((t.grasp_id, c.outcome)),
                 None => Err(crate::Error::File {
                     message: format!(
-                        "pose {} has no `{}` criterion: simulate with `--criterion {}` or `all`",
+                        "pose {} has no `{}` criterion: simulate with `--success-criterion {}` or `all`",
                         t.grasp_id,
                         criterion.name(),
                         criterion.name()
