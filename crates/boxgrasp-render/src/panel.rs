@@ -68,12 +68,16 @@ pub(crate) fn draw<DB: DrawingBackend>(
         (right, up) => format!("{} view ({right}-{up} plane)", view.name()),
     };
     let area = area.titled(&title, ("sans-serif", TITLE_FONT_PX)).map_err(draw_error)?;
+    // An oblique view's screen axes are no object axes: millimetres along them mean nothing, so
+    // it has no axes (the scale bar still measures lengths in the view plane).
+    let oblique = projection.right_name.is_empty() || projection.up_name.is_empty();
+    let (x_label_px, y_label_px) = if oblique { (0, 0) } else { (44, 64) };
     let build = |x: Range<f64>, y: Range<f64>| {
         ChartBuilder::on(&area)
             .margin(8)
             .margin_right(18)
-            .x_label_area_size(44)
-            .y_label_area_size(64)
+            .x_label_area_size(x_label_px)
+            .y_label_area_size(y_label_px)
             .build_cartesian_2d(x, y)
             .map_err(draw_error)
     };
@@ -89,13 +93,18 @@ pub(crate) fn draw<DB: DrawingBackend>(
     let axis_desc = |name: &str, fallback: &str| {
         if name.is_empty() { format!("{fallback} (mm)") } else { format!("{name} (mm)") }
     };
-    let (x_desc, y_desc) =
-        (axis_desc(projection.right_name, "across"), axis_desc(projection.up_name, "up the page"));
+    let (x_desc, y_desc) = if oblique {
+        (String::new(), String::new())
+    } else {
+        (axis_desc(projection.right_name, "across"), axis_desc(projection.up_name, "up the page"))
+    };
     let decimals = label_decimals(2.0 * half_w.min(half_h), AXIS_LABELS);
     let label = move |v: &f64| format!("{v:.decimals$}");
-    chart
-        .configure_mesh()
-        .x_desc(x_desc)
+    let mut mesh = chart.configure_mesh();
+    if oblique {
+        mesh.disable_mesh().disable_axes();
+    }
+    mesh.x_desc(x_desc)
         .y_desc(y_desc)
         .x_labels(AXIS_LABELS)
         .y_labels(AXIS_LABELS)

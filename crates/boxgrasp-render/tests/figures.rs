@@ -253,3 +253,23 @@ fn an_empty_scene_or_no_view_is_a_clear_error() {
     let scene = mug_scene(100, 0);
     assert!(matches!(render_figure(&scene, &[], ImageFormat::Png), Err(Error::Input { .. })));
 }
+
+#[test]
+fn the_iso_view_has_no_millimetre_axes_but_a_scale_bar() {
+    // Issue 16: an oblique view's screen axes are no object axes.
+    let scene = mug_scene(1000, 2);
+    let svg =
+        String::from_utf8(render_figure(&scene, &[View::Iso], ImageFormat::Svg).unwrap()).unwrap();
+    let document = roxmltree::Document::parse(&svg).expect("well-formed SVG");
+    let texts: Vec<String> = document
+        .descendants()
+        .filter(|n| n.tag_name().name() == "text")
+        .filter_map(|n| n.text().map(|t| t.trim().to_string()))
+        .collect();
+    assert!(!texts.iter().any(|t| t.ends_with("(mm)")), "{texts:?}");
+    assert!(texts.iter().any(|t| t == "iso view"), "{texts:?}");
+    assert!(
+        texts.iter().any(|t| t.ends_with(" mm") && t.as_bytes()[0].is_ascii_digit()),
+        "no scale bar label in {texts:?}"
+    );
+}
