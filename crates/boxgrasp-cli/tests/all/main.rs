@@ -7,6 +7,7 @@ mod fuzz_budget;
 #[path = "../../../boxgrasp/tests/support/shared_data.rs"]
 mod shared_data;
 
+mod cli_conventions;
 mod decompose;
 mod evaluate;
 mod fuzz_files;
