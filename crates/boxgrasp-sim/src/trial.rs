@@ -534,6 +534,29 @@ mod tests {
         assert!(reason.contains("1 hand links") && reason.contains("at least 2"), "{reason}");
     }
 
+    /// Issue 18: a not-a-number anywhere in a body's state makes the trial invalid, whatever
+    /// the speed limit (a NaN compares false with every limit, so only the finiteness check can
+    /// catch it).
+    #[test]
+    fn a_nan_in_a_body_state_is_invalid() {
+        use crate::fixtures::{lying_cylinder, pose_above_lying_cylinder};
+        use boxgrasp::simulation::PhysicsEngine as _;
+        let hand = boxgrasp::hand::load_hand("softhand-paper").unwrap();
+        let object = lying_cylinder(0.02, 0.10, 24);
+        let prepared = crate::RapierEngine
+            .prepare(&object, &hand, &boxgrasp::simulation::TrialSettings::default())
+            .unwrap();
+        let pose = pose_above_lying_cylinder(0.02, 0.03, 0.005);
+        let solver = Solver { dt: 0.005, iterations: 4 };
+        let mut w = TrialWorld::new(&prepared.scene, &pose, solver);
+        w.step();
+        assert_eq!(w.invalid_reason(f32::INFINITY, f32::INFINITY), None);
+        let nan = Vector::new(f32::NAN, 0.0, 0.0);
+        w.world.bodies[w.object].set_angvel(nan, false);
+        let reason = w.invalid_reason(f32::INFINITY, f32::INFINITY).unwrap();
+        assert!(reason.contains("not a number"), "{reason}");
+    }
+
     #[test]
     fn an_object_is_ejected_when_untouched_and_moving() {
         let c = SimulationConfig::softhand().unwrap();
