@@ -28,6 +28,10 @@ enum Command {
     Render(commands::render::Args),
     /// Grasps from a depth camera's cloud of objects on a table (support plane, clusters, seen space).
     Scene(commands::scene::Args),
+    /// Plan and simulate every object of a manifest (or one shard of it), resumable.
+    Batch(commands::batch::Args),
+    /// Gather a batch folder into Table I, JSON Lines and NPZ.
+    Merge(commands::merge::Args),
     /// Render a synthetic depth frame of an object on a table (an organised PCD), to try `scene` on.
     MakeScene(commands::make_scene::Args),
 }
@@ -44,6 +48,8 @@ fn main() -> std::process::ExitCode {
         Command::Render(args) => commands::render::run(args),
         Command::Scene(args) => commands::scene::run(args),
         Command::MakeScene(args) => commands::make_scene::run(args),
+        Command::Batch(args) => commands::batch::run(args),
+        Command::Merge(args) => commands::merge::run(args),
     };
     // Output files reserved before the work and not written (a failed run).
     boxgrasp::output::discard_reserved();

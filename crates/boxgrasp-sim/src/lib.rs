@@ -6,6 +6,7 @@
 //! protocol of method.md section 8.
 
 mod config;
+pub mod dataset;
 pub mod evaluation;
 #[doc(hidden)]
 pub mod fixtures;
@@ -17,6 +18,7 @@ mod trial;
 mod trials;
 
 pub use config::{SOFTHAND_TOML, SimulationConfig};
+pub use dataset::{BatchReport, BatchRun, label_object, run_batch};
 pub use evaluation::{Simulation, evaluate_method, simulate};
 pub use free_closing::free_closing;
 pub use object_body::ObjectBody;

@@ -6,7 +6,8 @@
 //! [`decomposition`] splits the object into boxes and orders them, [`hand`] describes the hand,
 //! [`planning`] proposes collision-free hand poses, [`simulation`] defines the physics-trial
 //! interface that `boxgrasp-sim` implements, [`evaluation`] tabulates trials as the paper's
-//! Table I, and [`output`] writes the results.
+//! Table I, [`output`] writes the results, and [`dataset`] runs and merges them over many
+//! objects.
 //!
 //! From points in memory (any `Vec` of points, metres; here a 12 x 8 x 5 cm block of 702
 //! points), the whole pipeline is at the crate root:
@@ -36,6 +37,7 @@
 //! # Ok::<(), boxgrasp::Error>(())
 //! ```
 
+pub mod dataset;
 pub mod decomposition;
 pub mod error;
 pub mod evaluation;

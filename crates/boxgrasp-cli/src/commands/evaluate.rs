@@ -14,7 +14,7 @@ use boxgrasp::simulation::{PhysicsEngine, TrialSettings};
 use boxgrasp_sim::RapierEngine;
 
 use super::decomposition_args::DecompositionArgs;
-use super::object::{ObjectArgs, UnitsArg, parse_up};
+use super::object::{ObjectArgs, ReadArgs, UnitsArg, parse_up};
 use super::trials::{self, BodyArg};
 
 /// Options of `boxgrasp evaluate`.
@@ -143,12 +143,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let (name, source) = named_source(text);
         let object_args = ObjectArgs {
             object: source.clone(),
-            units: args.units,
-            up: args.up,
-            sample: None,
-            sample_seed: 0,
-            max_points: args.max_points,
-            format: None,
+            read: ReadArgs {
+                units: args.units,
+                up: args.up,
+                sample: None,
+                sample_seed: 0,
+                max_points: args.max_points,
+                format: None,
+            },
         };
         let object = object_args.load()?.object;
         let prepared = engine

@@ -1,10 +1,12 @@
 //! One file per subcommand; `object` holds the options every command that reads an object shares.
 
+pub mod batch;
 pub mod decompose;
 pub mod decomposition_args;
 pub mod evaluate;
 pub mod info;
 pub mod make_scene;
+pub mod merge;
 pub mod object;
 pub mod plan;
 pub mod render;

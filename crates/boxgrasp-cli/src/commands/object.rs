@@ -8,6 +8,13 @@ pub struct ObjectArgs {
     /// A point cloud or mesh file (.ply .pcd .stl .obj .xyz .shl), `-` for stdin, or
     /// `builtin:NAME` (`builtin:list` lists them).
     pub object: String,
+    #[command(flatten)]
+    pub read: ReadArgs,
+}
+
+/// How to read an object, whichever it is: shared by the commands of one object and `batch`.
+#[derive(clap::Args, Clone, Debug)]
+pub struct ReadArgs {
     /// The file's format (default: by its extension; for stdin, told by its content, which works
     /// for ply, pcd, stl and obj: xyz and shl on stdin need this flag).
     #[arg(long, value_enum)]
@@ -76,7 +83,7 @@ pub fn parse_up(text: &str) -> Result<UpAxis, String> {
     text.parse()
 }
 
-impl ObjectArgs {
+impl ReadArgs {
     /// The library's load options.
     pub fn options(&self) -> LoadOptions {
         LoadOptions {
@@ -87,6 +94,13 @@ impl ObjectArgs {
             max_points: self.max_points,
             format: self.format.map(FormatArg::format),
         }
+    }
+}
+
+impl ObjectArgs {
+    /// The library's load options.
+    pub fn options(&self) -> LoadOptions {
+        self.read.options()
     }
 
     /// Read the object, printing the loader's warnings to stderr.

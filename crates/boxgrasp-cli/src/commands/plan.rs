@@ -17,6 +17,20 @@ use super::object::ObjectArgs;
 pub struct Args {
     #[command(flatten)]
     pub object: ObjectArgs,
+    #[command(flatten)]
+    pub planning: PlanningArgs,
+    /// Write the JSON here, or `-` for stdout (the default, with the summary on stderr).
+    #[arg(long, value_name = "PATH|-")]
+    pub out: Option<PathBuf>,
+    /// Also write a 3D scene of the points, boxes and hand poses (glTF binary), or `-` for
+    /// stdout (then --out FILE is needed for the JSON).
+    #[arg(long, value_name = "PATH.glb|-")]
+    pub scene: Option<PathBuf>,
+}
+
+/// The planning options, shared by `plan` and `batch`.
+#[derive(clap::Args)]
+pub struct PlanningArgs {
     /// A built-in hand (softhand-paper, softhand-urdf, parallel-gripper) or a hand TOML file.
     #[arg(long, default_value = "softhand-paper")]
     pub hand: String,
@@ -40,13 +54,6 @@ pub struct Args {
     /// Palm distance from the box face, metres (default: the hand's, 0.005 for the SoftHand).
     #[arg(long)]
     pub standoff: Option<f64>,
-    /// Write the JSON here, or `-` for stdout (the default, with the summary on stderr).
-    #[arg(long, value_name = "PATH|-")]
-    pub out: Option<PathBuf>,
-    /// Also write a 3D scene of the points, boxes and hand poses (glTF binary), or `-` for
-    /// stdout (then --out FILE is needed for the JSON).
-    #[arg(long, value_name = "PATH.glb|-")]
-    pub scene: Option<PathBuf>,
     #[command(flatten)]
     pub decomposition: DecompositionArgs,
 }
@@ -57,8 +64,9 @@ pub enum MethodArg {
     Surface,
 }
 
-impl Args {
-    fn params(&self) -> PlanParams {
+impl PlanningArgs {
+    /// The library's plan parameters.
+    pub fn params(&self) -> PlanParams {
         let (order, box_selection) = match &self.order {
             BoxOrderArg::Criterion(order) => (*order, None),
             BoxOrderArg::Nodes(ids) => (BoxOrder::Outermost, Some(ids.clone())),
@@ -91,10 +99,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         output::reserve(path)?;
     }
     output::reserve(&out)?;
-    let hand = hand::load_hand(&args.hand)?;
+    let hand = hand::load_hand(&args.planning.hand)?;
     let loaded = args.object.load()?;
     let object = &loaded.object;
-    let params = args.params();
+    let params = args.planning.params();
     let plan = planning::plan(object, &hand, &params)
         .with_context(|| format!("planning grasps of {}", object.source))?;
     let file = boxgrasp::output::PlanFile::of(object, &hand, &params, &plan);

@@ -8,7 +8,7 @@ use boxgrasp::simulation::{PhysicsEngine, TrialSettings};
 use boxgrasp_sim::RapierEngine;
 
 use super::object::ObjectArgs;
-use super::trials::{self, BodyArg};
+use super::trials::{self, BodyArg, TrialArgs};
 
 /// Options of `boxgrasp simulate`.
 #[derive(clap::Args)]
@@ -22,19 +22,11 @@ pub struct Args {
     /// closing), `release` (2 s more without table or gravity), `lift` (2 s under gravity), `all`.
     #[arg(long, value_name = "LIST", default_value = "all")]
     pub criterion: Vec<String>,
-    /// The object's body: `mesh` (default for meshes) or `hulls` (one convex hull per leaf box;
-    /// the default, and the only body, of a point cloud).
-    #[arg(long, value_enum)]
-    pub body: Option<BodyArg>,
-    /// Worker threads (default: one per core). Results do not depend on it.
-    #[arg(long)]
-    pub threads: Option<usize>,
+    #[command(flatten)]
+    pub trial: TrialArgs,
     /// The hand to simulate (default: the one the grasps were planned with).
     #[arg(long)]
     pub hand: Option<String>,
-    /// The object's mass, kg (default: its volume at the hand file's density, 548 kg/m^3).
-    #[arg(long = "mass")]
-    pub mass_kg: Option<f64>,
     /// Write the results as JSON here, or `-` for stdout (the summary then goes to stderr;
     /// default: only the summary is printed).
     #[arg(long, value_name = "PATH|-")]
@@ -80,8 +72,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let criteria = trials::parse_criteria("--criterion", &args.criterion)?;
     let settings = TrialSettings {
         criteria: criteria.clone(),
-        object_mass_kg: args.mass_kg,
-        body: args.body.map(BodyArg::kind),
+        object_mass_kg: args.trial.mass_kg,
+        body: args.trial.body.map(BodyArg::kind),
         ..TrialSettings::default()
     };
     let engine = RapierEngine;
@@ -91,7 +83,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     for w in &prepared.warnings {
         eprintln!("warning: {w}");
     }
-    let pool = trials::pool(args.threads)?;
+    let pool = trials::pool(args.trial.threads)?;
     let start = std::time::Instant::now();
     let results = trials::with_progress("simulating", &pool, |batch| {
         boxgrasp_sim::run_trials(&engine, &prepared.scene, &poses, batch)

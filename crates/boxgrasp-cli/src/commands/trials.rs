@@ -47,6 +47,21 @@ pub fn parse_criteria(flag: &str, names: &[String]) -> anyhow::Result<Vec<Succes
     Ok(criteria)
 }
 
+/// The trial options of `simulate` and `batch`.
+#[derive(clap::Args)]
+pub struct TrialArgs {
+    /// The object's body: `mesh` (default for meshes) or `hulls` (one convex hull per leaf box;
+    /// the default, and the only body, of a point cloud).
+    #[arg(long, value_enum)]
+    pub body: Option<BodyArg>,
+    /// Worker threads (default: one per core). Results do not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// The object's mass, kg (default: its volume at the hand file's density, 548 kg/m^3).
+    #[arg(long = "mass")]
+    pub mass_kg: Option<f64>,
+}
+
 /// `--body`: what the object's rigid body is made of.
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
 pub enum BodyArg {

@@ -1,6 +1,7 @@
 //! JSON Schemas of the output files, generated from their types (the `schema` feature).
 
 use super::{DecomposeFile, OutputFile, PlanFile, ResultsFile, SceneFile, TableFile};
+use crate::dataset::{BatchFile, ObjectError, ObjectSummary};
 
 /// Each output file's schema name (`plan`: `docs/schema/plan.schema.json`) and JSON Schema,
 /// generated from its type.
@@ -21,5 +22,8 @@ pub fn schemas() -> Vec<(&'static str, serde_json::Value)> {
         one::<ResultsFile>(),
         one::<TableFile>(),
         one::<SceneFile>(),
+        one::<BatchFile>(),
+        one::<ObjectSummary>(),
+        one::<ObjectError>(),
     ]
 }
