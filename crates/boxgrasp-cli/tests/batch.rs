@@ -22,6 +22,20 @@ fn temp(name: &str) -> PathBuf {
     path
 }
 
+/// Validate the file at `path` against the committed schema `name` (docs/schema/).
+fn assert_valid(name: &str, path: &Path) {
+    let schema_path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../docs/schema")
+        .join(format!("{name}.schema.json"));
+    let schema: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(schema_path).unwrap()).unwrap();
+    let file: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let validator = jsonschema::validator_for(&schema).expect("a valid JSON Schema");
+    let errors: Vec<String> = validator.iter_errors(&file).take(5).map(|e| e.to_string()).collect();
+    assert!(errors.is_empty(), "{} against {name}: {errors:#?}", path.display());
+}
+
 /// Few, quick trials: one box, one pose, the criterion judged at the end of closing.
 const FLAGS: [&str; 8] =
     ["--boxes", "1", "--per-box", "1", "--success-criterion", "authors", "--progress", "none"];
@@ -107,9 +121,15 @@ fn shards_and_a_killed_run_give_the_labels_of_one_run() {
         let summary = std::fs::read_to_string(objects.join(id).join("summary.json")).unwrap();
         assert_eq!(summary.lines().count(), 1, "one line");
     }
+    assert_valid("batch", &single.join("batch.json"));
+    assert_valid("object-error", &objects.join("missing__gone.stl/error.json"));
+    assert_valid("object-summary", &objects.join("builtin_mug/summary.json"));
+    assert_valid("plan", &objects.join("builtin_mug/grasps.json"));
+    assert_valid("results", &objects.join("builtin_mug/results.json"));
     let plate = std::fs::read_to_string(objects.join("builtin_plate/results.json")).unwrap();
     assert!(plate.contains("\"object_mass_kg\": 0.5"), "the manifest's --mass");
     let reference = merged(&single);
+    assert_valid("table", &single.join("table.json"));
     assert!(!reference.0.is_empty());
     assert_eq!(reference.2.as_array().unwrap().len(), 4);
 
