@@ -38,6 +38,10 @@ enum Command {
     Render(commands::render::Args),
     /// Grasps from a depth camera's cloud of objects on a table (support plane, clusters, seen space).
     Scene(commands::scene::Args),
+    /// Plan and simulate every object of a manifest (or one shard of it), resumable.
+    Batch(commands::batch::Args),
+    /// Gather a batch folder into Table I, JSON Lines and NPZ.
+    Merge(commands::merge::Args),
     /// Render a synthetic depth frame of an object on a table (an organised PCD), to try `scene` on.
     MakeScene(commands::make_scene::Args),
     /// Print the shell completion script of bash, zsh or fish.
@@ -68,6 +72,8 @@ fn main() -> std::process::ExitCode {
             commands::completions::run(args, commands::help::decorate(Cli::command()))
         }
         Command::Man(args) => commands::man::run(args, commands::help::decorate(Cli::command())),
+        Command::Batch(args) => commands::batch::run(args),
+        Command::Merge(args) => commands::merge::run(args),
     };
     commands::report::detail(&format!("{name}: {:.2} s", start.elapsed().as_secs_f64()));
     // Output files reserved before the work and not written (a failed run).

@@ -1,5 +1,6 @@
 //! One file per subcommand; `object` holds the options every command that reads an object shares.
 
+pub mod batch;
 pub mod completions;
 pub mod decompose;
 pub mod decomposition_args;
@@ -8,6 +9,7 @@ pub mod help;
 pub mod info;
 pub mod make_scene;
 pub mod man;
+pub mod merge;
 pub mod moveit_args;
 pub mod object;
 pub mod plan;
