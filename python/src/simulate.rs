@@ -201,6 +201,7 @@ pub fn simulate(
         object_mass_kg: mass,
         body,
         decompose: plan.params.decompose.clone(),
+        ..TrialSettings::default()
     };
     let poses: Vec<_> = plan.inner.grasps.iter().map(|g| g.object_from_hand).collect();
     let (object, hand) = (obj.inner.clone(), plan.hand.clone());

@@ -50,6 +50,105 @@ pub struct SimulationConfig {
     pub flexion: Flexion,
     pub palm: Palm,
     pub fingers: Vec<Finger>,
+    /// How the palm is held (absent from a hand file: the fixed palm of the ADAMS model).
+    #[serde(default)]
+    pub wrist: Wrist,
+}
+
+/// The `[simulation.wrist]` table: how the palm is held, and the approach before closing
+/// (issue 17). Every field has a default, so a hand file without the table keeps the ADAMS
+/// model's fixed palm.
+///
+/// The compliant wrist is an arm under Cartesian impedance control: a 6-DoF spring-damper about
+/// the hand's centre of mass between the palm and the wrist's commanded pose, its damping
+/// critical for the hand's own mass and inertia by default: `c = 2 zeta sqrt(k m)` along each
+/// axis and `c_i = 2 zeta sqrt(k_rot I_i)` about each principal axis, `zeta = damping_ratio`.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Wrist {
+    /// `fixed` (default) or `compliant`.
+    pub mode: boxgrasp::simulation::WristMode,
+    /// Translational stiffness, N/m (impedance-controlled arms: 300-1000).
+    pub stiffness_n_m: f64,
+    /// Rotational stiffness, N m/rad (impedance-controlled arms: 10-30).
+    pub rotational_stiffness_n_m_rad: f64,
+    /// 1: critically damped.
+    pub damping_ratio: f64,
+    /// The whole hand's mass, kg (the SoftHand: about 0.5 kg).
+    pub hand_mass_kg: f64,
+    /// The hand's principal moments of inertia about its centre of mass (the palm box's
+    /// centre), along the hand axes x, y, z, kg m^2.
+    pub hand_inertia_kg_m2: [f64; 3],
+    /// Approach, then close: the hand starts this far behind its pose along its approach axis
+    /// (-z of the hand frame), m; 0: it starts at the pose.
+    pub approach_m: f64,
+    /// The speed of the approach, m/s.
+    pub approach_speed_m_s: f64,
+}
+
+impl Default for Wrist {
+    fn default() -> Self {
+        Self {
+            mode: boxgrasp::simulation::WristMode::Fixed,
+            stiffness_n_m: 500.0,
+            rotational_stiffness_n_m_rad: 20.0,
+            damping_ratio: 1.0,
+            hand_mass_kg: 0.5,
+            // A solid 110 x 180 x 30 mm box of 0.5 kg (the open hand: palm and fingers).
+            hand_inertia_kg_m2: [1.39e-3, 5.42e-4, 1.85e-3],
+            approach_m: 0.0,
+            approach_speed_m_s: 0.05,
+        }
+    }
+}
+
+impl Wrist {
+    /// Translational damping, N s/m: `2 zeta sqrt(k m)`.
+    pub fn damping_n_s_m(&self) -> f64 {
+        2.0 * self.damping_ratio * (self.stiffness_n_m * self.hand_mass_kg).sqrt()
+    }
+
+    /// Rotational damping about each principal axis, N m s/rad: `2 zeta sqrt(k_rot I_i)`.
+    pub fn rotational_damping_n_m_s_rad(&self) -> [f64; 3] {
+        self.hand_inertia_kg_m2
+            .map(|i| 2.0 * self.damping_ratio * (self.rotational_stiffness_n_m_rad * i).sqrt())
+    }
+
+    /// Whether the palm moves at all in a trial (else the fixed-palm model runs unchanged).
+    pub fn palm_moves(&self) -> bool {
+        self.mode == boxgrasp::simulation::WristMode::Compliant || self.approach_m > 0.0
+    }
+
+    fn check(&self) -> std::result::Result<(), String> {
+        let positive = [
+            ("wrist.stiffness_n_m", self.stiffness_n_m),
+            ("wrist.rotational_stiffness_n_m_rad", self.rotational_stiffness_n_m_rad),
+            ("wrist.hand_mass_kg", self.hand_mass_kg),
+            ("wrist.approach_speed_m_s", self.approach_speed_m_s),
+            (
+                "wrist.hand_inertia_kg_m2",
+                self.hand_inertia_kg_m2.into_iter().fold(f64::MAX, f64::min),
+            ),
+        ];
+        for (name, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("{name} must be a positive number, got {v}"));
+            }
+        }
+        if !(self.damping_ratio.is_finite() && (0.0..=10.0).contains(&self.damping_ratio)) {
+            return Err(format!(
+                "wrist.damping_ratio must be within [0, 10], got {}",
+                self.damping_ratio
+            ));
+        }
+        if !(self.approach_m.is_finite() && (0.0..=0.5).contains(&self.approach_m)) {
+            return Err(format!(
+                "wrist.approach_m must be within [0, 0.5] m, got {}",
+                self.approach_m
+            ));
+        }
+        Ok(())
+    }
 }
 
 /// The synergy actuation and return spring of every flexion rolling joint (the damping is per
@@ -249,6 +348,7 @@ impl SimulationConfig {
                 self.invalid_reruns
             ));
         }
+        self.wrist.check()?;
         if self.palm.size_mm.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
             return Err("palm.size_mm must be positive".into());
         }

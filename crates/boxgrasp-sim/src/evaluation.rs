@@ -58,5 +58,9 @@ pub fn evaluate_method(
     let poses: Vec<Pose> = plan.grasps.iter().map(|g| g.object_from_hand).collect();
     let results = run_trials(&RapierEngine, scene, &poses, batch)?;
     let body = (scene.object.kind, scene.object.mass_kg);
-    Ok(rows_of(name, source, body, params.method, &results, criteria))
+    let mut rows = rows_of(name, source, body, params.method, &results, criteria);
+    for row in &mut rows {
+        row.wrist = scene.config.wrist.mode;
+    }
+    Ok(rows)
 }

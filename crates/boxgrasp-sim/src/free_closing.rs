@@ -22,3 +22,25 @@ pub fn free_closing(config: &SimulationConfig, times_s: &[f64]) -> Vec<Vec<Vec<f
     }
     samples
 }
+
+/// How far the palm moves in a free closing of `until_s` seconds with the wrist of `config`
+/// (`None`: a fixed palm). With nothing to touch, only the fingers' stops on the palm act, and
+/// those are the hand's own forces: a compliant wrist must not yield to them.
+pub fn free_closing_palm_motion(
+    config: &SimulationConfig,
+    until_s: f64,
+) -> Option<boxgrasp::simulation::PalmMotion> {
+    let mut world = crate::trial::hand_world(config, config.time_step_s, config.solver_iterations);
+    let mut hand = build_hand(&mut world, config);
+    let mut mount = crate::wrist::mount_palm(&mut world, &mut hand, config)?;
+    let hooks = HandHandFriction { friction: config.hand_hand_friction as f32 };
+    let mut t_s = 0.0;
+    while t_s + 0.5 * config.time_step_s < until_s {
+        actuate(&mut world, &hand, t_s);
+        mount.before_step(&mut world, &hand, t_s, config.time_step_s);
+        world.step_with_events(&hooks, &());
+        mount.after_step(&mut world, &hand);
+        t_s += config.time_step_s;
+    }
+    Some(mount.motion)
+}

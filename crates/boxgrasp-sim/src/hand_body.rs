@@ -132,6 +132,8 @@ impl Actuator {
 #[derive(Clone, Debug)]
 pub struct HandBodies {
     pub palm: RigidBodyHandle,
+    /// The fixed body each finger's multibody is rooted at (where the palm is).
+    pub roots: Vec<RigidBodyHandle>,
     /// Colliders of the hand links (palm and phalanges) with their names, e.g. `index_distal`.
     pub link_colliders: Vec<(ColliderHandle, String)>,
     pub bodies: Vec<RigidBodyHandle>,
@@ -165,6 +167,7 @@ pub fn build_hand(world: &mut PhysicsWorld, config: &SimulationConfig) -> HandBo
     let palm_collider = world.insert_collider(palm_collider, Some(palm));
     let mut hand = HandBodies {
         palm,
+        roots: Vec::new(),
         link_colliders: vec![(palm_collider, "palm".to_string())],
         bodies: vec![palm],
         actuators: Vec::new(),
@@ -264,6 +267,7 @@ fn add_finger(
     // Each finger is its own multibody, rooted at a fixed body that coincides with the palm:
     // five small systems (6-7 DoF each) are much cheaper to solve than one of 32 DoF.
     let root = world.insert_body(RigidBodyBuilder::fixed());
+    hand.roots.push(root);
     let mut parent = root;
     let mut parent_pos = Vector::ZERO;
     for (k, (segment, phalanx)) in segments.iter().zip(&finger.phalanges).enumerate() {

@@ -15,10 +15,11 @@ mod object_body;
 mod scene;
 mod trial;
 mod trials;
+mod wrist;
 
-pub use config::{SOFTHAND_TOML, SimulationConfig};
+pub use config::{SOFTHAND_TOML, SimulationConfig, Wrist};
 pub use evaluation::{Simulation, evaluate_method, simulate};
-pub use free_closing::free_closing;
+pub use free_closing::{free_closing, free_closing_palm_motion};
 pub use object_body::ObjectBody;
 pub use scene::Scene;
 pub use trials::{TrialBatch, run_trials};
@@ -43,7 +44,19 @@ impl PhysicsEngine for RapierEngine {
         hand: &HandModel,
         settings: &TrialSettings,
     ) -> Result<Prepared<Scene>> {
-        let config = SimulationConfig::of_hand(hand)?;
+        let mut config = SimulationConfig::of_hand(hand)?;
+        if let Some(mode) = settings.wrist {
+            config.wrist.mode = mode;
+        }
+        if let Some(d) = settings.approach_m {
+            if !(d.is_finite() && (0.0..=0.5).contains(&d)) {
+                return Err(Error::Parameter {
+                    name: "approach_m",
+                    message: format!("approach distance {d} m: give 0 to 0.5 m"),
+                });
+            }
+            config.wrist.approach_m = d;
+        }
         if settings.criteria.is_empty() {
             return Err(Error::Parameter {
                 name: "criteria",

@@ -13,6 +13,7 @@ use crate::hand_body::{
     HAND_GROUP, HandBodies, HandHandFriction, OBJECT_GROUP, TABLE_GROUP, actuate, build_hand,
 };
 use crate::scene::Scene;
+use crate::wrist::{PalmMount, mount_palm};
 
 /// Half extents of the table, m (its top face is the object's support plane).
 const TABLE_HALF_EXTENTS: [f32; 3] = [0.5, 0.5, 0.02];
@@ -62,6 +63,8 @@ struct TrialWorld {
     /// The object frame's origin (the centre of its support face), in the object body's frame.
     origin: Vector,
     hooks: HandHandFriction,
+    /// How the palm moves, when it does (a compliant wrist, an approach).
+    mount: Option<PalmMount>,
     /// Simulated time, s.
     t_s: f64,
 }
@@ -70,7 +73,8 @@ impl TrialWorld {
     fn new(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> Self {
         let config = &scene.config;
         let mut world = hand_world(config, solver.dt, solver.iterations);
-        let hand = build_hand(&mut world, config);
+        let mut hand = build_hand(&mut world, config);
+        let mount = mount_palm(&mut world, &mut hand, config);
         let hand_from_object = object_from_hand.inverse();
         let object = world.insert_body(
             RigidBodyBuilder::dynamic()
@@ -113,7 +117,17 @@ impl TrialWorld {
         );
         let hooks = HandHandFriction { friction: config.hand_hand_friction as f32 };
         let origin = to_f32(scene.origin);
-        Self { world, hand, object, object_collider, table_collider, origin, hooks, t_s: 0.0 }
+        Self {
+            world,
+            hand,
+            object,
+            object_collider,
+            table_collider,
+            origin,
+            hooks,
+            mount,
+            t_s: 0.0,
+        }
     }
 
     /// A copy to run one criterion on.
@@ -142,14 +156,36 @@ impl TrialWorld {
             table_collider: self.table_collider,
             origin: self.origin,
             hooks: HandHandFriction { friction: self.hooks.friction },
+            mount: self.mount.clone(),
             t_s: self.t_s,
         }
     }
 
     fn step(&mut self) {
+        let dt = f64::from(self.world.integration_parameters.dt);
         actuate(&mut self.world, &self.hand, self.t_s);
+        if let Some(mount) = &self.mount {
+            mount.before_step(&mut self.world, &self.hand, self.t_s, dt);
+        }
         self.world.step_with_events(&self.hooks, &());
-        self.t_s += f64::from(self.world.integration_parameters.dt);
+        if let Some(mount) = &mut self.mount {
+            mount.after_step(&mut self.world, &self.hand);
+        }
+        self.t_s += dt;
+    }
+
+    /// The object's pose in the palm frame (the hand frame, where the palm is fixed).
+    fn object_in_palm(&self) -> Pose {
+        let object = self.object_pose();
+        match &self.mount {
+            None => object,
+            Some(_) => self.world.bodies[self.hand.palm].position().inverse() * object,
+        }
+    }
+
+    /// How far the palm has moved, when it can.
+    fn palm_motion(&self) -> Option<boxgrasp::simulation::PalmMotion> {
+        self.mount.as_ref().map(|m| m.motion)
     }
 
     /// Hand links touching the object, and the deepest contact (m, positive = penetration).
@@ -328,6 +364,7 @@ fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialR
         simulated_s: 0.0,
         time_step_s: dt,
         solver_iterations: solver.iterations,
+        palm_motion: None,
     };
     let all_invalid = |result: &mut TrialResult, reason: String, t_s: f64| {
         let nan = (f64::NAN, f64::NAN, f64::NAN);
@@ -349,11 +386,13 @@ fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialR
             let motion = (0.0, 0.0, f64::from(w.object_speed()));
             let links = w.contacts(touch).0;
             result.criteria = for_every_criterion(scene, Outcome::Failure, motion, links, &reason);
+            result.palm_motion = w.palm_motion();
             return result;
         }
         if let Some(reason) = w.invalid_reason(max_speed, max_depth) {
             let t = w.t_s;
             all_invalid(&mut result, format!("{reason} at t = {t:.3} s"), t);
+            result.palm_motion = w.palm_motion();
             return result;
         }
     }
@@ -365,7 +404,8 @@ fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialR
         ejected: is_ejected(config, links.len(), com_speed),
         links_touching: links,
     };
-    let closed_pose = w.object_pose();
+    let closed_pose = w.object_in_palm();
+    result.palm_motion = w.palm_motion();
     if let Some(c) = w.world.colliders.get_mut(w.table_collider) {
         c.set_enabled(false);
     }
@@ -401,7 +441,7 @@ fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialR
             }
             // The object must stay in place throughout: once it has left, the trial has failed
             // (and a dropped object would only fall on towards the speed limit).
-            let pose = run.object_pose();
+            let pose = run.object_in_palm();
             if criterion == SuccessCriterion::Lift
                 && ((pose.translation - closed_pose.translation).length()
                     > config.lift_max_displacement_m as f32
@@ -411,7 +451,7 @@ fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialR
             }
         }
         simulated += run.t_s - w.t_s;
-        let pose = run.object_pose();
+        let pose = run.object_in_palm();
         let displacement = f64::from((pose.translation - closed_pose.translation).length());
         let rotation = f64::from(closed_pose.rotation.angle_between(pose.rotation));
         let speed = f64::from(run.object_speed());

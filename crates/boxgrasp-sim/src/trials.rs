@@ -87,6 +87,7 @@ mod tests {
                 simulated_s: object_from_hand.translation.x,
                 time_step_s: 0.005,
                 solver_iterations: 0,
+                palm_motion: None,
             }
         }
     }

@@ -335,3 +335,56 @@ fn a_small_object_flicked_by_the_fingertips_is_ejected_and_the_authors_rule_stil
     assert_eq!(r.get(SuccessCriterion::Release).unwrap().outcome, Outcome::Failure);
     assert_eq!(r.get(SuccessCriterion::Lift).unwrap().outcome, Outcome::Failure);
 }
+
+/// Issue 17: the compliant wrist and the approach before closing.
+mod wrist {
+    use super::*;
+    use boxgrasp::simulation::WristMode;
+
+    fn settings(wrist: WristMode, approach_m: f64) -> TrialSettings {
+        TrialSettings {
+            wrist: Some(wrist),
+            approach_m: Some(approach_m),
+            ..TrialSettings::default()
+        }
+    }
+
+    #[test]
+    fn explore() {
+        let engine = RapierEngine;
+        let mut config = SimulationConfig::softhand().unwrap();
+        config.wrist.mode = WristMode::Compliant;
+        println!("free {:?}", boxgrasp_sim::free_closing_palm_motion(&config, 3.0));
+        for (mode, d) in [
+            (WristMode::Fixed, 0.0),
+            (WristMode::Compliant, 0.0),
+            (WristMode::Fixed, 0.03),
+            (WristMode::Compliant, 0.03),
+        ] {
+            let prepared =
+                engine.prepare(&lying_cylinder(), &hand(None), &settings(mode, d)).unwrap();
+            let t = std::time::Instant::now();
+            let held = engine.run(&prepared.scene, &pose_from_above(0.03, 0.005));
+            println!(
+                "{mode:?} {d} held {:?} {:?} {:?} {:?}",
+                t.elapsed(),
+                held.palm_motion,
+                held.criteria.iter().map(|c| (c.outcome, c.displacement_m)).collect::<Vec<_>>(),
+                held.after_closing
+            );
+            let radius = 0.012;
+            let object = boxgrasp_sim::fixtures::lying_cylinder(radius, 0.03, 16);
+            let prepared = engine.prepare(&object, &hand(None), &settings(mode, d)).unwrap();
+            let r = engine.run(
+                &prepared.scene,
+                &boxgrasp_sim::fixtures::pose_above_lying_cylinder(radius, 0.10, 0.005),
+            );
+            println!(
+                "{mode:?} {d} flick {:?} {:?} {:?}",
+                r.palm_motion,
+                r.criteria.iter().map(|c| c.outcome).collect::<Vec<_>>(),
+                r.after_closing
+            );
+        }
+    }
+}

@@ -107,6 +107,29 @@ impl BodyKind {
     }
 }
 
+/// How the palm is held during a trial (method.md section 8 holds it fixed; issue 17 lets it
+/// yield).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub enum WristMode {
+    /// The palm fixed in space at the pose, as in the authors' ADAMS model.
+    #[default]
+    Fixed,
+    /// The palm held at the pose by a 6-DoF spring-damper to the wrist, like an arm under
+    /// impedance control: contact forces move the hand a little.
+    Compliant,
+}
+
+impl WristMode {
+    pub fn name(self) -> &'static str {
+        match self {
+            WristMode::Fixed => "fixed",
+            WristMode::Compliant => "compliant",
+        }
+    }
+}
+
 /// What a trial is asked to do, beyond the engine's own model settings.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TrialSettings {
@@ -119,6 +142,12 @@ pub struct TrialSettings {
     /// The decomposition whose root box gives the object frame's origin and whose leaves give
     /// the hulls body.
     pub decompose: DecomposeParams,
+    /// How the palm is held; `None`: as the hand file says (fixed unless it says otherwise).
+    pub wrist: Option<WristMode>,
+    /// Approach, then close: the hand starts this far behind its pose along its approach axis
+    /// (m) and moves in at the hand file's speed while the fingers close; `None`: the hand
+    /// file's distance (0: the hand starts at the pose).
+    pub approach_m: Option<f64>,
 }
 
 impl Default for TrialSettings {
@@ -128,6 +157,8 @@ impl Default for TrialSettings {
             object_mass_kg: None,
             body: None,
             decompose: DecomposeParams::default(),
+            wrist: None,
+            approach_m: None,
         }
     }
 }
@@ -206,6 +237,31 @@ pub struct ClosingState {
     pub ejected: bool,
 }
 
+/// How far the palm moved from where the wrist holds it (a compliant wrist yields to contact)
+/// during closing: the palm frame's offset from the wrist's commanded pose.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct PalmMotion {
+    /// Largest distance of the palm frame's origin from its commanded place, m.
+    pub max_translation_m: f64,
+    /// The same at the end of closing (or when the trial ended before), m.
+    pub final_translation_m: f64,
+    /// Largest rotation of the palm from its commanded orientation, rad.
+    pub max_rotation_rad: f64,
+    /// The same at the end of closing, rad.
+    pub final_rotation_rad: f64,
+}
+
+impl PalmMotion {
+    /// Take in one more sample of the palm's offset.
+    pub fn record(&mut self, translation_m: f64, rotation_rad: f64) {
+        self.max_translation_m = self.max_translation_m.max(translation_m);
+        self.max_rotation_rad = self.max_rotation_rad.max(rotation_rad);
+        self.final_translation_m = translation_m;
+        self.final_rotation_rad = rotation_rad;
+    }
+}
+
 /// The result of one trial: one entry per requested criterion.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
@@ -227,6 +283,10 @@ pub struct TrialResult {
     /// The solver iterations per step of the run reported (0: not reported).
     #[serde(default)]
     pub solver_iterations: usize,
+    /// How far the palm moved during closing; only for a trial whose palm can move (a
+    /// compliant wrist or an approach), absent for the fixed palm.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub palm_motion: Option<PalmMotion>,
 }
 
 impl TrialResult {
@@ -335,6 +395,7 @@ mod tests {
                 reason: None,
             }],
             simulated_s: 5.0,
+            palm_motion: None,
         }
     }
 

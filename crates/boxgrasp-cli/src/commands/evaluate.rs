@@ -25,6 +25,8 @@ pub struct Args {
     /// beside them under `--protocol paper`, and the colander 3 boxes).
     #[arg(required = true)]
     pub objects: Vec<String>,
+    #[command(flatten)]
+    pub wrist: super::wrist_args::WristArgs,
     /// `ours` (the defaults of plan: min-volume fit, 5 boxes x 40 poses) or `paper` (as the
     /// authors ran Table I: PCA fit, area criterion, t 0.9, min volume 1e-5, which override the
     /// decomposition flags; 20 poses on each of the first 2 boxes, 3 for the colander).
@@ -137,6 +139,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         decompose: decompose.clone(),
         ..TrialSettings::default()
     };
+    let settings = args.wrist.apply(settings)?;
     // Every object read and prepared before the first trial: a bad file fails at once.
     let mut objects = Vec::new();
     for text in &args.objects {
@@ -161,7 +164,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let mut rows = Vec::new();
     for (name, source, object, scene) in &objects {
-        for &method in &methods {
+        let scenes = super::wrist_args::scenes_of_methods(scene, &methods);
+        for (method, scene) in scenes {
             let params = PlanParams {
                 method,
                 decompose: decompose.clone(),
@@ -175,7 +179,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     boxgrasp_sim::evaluate_method(
                         (name, source),
                         object,
-                        scene,
+                        &scene,
                         &hand,
                         &params,
                         &criteria,

@@ -11,6 +11,7 @@ pub mod render;
 pub mod scene;
 pub mod simulate;
 pub mod trials;
+pub mod wrist_args;
 
 /// A run that finished its work but must not exit 0: `main` prints the message and exits with
 /// the code (documented in the README).

@@ -15,6 +15,8 @@ use super::trials::{self, BodyArg};
 pub struct Args {
     #[command(flatten)]
     pub object: ObjectArgs,
+    #[command(flatten)]
+    pub wrist: super::wrist_args::WristArgs,
     /// The grasps of this object, as written by `boxgrasp plan`.
     #[arg(long)]
     pub grasps: PathBuf,
@@ -84,6 +86,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         body: args.body.map(BodyArg::kind),
         ..TrialSettings::default()
     };
+    let settings = args.wrist.apply(settings)?;
     let engine = RapierEngine;
     let prepared = engine
         .prepare(object, &hand, &settings)

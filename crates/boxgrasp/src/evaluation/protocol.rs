@@ -66,6 +66,7 @@ pub fn paper_comparison(rows: &[Row]) -> String {
             .find(|r| {
                 r.object == object
                     && r.method.as_str() == method
+                    && r.wrist == crate::simulation::WristMode::Fixed
                     && r.criterion == SuccessCriterion::Authors
             })
             .map(|r| 100.0 * r.success_rate)

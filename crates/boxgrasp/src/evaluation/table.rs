@@ -3,7 +3,11 @@
 use serde::{Deserialize, Serialize};
 
 use crate::planning::Method;
-use crate::simulation::{BodyKind, SuccessCriterion, Tally, TrialResult};
+use crate::simulation::{BodyKind, SuccessCriterion, Tally, TrialResult, WristMode};
+
+fn is_fixed(wrist: &WristMode) -> bool {
+    *wrist == WristMode::Fixed
+}
 
 /// One row of Table I: one object, method and criterion.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -16,6 +20,9 @@ pub struct Row {
     pub body: BodyKind,
     pub object_mass_kg: f64,
     pub method: Method,
+    /// How the palm was held (absent: fixed, the authors' model).
+    #[serde(default, skip_serializing_if = "is_fixed")]
+    pub wrist: WristMode,
     pub criterion: SuccessCriterion,
     pub poses: usize,
     pub successes: usize,
@@ -31,6 +38,9 @@ pub struct Row {
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Average {
     pub method: Method,
+    /// How the palm was held (absent: fixed).
+    #[serde(default, skip_serializing_if = "is_fixed")]
+    pub wrist: WristMode,
     pub criterion: SuccessCriterion,
     pub objects: usize,
     pub success_rate: f64,
@@ -56,6 +66,7 @@ pub fn rows_of(
                 body: body.0,
                 object_mass_kg: body.1,
                 method,
+                wrist: WristMode::Fixed,
                 criterion,
                 poses: tally.poses,
                 successes: tally.successes,
@@ -67,19 +78,44 @@ pub fn rows_of(
         .collect()
 }
 
-/// Mean over objects of each method and criterion's success rate (0 over no objects).
-pub fn averages(rows: &[Row], methods: &[Method], criteria: &[SuccessCriterion]) -> Vec<Average> {
+/// Each method with each way its palm was held in `rows` (fixed first; fixed alone when the
+/// method has no rows), in the order of `methods`: the table's groups of columns.
+fn method_wrists(rows: &[Row], methods: &[Method]) -> Vec<(Method, WristMode)> {
     let mut out = Vec::new();
     for &method in methods {
+        let start = out.len();
+        for wrist in [WristMode::Fixed, WristMode::Compliant] {
+            if rows.iter().any(|r| r.method == method && r.wrist == wrist) {
+                out.push((method, wrist));
+            }
+        }
+        if out.len() == start {
+            out.push((method, WristMode::Fixed));
+        }
+    }
+    out
+}
+
+/// Mean over objects of each method's (and wrist's) success rate per criterion (0 over no
+/// objects).
+pub fn averages(rows: &[Row], methods: &[Method], criteria: &[SuccessCriterion]) -> Vec<Average> {
+    let mut out = Vec::new();
+    for (method, wrist) in method_wrists(rows, methods) {
         for &criterion in criteria {
             let rates: Vec<f64> = rows
                 .iter()
-                .filter(|r| r.method == method && r.criterion == criterion)
+                .filter(|r| r.method == method && r.wrist == wrist && r.criterion == criterion)
                 .map(|r| r.success_rate)
                 .collect();
             let mean =
                 if rates.is_empty() { 0.0 } else { rates.iter().sum::<f64>() / rates.len() as f64 };
-            out.push(Average { method, criterion, objects: rates.len(), success_rate: mean });
+            out.push(Average {
+                method,
+                wrist,
+                criterion,
+                objects: rates.len(),
+                success_rate: mean,
+            });
         }
     }
     out
@@ -94,9 +130,9 @@ pub fn table_markdown(
     criteria: &[SuccessCriterion],
 ) -> String {
     // After each `authors` column, its ejected successes in a column of their own.
-    let columns: Vec<(Method, SuccessCriterion, bool)> = methods
-        .iter()
-        .flat_map(|&m| {
+    let columns: Vec<((Method, WristMode), SuccessCriterion, bool)> = method_wrists(rows, methods)
+        .into_iter()
+        .flat_map(|m| {
             criteria.iter().flat_map(move |&c| {
                 let ejected = (c == SuccessCriterion::Authors).then_some((m, c, true));
                 std::iter::once((m, c, false)).chain(ejected)
@@ -104,8 +140,11 @@ pub fn table_markdown(
         })
         .collect();
     let mut text = String::from("| object |");
-    for (m, c, ejected) in &columns {
-        let m = m.as_str();
+    for ((m, w), c, ejected) in &columns {
+        let m = match w {
+            WristMode::Fixed => m.as_str().to_string(),
+            WristMode::Compliant => format!("{}, compliant wrist", m.as_str()),
+        };
         text += &if *ejected { format!(" {m} ({c}): ejected |") } else { format!(" {m} ({c}) |") };
     }
     text += "\n|---|";
@@ -119,8 +158,11 @@ pub fn table_markdown(
     }
     for object in objects {
         text += &format!("| {object} |");
-        for (m, c, ejected) in &columns {
-            match rows.iter().find(|r| r.object == object && r.method == *m && r.criterion == *c) {
+        for ((m, w), c, ejected) in &columns {
+            let found = rows.iter().find(|r| {
+                r.object == object && r.method == *m && r.wrist == *w && r.criterion == *c
+            });
+            match found {
                 Some(r) if r.poses == 0 => text += " no poses |",
                 Some(r) if *ejected => {
                     text += &format!(" {} of {} |", r.ejected_successes, r.successes);
@@ -144,8 +186,8 @@ pub fn table_markdown(
         text += "\n";
     }
     text += "| **average** |";
-    for (m, c, ejected) in &columns {
-        match average.iter().find(|a| a.method == *m && a.criterion == *c) {
+    for ((m, w), c, ejected) in &columns {
+        match average.iter().find(|a| a.method == *m && a.wrist == *w && a.criterion == *c) {
             Some(_) if *ejected => text += " |",
             Some(a) => text += &format!(" **{:.2}%** |", 100.0 * a.success_rate),
             None => text += " - |",
@@ -166,6 +208,7 @@ mod tests {
             body: BodyKind::Mesh,
             object_mass_kg: 0.1,
             method,
+            wrist: WristMode::Fixed,
             criterion: SuccessCriterion::Release,
             poses,
             successes,
@@ -206,6 +249,25 @@ mod tests {
         let paper = paper_comparison(&rows);
         assert!(paper.contains("| cup | 52.50% | 52.50% | - | 7.50% |"), "{paper}");
         assert!(paper.contains("| **average** | 52.50% | 77.61% | - | 18.81% |"), "{paper}");
+    }
+
+    #[test]
+    fn compliant_wrist_rows_get_their_own_columns_beside_the_fixed_palm() {
+        let mut compliant = row("cup", Method::Mvbb, 3, 4);
+        compliant.wrist = WristMode::Compliant;
+        let rows = [row("cup", Method::Mvbb, 1, 4), compliant];
+        let criteria = [SuccessCriterion::Release];
+        let avg = averages(&rows, &[Method::Mvbb], &criteria);
+        assert_eq!(avg.len(), 2);
+        let md = table_markdown(&rows, &avg, &[Method::Mvbb], &criteria);
+        assert!(
+            md.contains("| object | mvbb (release) | mvbb, compliant wrist (release) |"),
+            "{md}"
+        );
+        assert!(md.contains("| cup | 25.00% (1/4, 1 invalid) | 75.00% (3/4, 1 invalid) |"), "{md}");
+        let json = serde_json::to_string(&rows[1]).unwrap();
+        assert!(json.contains("\"wrist\":\"compliant\""), "{json}");
+        assert!(!serde_json::to_string(&rows[0]).unwrap().contains("wrist"));
     }
 
     #[test]

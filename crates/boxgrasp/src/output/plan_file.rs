@@ -525,6 +525,7 @@ mod tests {
             simulated_s: 7.0,
             time_step_s: 0.005,
             solver_iterations: 4,
+            palm_motion: None,
         }
     }
 

@@ -1,0 +1,173 @@
+//! The palm held by a compliant wrist, or moved in by an approach (issue 17); the fixed palm of
+//! the ADAMS model (method.md section 8) never comes here.
+//!
+//! Compliant: the palm body becomes dynamic, with its share of the hand's mass and inertia (the
+//! phalanges keep their own), joined to the wrist (fixed, or kinematic when the hand approaches)
+//! by a 6-DoF impulse joint whose six force-based position motors are the impedance's springs
+//! and dampers. The fingers stay five small multibodies (one 38-DoF multibody costs ten times
+//! as much, BENCHMARKS.md), each rooted at a free body welded to the palm by a fixed impulse
+//! joint, so that the contact forces on the phalanges reach the palm through the solver. The
+//! arm carries the hand's weight: gravity does not act on the hand. A fixed wrist that
+//! approaches makes the palm kinematic, and the fingers' fixed roots follow it after each step.
+
+use rapier3d::prelude::*;
+
+use boxgrasp::simulation::{PalmMotion, WristMode};
+
+use crate::config::SimulationConfig;
+use crate::hand_body::HandBodies;
+
+/// The bodies that hold and move the palm, and what it did.
+#[derive(Clone, Debug)]
+pub struct PalmMount {
+    wrist: RigidBodyHandle,
+    /// The fixed bodies that must be moved with a kinematic palm: the fingers' roots.
+    followers: Vec<RigidBodyHandle>,
+    compliant: bool,
+    /// The wrist's start along the hand's z (m, negative: behind the pose) and its speed in.
+    start_z_m: f64,
+    speed_m_s: f64,
+    /// The palm's offset from the wrist, sampled after every step.
+    pub motion: PalmMotion,
+}
+
+/// Free the palm of `hand` (built fixed by [`crate::hand_body::build_hand`]) as the hand file's
+/// `[simulation.wrist]` says, or `None` when it stays fixed at the pose.
+pub fn mount_palm(
+    world: &mut PhysicsWorld,
+    hand: &mut HandBodies,
+    config: &SimulationConfig,
+) -> Option<PalmMount> {
+    let w = &config.wrist;
+    if !w.palm_moves() {
+        return None;
+    }
+    let compliant = w.mode == WristMode::Compliant;
+    let start = Pose::from_translation(Vector::new(0.0, 0.0, -w.approach_m as f32));
+    let com = mm(config.palm.center_mm);
+    let palm = hand.palm;
+    let mut moved: Vec<RigidBodyHandle> = vec![palm];
+    moved.extend(&hand.roots);
+    for &b in &moved {
+        world.bodies[b].set_position(start, false);
+    }
+    let mut followers = Vec::new();
+    if compliant {
+        // The palm's share of the hand's mass: the rest is the phalanges' own.
+        let fingers: f64 = config
+            .fingers
+            .iter()
+            .map(|f| {
+                let phalanges: f64 = f.phalanges.iter().map(|p| p.mass_kg).sum();
+                phalanges + config.rolling_link_mass_kg * (f.axes_mm.len() / 2) as f64
+            })
+            .sum();
+        let palm_mass = (w.hand_mass_kg - fingers).max(0.1 * w.hand_mass_kg);
+        let i = w.hand_inertia_kg_m2;
+        let share = (palm_mass / w.hand_mass_kg) as f32;
+        let inertia = Vector::new(i[0] as f32, i[1] as f32, i[2] as f32) * share;
+        let colliders: Vec<ColliderHandle> = world.bodies[palm].colliders().to_vec();
+        for c in colliders {
+            world.colliders[c].set_density(0.0);
+        }
+        let body = &mut world.bodies[palm];
+        body.set_body_type(RigidBodyType::Dynamic, true);
+        body.set_additional_mass_properties(
+            MassProperties::new(com, palm_mass as f32, inertia),
+            true,
+        );
+        // The arm carries the hand's weight (gravity compensation).
+        for &b in &hand.bodies {
+            world.bodies[b].set_gravity_scale(0.0, false);
+        }
+        // Each finger's root becomes a free body welded to the palm: contact forces on the
+        // phalanges reach the palm through the welds.
+        let tiny = MassProperties::new(Vector::ZERO, 1e-3, Vector::splat(1e-7));
+        for &root in &hand.roots {
+            let body = &mut world.bodies[root];
+            body.set_body_type(RigidBodyType::Dynamic, true);
+            body.set_additional_mass_properties(tiny, true);
+            body.set_gravity_scale(0.0, false);
+            world.insert_impulse_joint(palm, root, FixedJointBuilder::new().build());
+        }
+    } else {
+        world.bodies[palm].set_body_type(RigidBodyType::KinematicPositionBased, true);
+        followers = hand.roots.clone();
+    }
+    let wrist = if w.approach_m > 0.0 {
+        RigidBodyBuilder::kinematic_position_based()
+    } else {
+        RigidBodyBuilder::fixed()
+    };
+    let wrist = world.insert_body(wrist.pose(start));
+    if compliant {
+        let (k, k_rot) = (w.stiffness_n_m as f32, w.rotational_stiffness_n_m_rad as f32);
+        let (c, c_rot) = (w.damping_n_s_m() as f32, w.rotational_damping_n_m_s_rad());
+        let axes = [
+            (JointAxis::LinX, k, c),
+            (JointAxis::LinY, k, c),
+            (JointAxis::LinZ, k, c),
+            (JointAxis::AngX, k_rot, c_rot[0] as f32),
+            (JointAxis::AngY, k_rot, c_rot[1] as f32),
+            (JointAxis::AngZ, k_rot, c_rot[2] as f32),
+        ];
+        // About the hand's centre of mass: translation and rotation do not couple there.
+        let mut joint = GenericJointBuilder::new(JointAxesMask::empty())
+            .local_anchor1(com)
+            .local_anchor2(com)
+            .contacts_enabled(false);
+        for (axis, stiffness, damping) in axes {
+            joint = joint
+                .motor_model(axis, MotorModel::ForceBased)
+                .motor_position(axis, 0.0, stiffness, damping);
+        }
+        world.insert_impulse_joint(wrist, palm, joint.build());
+    }
+    Some(PalmMount {
+        wrist,
+        followers,
+        compliant,
+        start_z_m: -w.approach_m,
+        speed_m_s: w.approach_speed_m_s,
+        motion: PalmMotion::default(),
+    })
+}
+
+fn mm(p: [f64; 3]) -> Vector {
+    Vector::new(p[0] as f32, p[1] as f32, p[2] as f32) * 0.001
+}
+
+impl PalmMount {
+    /// The wrist's commanded pose at time `t_s`: on its way in, then at the pose.
+    fn wrist_pose(&self, t_s: f64) -> Pose {
+        let z = (self.start_z_m + self.speed_m_s * t_s).min(0.0);
+        Pose::from_translation(Vector::new(0.0, 0.0, z as f32))
+    }
+
+    /// Before the step from `t_s` to `t_s + dt_s`: move the wrist (and a kinematic palm) on.
+    pub fn before_step(&self, world: &mut PhysicsWorld, hand: &HandBodies, t_s: f64, dt_s: f64) {
+        if self.start_z_m == 0.0 {
+            return;
+        }
+        let next = self.wrist_pose(t_s + dt_s);
+        world.bodies[self.wrist].set_next_kinematic_position(next);
+        if !self.compliant {
+            world.bodies[hand.palm].set_next_kinematic_position(next);
+        }
+    }
+
+    /// After a step: move the fingers' roots with a kinematic palm, and sample how far the palm
+    /// is from the wrist.
+    pub fn after_step(&mut self, world: &mut PhysicsWorld, hand: &HandBodies) {
+        let palm_pose = *world.bodies[hand.palm].position();
+        for &f in &self.followers {
+            world.bodies[f].set_position(palm_pose, false);
+        }
+        let wrist = *world.bodies[self.wrist].position();
+        let offset = wrist.inverse() * palm_pose;
+        self.motion.record(
+            f64::from(offset.translation.length()),
+            f64::from(Rotation::IDENTITY.angle_between(offset.rotation)),
+        );
+    }
+}
