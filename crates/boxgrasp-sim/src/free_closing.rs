@@ -31,8 +31,8 @@ pub fn free_closing_palm_motion(
     until_s: f64,
 ) -> Option<boxgrasp::simulation::PalmMotion> {
     let mut world = crate::trial::hand_world(config, config.time_step_s, config.solver_iterations);
-    let mut hand = build_hand(&mut world, config);
-    let mut mount = crate::wrist::mount_palm(&mut world, &mut hand, config)?;
+    let hand = build_hand(&mut world, config);
+    let mut mount = crate::wrist::mount_palm(&mut world, &hand, config)?;
     let hooks = HandHandFriction { friction: config.hand_hand_friction as f32 };
     let mut t_s = 0.0;
     while t_s + 0.5 * config.time_step_s < until_s {

@@ -73,8 +73,8 @@ impl TrialWorld {
     fn new(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> Self {
         let config = &scene.config;
         let mut world = hand_world(config, solver.dt, solver.iterations);
-        let mut hand = build_hand(&mut world, config);
-        let mount = mount_palm(&mut world, &mut hand, config);
+        let hand = build_hand(&mut world, config);
+        let mount = mount_palm(&mut world, &hand, config);
         let hand_from_object = object_from_hand.inverse();
         let object = world.insert_body(
             RigidBodyBuilder::dynamic()

@@ -35,7 +35,7 @@ pub struct PalmMount {
 /// `[simulation.wrist]` says, or `None` when it stays fixed at the pose.
 pub fn mount_palm(
     world: &mut PhysicsWorld,
-    hand: &mut HandBodies,
+    hand: &HandBodies,
     config: &SimulationConfig,
 ) -> Option<PalmMount> {
     let w = &config.wrist;

@@ -343,6 +343,7 @@ mod wrist {
 
     fn settings(wrist: WristMode, approach_m: f64) -> TrialSettings {
         TrialSettings {
+            criteria: vec![SuccessCriterion::Authors],
             wrist: Some(wrist),
             approach_m: Some(approach_m),
             ..TrialSettings::default()
@@ -350,41 +351,82 @@ mod wrist {
     }
 
     #[test]
-    fn explore() {
-        let engine = RapierEngine;
+    fn a_compliant_wrist_yields_to_contact_far_more_than_to_the_fingers_own_closing() {
         let mut config = SimulationConfig::softhand().unwrap();
+        assert_eq!(boxgrasp_sim::free_closing_palm_motion(&config, 3.0), None, "fixed palm");
         config.wrist.mode = WristMode::Compliant;
-        println!("free {:?}", boxgrasp_sim::free_closing_palm_motion(&config, 3.0));
-        for (mode, d) in [
-            (WristMode::Fixed, 0.0),
-            (WristMode::Compliant, 0.0),
-            (WristMode::Fixed, 0.03),
-            (WristMode::Compliant, 0.03),
+        // Nothing to touch: only the fingers' own swing moves the hand (their reaction).
+        let free = boxgrasp_sim::free_closing_palm_motion(&config, 3.0).unwrap();
+        let engine = RapierEngine;
+        let prepared = engine
+            .prepare(&lying_cylinder(), &hand(None), &settings(WristMode::Compliant, 0.0))
+            .unwrap();
+        let held = engine.run(&prepared.scene, &pose_from_above(0.03, 0.005));
+        let motion = held.palm_motion.unwrap();
+        assert!(
+            motion.max_translation_m > 2.0 * free.max_translation_m
+                && motion.max_translation_m > 0.003,
+            "under contact {motion:?}, free {free:?}"
+        );
+        // It yields and comes back: the spring holds the grasp at the pose.
+        assert!(motion.final_translation_m < 0.5 * motion.max_translation_m, "{motion:?}");
+        assert_eq!(held.criteria[0].outcome, Outcome::Success, "{held:#?}");
+    }
+
+    #[test]
+    fn the_fixed_wrist_is_the_default_and_reports_no_palm_motion() {
+        let engine = RapierEngine;
+        let default =
+            TrialSettings { criteria: vec![SuccessCriterion::Authors], ..Default::default() };
+        let a = engine.prepare(&lying_cylinder(), &hand(None), &default).unwrap();
+        let b = engine
+            .prepare(&lying_cylinder(), &hand(None), &settings(WristMode::Fixed, 0.0))
+            .unwrap();
+        let pose = pose_from_above(0.03, 0.005);
+        let (ra, rb) = (engine.run(&a.scene, &pose), engine.run(&b.scene, &pose));
+        assert_eq!(ra, rb);
+        assert!(ra.palm_motion.is_none());
+        let json = serde_json::to_string(&ra).unwrap();
+        assert!(!json.contains("palm_motion"), "{json}");
+    }
+
+    #[test]
+    fn an_approach_starts_the_hand_behind_its_pose() {
+        // The pose 1 cm inside the cylinder fails at once from a standing start; started 3 cm
+        // behind it, the hand is clear at first and moves in while it closes.
+        let engine = RapierEngine;
+        let pose = pose_along_fingers(0.0, -0.01);
+        let still = engine.prepare(&cylinder(), &hand(None), &settings(WristMode::Fixed, 0.0));
+        assert!(engine.run(&still.unwrap().scene, &pose).early_contact);
+        let approach = engine.prepare(&cylinder(), &hand(None), &settings(WristMode::Fixed, 0.03));
+        let r = engine.run(&approach.unwrap().scene, &pose);
+        assert!(!r.early_contact, "{r:#?}");
+        // A fixed wrist carries the palm exactly.
+        assert_eq!(r.palm_motion.unwrap().max_translation_m, 0.0, "{r:#?}");
+        let e = engine.prepare(&cylinder(), &hand(None), &settings(WristMode::Fixed, -0.1));
+        assert!(e.err().unwrap().to_string().contains("approach"));
+    }
+
+    #[test]
+    fn the_wrist_table_has_defaults_and_refuses_bad_values() {
+        let doc: toml::Table = toml::from_str(boxgrasp_sim::SOFTHAND_TOML).unwrap();
+        let base = doc["simulation"].as_table().unwrap().clone();
+        let config = SimulationConfig::from_table("h", base.clone()).unwrap();
+        assert_eq!(config.wrist.mode, WristMode::Fixed);
+        // Critical damping of 500 N/m on 0.5 kg: 2 sqrt(k m) = 31.6 N s/m.
+        assert!((config.wrist.damping_n_s_m() - 31.62).abs() < 0.01);
+        for (field, value) in [
+            ("stiffness_n_m", toml::Value::Float(0.0)),
+            ("damping_ratio", toml::Value::Float(-1.0)),
+            ("approach_m", toml::Value::Float(2.0)),
+            ("stiffnes_n_m", toml::Value::Float(500.0)),
         ] {
-            let prepared =
-                engine.prepare(&lying_cylinder(), &hand(None), &settings(mode, d)).unwrap();
-            let t = std::time::Instant::now();
-            let held = engine.run(&prepared.scene, &pose_from_above(0.03, 0.005));
-            println!(
-                "{mode:?} {d} held {:?} {:?} {:?} {:?}",
-                t.elapsed(),
-                held.palm_motion,
-                held.criteria.iter().map(|c| (c.outcome, c.displacement_m)).collect::<Vec<_>>(),
-                held.after_closing
-            );
-            let radius = 0.012;
-            let object = boxgrasp_sim::fixtures::lying_cylinder(radius, 0.03, 16);
-            let prepared = engine.prepare(&object, &hand(None), &settings(mode, d)).unwrap();
-            let r = engine.run(
-                &prepared.scene,
-                &boxgrasp_sim::fixtures::pose_above_lying_cylinder(radius, 0.10, 0.005),
-            );
-            println!(
-                "{mode:?} {d} flick {:?} {:?} {:?}",
-                r.palm_motion,
-                r.criteria.iter().map(|c| c.outcome).collect::<Vec<_>>(),
-                r.after_closing
-            );
+            let mut table = base.clone();
+            let mut wrist = toml::Table::new();
+            wrist.insert(field.into(), value);
+            table.insert("wrist".into(), toml::Value::Table(wrist));
+            let e = SimulationConfig::from_table("h", table).unwrap_err().to_string();
+            assert!(e.contains(field), "{e}");
         }
     }
 }
