@@ -64,6 +64,8 @@ impl BatchConfig {
             object_mass_kg: entry.mass_kg.or(self.mass_kg),
             body: self.body,
             decompose: self.plan.decompose.clone(),
+            // The wrist and approach are the hand file's, which the hand digest covers.
+            ..TrialSettings::default()
         }
     }
 
