@@ -46,10 +46,12 @@ pub fn mount_palm(
     let start = Pose::from_translation(Vector::new(0.0, 0.0, -w.approach_m as f32));
     let com = mm(config.palm.center_mm);
     let palm = hand.palm;
-    let mut moved: Vec<RigidBodyHandle> = vec![palm];
-    moved.extend(&hand.roots);
-    for &b in &moved {
-        world.bodies[b].set_position(start, false);
+    // Every hand body to the start (the phalanges too: their colliders must be there for the
+    // first step's contacts, before the multibodies place them from their roots).
+    // (`hand.bodies` holds the palm and the phalanges; the roots are apart.)
+    for &b in hand.bodies.iter().chain(&hand.roots) {
+        let pose = start * *world.bodies[b].position();
+        world.bodies[b].set_position(pose, false);
     }
     let mut followers = Vec::new();
     if compliant {
