@@ -240,7 +240,9 @@ mod tests {
             data: NpyData::Unicode(vec!["ab".into(), "ü".into()]),
         })
         .unwrap();
-        assert_eq!(&u[64..], &[97, 0, 0, 0, 98, 0, 0, 0, 0xfc, 0, 0, 0, 0, 0, 0, 0]);
+        // Two characters of UTF-32 each, the shorter padded with zeros, after the header.
+        let data = 10 + u16_at(&u, 8);
+        assert_eq!(&u[data..], &[97, 0, 0, 0, 98, 0, 0, 0, 0xfc, 0, 0, 0, 0, 0, 0, 0]);
         let bad = NpyArray { name: "b".into(), shape: vec![2, 2], data: NpyData::I64(vec![1]) };
         assert!(npy_bytes(&bad).is_err());
     }
