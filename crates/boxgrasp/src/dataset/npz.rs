@@ -46,7 +46,8 @@ pub struct NpyArray {
 /// let a = NpyArray { name: "x".into(), shape: vec![2], data: NpyData::I64(vec![1, 2]) };
 /// let bytes = npy_bytes(&a)?;
 /// assert_eq!(&bytes[..8], b"\x93NUMPY\x01\x00");
-/// assert_eq!(bytes.len(), 64 + 16);
+/// // A 128-byte header (magic, version, length, the dict padded to 64 bytes), then 2 x 8 bytes.
+/// assert_eq!(bytes.len(), 128 + 16);
 /// # Ok::<(), boxgrasp::Error>(())
 /// ```
 ///
