@@ -1,5 +1,7 @@
 //! The success map of the paper's Fig. 8: per box, the pose variation x_t (mm) against
 //! alpha_t (deg) of every simulated pose, green where the grasp held and red where it failed.
+//! Poses of several rounds of refined sampling get one panel per box and round: a row per box,
+//! a column per round.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -23,12 +25,14 @@ pub struct SuccessSample {
     /// Rotation about the hand's x from the aligned pose, radians.
     pub alpha_t_rad: f64,
     pub success: bool,
+    /// The round of refined sampling that drew it (0: the first, or the only one).
+    pub round: usize,
 }
 
 impl From<(usize, f64, f64, bool)> for SuccessSample {
-    /// From `(box_id, x_t_m, alpha_t_rad, success)`.
+    /// From `(box_id, x_t_m, alpha_t_rad, success)`, in round 0.
     fn from((box_id, x_t_m, alpha_t_rad, success): (usize, f64, f64, bool)) -> Self {
-        Self { box_id, x_t_m, alpha_t_rad, success }
+        Self { box_id, x_t_m, alpha_t_rad, success, round: 0 }
     }
 }
 
@@ -72,7 +76,10 @@ const LABELS: usize = 7;
 
 struct SuccessMap<'a> {
     title: &'a str,
-    by_box: BTreeMap<usize, Vec<SuccessSample>>,
+    /// By box and round.
+    by_box: BTreeMap<(usize, usize), Vec<SuccessSample>>,
+    /// The panels in reading order: `(box_id, round)`, `round` `None` with a single round.
+    panels: Vec<(usize, Option<usize>)>,
     columns: usize,
     rows: usize,
     legend: Vec<LegendItem>,
@@ -96,18 +103,25 @@ impl<'a> SuccessMap<'a> {
                 ),
             });
         }
-        let mut by_box: BTreeMap<usize, Vec<SuccessSample>> = BTreeMap::new();
+        let mut by_box: BTreeMap<(usize, usize), Vec<SuccessSample>> = BTreeMap::new();
         for s in samples {
-            by_box.entry(s.box_id).or_default().push(*s);
+            by_box.entry((s.box_id, s.round)).or_default().push(*s);
         }
-        let columns = by_box.len().min(MAX_COLUMNS);
-        let rows = by_box.len().div_ceil(columns);
+        let rounds = samples.iter().map(|s| s.round).max().unwrap_or(0) + 1;
+        let boxes: std::collections::BTreeSet<usize> = samples.iter().map(|s| s.box_id).collect();
+        let (panels, columns): (Vec<_>, usize) = if rounds > 1 {
+            let panels = boxes.iter().flat_map(|&b| (0..rounds).map(move |r| (b, Some(r))));
+            (panels.collect(), rounds)
+        } else {
+            (boxes.iter().map(|&b| (b, None)).collect(), boxes.len().min(MAX_COLUMNS))
+        };
+        let rows = panels.len().div_ceil(columns);
         let legend = vec![
             LegendItem::new(Swatch::Dot(style::SUCCESS), "grasp held"),
             LegendItem::new(Swatch::Cross(style::FAILURE), "grasp failed"),
         ];
         let legend_px = legend::height_px(&legend, (PANEL_PX.0 * columns as u32).max(MIN_WIDTH_PX));
-        Ok(Self { title, by_box, columns, rows, legend, legend_px })
+        Ok(Self { title, by_box, panels, columns, rows, legend, legend_px })
     }
 }
 
@@ -136,10 +150,21 @@ impl canvas::Picture for SuccessMap<'_> {
         title_area
             .titled(&title, ("sans-serif", 20.0, FontStyle::Bold).into_font())
             .map_err(draw_error)?;
-        for (area, (box_id, samples)) in
-            panels.split_evenly((self.rows, self.columns)).iter().zip(&self.by_box)
+        for (area, &(box_id, round)) in
+            panels.split_evenly((self.rows, self.columns)).iter().zip(&self.panels)
         {
-            draw_box_panel(area, *box_id, samples)?;
+            let samples = self.by_box.get(&(box_id, round.unwrap_or(0)));
+            let name = match round {
+                Some(r) => format!("box {box_id}, round {}", r + 1),
+                None => format!("box {box_id}"),
+            };
+            match samples {
+                Some(samples) => draw_box_panel(area, &name, samples)?,
+                None => area
+                    .titled(&format!("{name}: no poses"), ("sans-serif", 17.0))
+                    .map(|_| ())
+                    .map_err(draw_error)?,
+            }
         }
         legend::draw(&legend_area, &self.legend)
     }
@@ -154,12 +179,12 @@ fn padded(lo: f64, hi: f64, min_span: f64) -> std::ops::Range<f64> {
 
 fn draw_box_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    box_id: usize,
+    name: &str,
     samples: &[SuccessSample],
 ) -> Result<()> {
     let held = samples.iter().filter(|s| s.success).count();
     let title = format!(
-        "box {box_id}: {held} of {} held ({:.0}%)",
+        "{name}: {held} of {} held ({:.0}%)",
         samples.len(),
         100.0 * held as f64 / samples.len() as f64
     );

@@ -20,7 +20,7 @@ mod wrist;
 
 pub use config::{SOFTHAND_TOML, SimulationConfig, Wrist};
 pub use dataset::{BatchReport, BatchRun, label_object, run_batch};
-pub use evaluation::{Simulation, evaluate_method, simulate};
+pub use evaluation::{Refinement, Simulation, evaluate_method, refine_method, simulate};
 pub use free_closing::{free_closing, free_closing_palm_motion};
 pub use object_body::ObjectBody;
 pub use scene::Scene;

@@ -5,7 +5,10 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use boxgrasp::evaluation::{Protocol, averages, paper_comparison, table_markdown};
+use boxgrasp::evaluation::{
+    Protocol, averages, paper_comparison, refinement_markdown, refinement_rows, rows_of,
+    table_markdown,
+};
 use boxgrasp::hand;
 use boxgrasp::input::UpAxis;
 use boxgrasp::output::{self, TableFile};
@@ -55,6 +58,12 @@ pub struct Args {
     /// Poses per box (default 40; `--protocol paper`: 20).
     #[arg(long = "per-box")]
     pub per_box: Option<usize>,
+    /// Rounds of refined sampling (mvbb): round 1 is Table I's uniform draw; each later round
+    /// draws every box's poses around the successes, under the first `--success-criterion`, of
+    /// the rounds before it. With more than 1, a second table compares each round with one
+    /// uniform round of as many poses, and `--out` gets each object's success map of the rounds.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=20))]
+    pub rounds: u32,
     /// Length unit of the files (default: guessed from their size).
     #[arg(long, value_enum)]
     pub units: Option<UnitsArg>,
@@ -165,6 +174,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         objects.push((name, source, object, prepared.scene));
     }
     let mut rows = Vec::new();
+    let mut refinement = Vec::new();
     for (name, source, object, scene) in &objects {
         let scenes = super::wrist_args::scenes_of_methods(scene, &methods);
         for (method, scene) in scenes {
@@ -176,8 +186,32 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 seed: args.seed,
                 ..PlanParams::default()
             };
-            let new_rows =
-                trials::with_progress(&format!("{name} {}", method.as_str()), &pool, |batch| {
+            let label = format!("{name} {}", method.as_str());
+            let new_rows = if method == Method::Mvbb && args.rounds > 1 {
+                let refined = trials::with_progress(&label, &pool, |batch| {
+                    let fit = (criteria[0], args.rounds as usize);
+                    boxgrasp_sim::refine_method(object, &scene, &hand, &params, fit, batch)
+                })
+                .with_context(|| format!("refining mvbb grasps of {source}"))?;
+                let wrist = scene.config.wrist.mode;
+                let results: Vec<_> = refined.rounds.iter().map(|(_, r)| r.clone()).collect();
+                refinement.extend(refinement_rows(
+                    (name, wrist),
+                    &results,
+                    &refined.one_round.1,
+                    &criteria,
+                ));
+                if let Some(dir) = args.out.as_deref().filter(|d| !output::is_stdout(d)) {
+                    let path = dir.join(format!("{name}-{}-rounds.png", wrist.name()));
+                    write_rounds_map(&path, name, &refined, criteria[0])?;
+                    super::report::wrote(&path)?;
+                }
+                let body = (scene.object.kind, scene.object.mass_kg);
+                let mut rows = rows_of(name, source, body, method, &results[0], &criteria);
+                rows.iter_mut().for_each(|r| r.wrist = wrist);
+                rows
+            } else {
+                trials::with_progress(&label, &pool, |batch| {
                     boxgrasp_sim::evaluate_method(
                         (name, source),
                         object,
@@ -188,7 +222,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                         batch,
                     )
                 })
-                .with_context(|| format!("planning {} grasps of {source}", method.as_str()))?;
+                .with_context(|| format!("planning {} grasps of {source}", method.as_str()))?
+            };
             super::report::say_on_stderr(&format!(
                 "{name} {}: {} poses simulated ({:.0} s so far)\n",
                 method.as_str(),
@@ -203,6 +238,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if protocol == Protocol::Paper {
         markdown += &paper_comparison(&rows);
     }
+    markdown += &refinement_markdown(&refinement);
     let seconds = start.elapsed().as_secs_f64();
     let to_stdout = args.out.as_deref().is_some_and(output::is_stdout);
     let text = format!("{markdown}{} objects in {seconds:.0} s\n", args.objects.len());
@@ -212,7 +248,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     super::report::say(&text)?;
     super::report::set("rows", rows.len());
     if let Some(dir) = &args.out {
-        let file = TableFile::new(&hand.name, protocol, args.seed, (rows, average), seconds);
+        let mut file = TableFile::new(&hand.name, protocol, args.seed, (rows, average), seconds);
+        file.refinement = refinement;
         if to_stdout {
             let json = output::to_json_pretty(dir, &file)?;
             return Ok(output::write_file_or_stdout(dir, json.as_bytes())?);
@@ -224,6 +261,36 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         super::report::wrote(&dir.join("table.json"))?;
     }
     Ok(())
+}
+
+/// The success map of every round of `refined` (Fig. 8, a column per round), success under
+/// `criterion`; invalid trials left out.
+fn write_rounds_map(
+    path: &std::path::Path,
+    name: &str,
+    refined: &boxgrasp_sim::Refinement,
+    criterion: boxgrasp::simulation::SuccessCriterion,
+) -> anyhow::Result<()> {
+    let mut samples = Vec::new();
+    for (round, (plan, results)) in refined.rounds.iter().enumerate() {
+        for (grasp, result) in plan.grasps.iter().zip(results) {
+            let (Some(box_id), Some(outcome)) = (grasp.box_id, result.get(criterion)) else {
+                continue;
+            };
+            if outcome.outcome == boxgrasp::simulation::Outcome::Invalid {
+                continue;
+            }
+            samples.push(boxgrasp_render::SuccessSample {
+                box_id,
+                x_t_m: grasp.x_t_m,
+                alpha_t_rad: grasp.alpha_t_rad,
+                success: outcome.success(),
+                round,
+            });
+        }
+    }
+    let title = format!("{name}, {} criterion", criterion.name());
+    Ok(boxgrasp_render::write_success_map(path, &title, &samples)?)
 }
 
 /// A short name for a table row: the file stem, or the built-in's name.

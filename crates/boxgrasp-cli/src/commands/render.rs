@@ -150,6 +150,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     x_t_m: g.x_t_m,
                     alpha_t_rad: g.alpha_t_rad,
                     success,
+                    round: 0,
                 })
             })
             .collect();

@@ -173,6 +173,30 @@ fn legend_labels_never_overlap_even_with_many_boxes() {
 }
 
 #[test]
+fn success_map_of_rounds_has_a_row_per_box_and_a_column_per_round() {
+    // Box 1 has no poses in round 3: its panel says so instead of shifting the grid.
+    let samples: Vec<SuccessSample> = (0..60)
+        .map(|i| SuccessSample {
+            box_id: i % 2,
+            x_t_m: (i as f64 * 0.7).sin() * 0.03,
+            alpha_t_rad: 0.1,
+            success: i % 3 == 0,
+            round: (i / 20).min(if i % 2 == 1 { 1 } else { 2 }),
+        })
+        .collect();
+    let svg =
+        String::from_utf8(render_success_map("mug", &samples, ImageFormat::Svg).unwrap()).unwrap();
+    let document = roxmltree::Document::parse(&svg).unwrap();
+    let texts: Vec<&str> = document.descendants().filter_map(|n| n.text()).map(str::trim).collect();
+    for title in ["box 0, round 1: ", "box 0, round 3: ", "box 1, round 2: "] {
+        assert!(texts.iter().any(|t| t.starts_with(title)), "{title} in {texts:?}");
+    }
+    assert!(texts.contains(&"box 1, round 3: no poses"), "{texts:?}");
+    let (width, _, _) = decode_png(&render_success_map("mug", &samples, ImageFormat::Png).unwrap());
+    assert_eq!(width, 3 * 500);
+}
+
+#[test]
 fn success_map_png_and_svg() {
     let samples: Vec<SuccessSample> = (0..60)
         .map(|i| {
@@ -201,7 +225,8 @@ fn success_map_png_and_svg() {
 #[test]
 fn success_map_refuses_no_samples_and_non_finite_values() {
     assert!(matches!(render_success_map("x", &[], ImageFormat::Png), Err(Error::Input { .. })));
-    let bad = [SuccessSample { box_id: 0, x_t_m: f64::NAN, alpha_t_rad: 0.0, success: true }];
+    let bad =
+        [SuccessSample { box_id: 0, x_t_m: f64::NAN, alpha_t_rad: 0.0, success: true, round: 0 }];
     assert!(matches!(render_success_map("x", &bad, ImageFormat::Svg), Err(Error::Input { .. })));
 }
 
@@ -221,7 +246,8 @@ fn files_are_written_whole_and_bad_paths_leave_nothing() {
     let missing = dir.join("no-such-dir").join("figure.svg");
     let error = write_figure(&missing, &scene, &View::STANDARD).unwrap_err();
     assert!(matches!(error, Error::Output(_)), "{error:?}");
-    let samples = [SuccessSample { box_id: 0, x_t_m: 0.0, alpha_t_rad: 0.0, success: true }];
+    let samples =
+        [SuccessSample { box_id: 0, x_t_m: 0.0, alpha_t_rad: 0.0, success: true, round: 0 }];
     assert!(write_success_map(&dir.join("map.gif"), "x", &samples).is_err());
     assert!(write_success_map(&missing, "x", &samples).is_err());
     let leftovers: Vec<_> =

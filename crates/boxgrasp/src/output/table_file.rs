@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::OutputFile;
-use crate::evaluation::{Average, Protocol, Row};
+use crate::evaluation::{Average, Protocol, RefinementRow, Row};
 
 /// The whole `table.json`: Table I's rows and their averages.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -24,6 +24,9 @@ pub struct TableFile {
     pub rows: Vec<Row>,
     /// One per method and criterion.
     pub average: Vec<Average>,
+    /// `evaluate --rounds`: per object and criterion, success per round of refined sampling.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub refinement: Vec<RefinementRow>,
     /// Wall time of the whole evaluation, s.
     pub seconds: f64,
 }
@@ -55,6 +58,7 @@ impl TableFile {
             seed,
             rows,
             average,
+            refinement: Vec::new(),
             seconds,
         }
     }

@@ -7,9 +7,11 @@ use std::sync::Arc;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+use super::proposal::Sampler;
+use super::variations::draw_poses_from;
 use super::{
-    Alignment, CollisionChecker, Rejection, SeenSpace, XRange, align_hand, align_over_edges,
-    collision_free_x_range, draw_poses, surface_poses,
+    Alignment, CollisionChecker, Proposal, Rejection, SeenSpace, XRange, align_hand,
+    align_over_edges, collision_free_x_range, surface_poses,
 };
 use crate::decomposition::{self, BoxOrder, DecomposeParams, Decomposition};
 use crate::error::{Error, Result};
@@ -78,6 +80,9 @@ pub struct PlanParams {
     pub surface_points: usize,
     /// Surface baseline: rotations about the palm normal at each point (paper: 8, 45 degrees).
     pub surface_rotations: usize,
+    /// Draw each box's variations around the successes of earlier rounds (mvbb only); `None`:
+    /// uniformly, as the paper does.
+    pub proposal: Option<Arc<Proposal>>,
 }
 
 impl Default for PlanParams {
@@ -95,6 +100,7 @@ impl Default for PlanParams {
             tries_per_pose: 25,
             surface_points: 100,
             surface_rotations: 8,
+            proposal: None,
         }
     }
 }
@@ -147,7 +153,8 @@ impl Plan {
 /// mvbb (the paper's method): decompose, order the boxes, align the hand to each of the first
 /// `boxes` (hand x along +a1 or -a1, whichever has the longer collision-free x_t range: the box
 /// fit's axis signs are arbitrary, the thumb's side is not), sweep x_t for that range and draw
-/// `per_box` collision-free variations, each box with its own seeded random stream.
+/// `per_box` collision-free variations, each box with its own seeded random stream (drawn around
+/// earlier successes when `params.proposal` is given).
 /// surface (the baseline): unfiltered poses along the normals of random surface points, with
 /// `x_t_m = alpha_t_rad = 0` and no box.
 ///
@@ -393,19 +400,18 @@ fn plan_on_boxes(
             Err(_) => count(Rejection::NoCollisionFreeRange, per_box as u64),
             Ok(range) => {
                 report.x_range_m = Some((range.min_m, range.max_m));
-                // One stream per box: a box's poses do not depend on how many tries others took.
+                // One stream per box and round: a box's poses do not depend on how many tries
+                // others took, and each refined round draws new ones.
+                let round = params.proposal.as_ref().map_or(0, |p| p.rounds);
                 let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
-                rng.set_stream(box_id as u64);
+                rng.set_stream(box_id as u64 | (u64::from(round) << 32));
+                let sampler = match &params.proposal {
+                    Some(p) => p.sampler(leaf.node_id, &range, params.max_alpha_rad),
+                    None => Sampler::uniform(&range, params.max_alpha_rad),
+                };
                 let max_tries = per_box.saturating_mul(params.tries_per_pose);
-                let draws = draw_poses(
-                    &checker,
-                    &aligned,
-                    &range,
-                    params.max_alpha_rad,
-                    per_box,
-                    max_tries,
-                    &mut rng,
-                );
+                let draws =
+                    draw_poses_from(&checker, &aligned, &sampler, (per_box, max_tries), &mut rng);
                 count(Rejection::ObjectContact, draws.object_contact);
                 count(Rejection::SupportPlane, draws.support_plane);
                 count(Rejection::UnseenSpace, draws.unseen_space);

@@ -324,3 +324,28 @@ fn counts_past_any_real_use_and_objects_kilometres_across_are_refused() {
     let e = plan(&huge, &hand, &PlanParams::default()).unwrap_err().to_string();
     assert!(e.contains("larger than any object") && e.contains("--units"), "{e}");
 }
+
+#[test]
+fn a_refined_round_draws_new_collision_free_poses_around_the_successes() {
+    let object = lying_box();
+    let hand = load_hand("softhand-paper").unwrap();
+    let params = PlanParams { per_box: 60, ..one_box() };
+    let first = plan(&object, &hand, &params).unwrap();
+    // As if only the poses at the top quarter of the x_t range held.
+    let mut x: Vec<f64> = first.grasps.iter().map(|g| g.x_t_m).collect();
+    x.sort_by(f64::total_cmp);
+    let cut = x[x.len() * 3 / 4];
+    let held: Vec<bool> = first.grasps.iter().map(|g| g.x_t_m >= cut).collect();
+    let mut proposal = Proposal::default();
+    proposal.add_round(&first, &held);
+    assert_eq!(proposal.rounds, 1);
+    let refined = PlanParams { proposal: Some(std::sync::Arc::new(proposal)), ..params };
+    let second = plan(&object, &hand, &refined).unwrap();
+    assert_eq!(second, plan(&object, &hand, &refined).unwrap(), "seeded");
+    assert_eq!(second.grasps.len(), 60);
+    assert_collision_free(&object, &hand, &second);
+    assert!(second.grasps.iter().all(|g| first.grasps.iter().all(|f| f.x_t_m != g.x_t_m)));
+    // A uniform round puts a quarter there; the kernels (80% of draws) most of theirs.
+    let near = second.grasps.iter().filter(|g| g.x_t_m >= cut - 0.01).count();
+    assert!(near as f64 > 0.6 * 60.0, "{near} of 60 near the successes");
+}

@@ -1,11 +1,11 @@
 //! Pose variations on one box (method.md section 6): the collision-free x_t range from a 1 mm
-//! sweep at alpha = 0, then uniform seeded draws of (x_t, alpha_t) kept when collision-free.
+//! sweep at alpha = 0, then seeded draws (uniform, or around earlier successes: `proposal.rs`) of (x_t, alpha_t) kept when collision-free.
 
-use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
 use super::alignment::varied_pose;
 use super::collision::CollisionChecker;
+use super::proposal::Sampler;
 use super::rejection::Rejection;
 use crate::math::Pose;
 
@@ -77,19 +77,22 @@ pub fn draw_poses(
     max_tries: usize,
     rng: &mut ChaCha8Rng,
 ) -> BoxDraws {
+    let sampler = Sampler::uniform(range, max_alpha_rad);
+    draw_poses_from(checker, aligned, &sampler, (wanted, max_tries), rng)
+}
+
+/// [`draw_poses`] with `(x_t, alpha_t)` drawn by `sampler`, `(wanted, max_tries)`.
+pub(crate) fn draw_poses_from(
+    checker: &CollisionChecker,
+    aligned: &Pose,
+    sampler: &Sampler,
+    (wanted, max_tries): (usize, usize),
+    rng: &mut ChaCha8Rng,
+) -> BoxDraws {
     let mut draws = BoxDraws::default();
     while draws.poses.len() < wanted && draws.tries < max_tries {
         draws.tries += 1;
-        let x_t = if range.max_m > range.min_m {
-            rng.random_range(range.min_m..=range.max_m)
-        } else {
-            range.min_m
-        };
-        let alpha_t = if max_alpha_rad > 0.0 {
-            rng.random_range(-max_alpha_rad..=max_alpha_rad)
-        } else {
-            0.0
-        };
+        let (x_t, alpha_t) = sampler.draw(rng);
         let pose = varied_pose(aligned, x_t, alpha_t);
         match checker.check(&pose) {
             None => draws.poses.push((pose, x_t, alpha_t)),
