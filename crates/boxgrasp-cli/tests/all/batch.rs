@@ -31,8 +31,7 @@ fn assert_valid(name: &str, path: &Path) {
         serde_json::from_str(&std::fs::read_to_string(schema_path).unwrap()).unwrap();
     let file: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    let validator = jsonschema::validator_for(&schema).expect("a valid JSON Schema");
-    let errors: Vec<String> = validator.iter_errors(&file).take(5).map(|e| e.to_string()).collect();
+    let errors = crate::json_schema::errors(&schema, &file);
     assert!(errors.is_empty(), "{} against {name}: {errors:#?}", path.display());
 }
 

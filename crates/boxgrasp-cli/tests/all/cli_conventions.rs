@@ -192,12 +192,7 @@ mod ros_messages {
 
     /// The schema errors of `value` against `schema`, at most five.
     pub fn errors(schema: &Value, value: &Value) -> Vec<String> {
-        let validator = jsonschema::validator_for(schema).expect("a valid JSON Schema");
-        validator
-            .iter_errors(value)
-            .take(5)
-            .map(|e| format!("{e} at {}", e.instance_path()))
-            .collect()
+        crate::json_schema::errors(schema, value)
     }
 }
 

@@ -13,6 +13,7 @@ mod decompose;
 mod evaluate;
 mod fuzz_files;
 mod info;
+mod json_schema;
 mod plan_command;
 mod render;
 mod scene;
