@@ -91,8 +91,8 @@ impl Decomposition {
 
 /// Split the object into boxes (method.md section 3), ordered for grasping.
 ///
-/// Keywords as the command line's flags: `fit` ("min-volume" or "pca"), `criterion` ("volume"
-/// or "area"), `threshold`, `min_points`, `min_volume` (m^3), `max_depth`, `cut_cost`
+/// Keywords as the command line's flags: `fit` ("min-volume" or "pca"), `split_criterion`
+/// ("volume" or "area"; `criterion` is its deprecated old name), `threshold`, `min_points`, `min_volume` (m^3), `max_depth`, `cut_cost`
 /// ("relative" or "absolute"), and `order` ("outermost", "largest", "topmost", a point
 /// (x, y, z) or a list of node ids).
 #[pyfunction]

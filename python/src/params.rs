@@ -8,8 +8,17 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 /// The keywords of the decomposition (`decompose` and `plan` take them).
-pub const DECOMPOSE_KEYWORDS: [&str; 7] =
-    ["fit", "criterion", "threshold", "min_points", "min_volume", "max_depth", "cut_cost"];
+/// `criterion` is the old name of `split_criterion` (kept, with a `DeprecationWarning`).
+pub const DECOMPOSE_KEYWORDS: [&str; 8] = [
+    "fit",
+    "split_criterion",
+    "criterion",
+    "threshold",
+    "min_points",
+    "min_volume",
+    "max_depth",
+    "cut_cost",
+];
 /// The keywords of `plan` beyond the decomposition's.
 pub const PLAN_KEYWORDS: [&str; 5] = ["method", "boxes", "per_box", "standoff", "order"];
 
@@ -72,8 +81,26 @@ fn decompose_params(kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<DecomposePar
     if let Some(v) = get(kwargs, "fit")? {
         p.fit = named("fit", &v)?;
     }
-    if let Some(v) = get(kwargs, "criterion")? {
-        p.criterion = named("criterion", &v)?;
+    match (get(kwargs, "split_criterion")?, get(kwargs, "criterion")?) {
+        (Some(_), Some(_)) => {
+            return Err(PyTypeError::new_err(
+                "split_criterion and criterion are one keyword (criterion is its old name): give \
+                 split_criterion only",
+            ));
+        }
+        (Some(v), None) => p.criterion = named("split_criterion", &v)?,
+        (None, Some(v)) => {
+            let py = v.py();
+            let warning = py.get_type::<pyo3::exceptions::PyDeprecationWarning>();
+            PyErr::warn(
+                py,
+                &warning,
+                c"criterion= is now split_criterion= (as the command line's --split-criterion)",
+                2,
+            )?;
+            p.criterion = named("criterion", &v)?;
+        }
+        (None, None) => {}
     }
     if let Some(v) = get(kwargs, "threshold")? {
         p.threshold = number("threshold", &v)?;

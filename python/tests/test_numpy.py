@@ -56,6 +56,18 @@ def test_boxes_and_labels_cover_the_points(box_points):
         assert np.all(np.abs(local) <= boxes.half_extents[b] + 1e-9)
 
 
+def test_split_criterion_is_the_keyword_and_criterion_its_deprecated_name(box_points):
+    obj = boxgrasp.Object.from_points(box_points, up="z")
+    area = boxgrasp.decompose(obj, split_criterion="area")
+    with pytest.warns(DeprecationWarning, match="split_criterion"):
+        old = boxgrasp.decompose(obj, criterion="area")
+    np.testing.assert_array_equal(area.centers, old.centers)
+    with pytest.raises(TypeError, match="old name"):
+        boxgrasp.decompose(obj, split_criterion="area", criterion="area")
+    with pytest.raises(ValueError, match="split_criterion"):
+        boxgrasp.decompose(obj, split_criterion="weight")
+
+
 def test_plan_arrays_agree_with_each_other_and_the_file(box_points):
     obj = boxgrasp.Object.from_points(box_points, up="z")
     plan = boxgrasp.plan(obj, seed=3, boxes=1, per_box=8)
