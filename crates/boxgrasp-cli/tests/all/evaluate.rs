@@ -145,3 +145,49 @@ fn strip_times(value: &mut serde_json::Value) {
     let fields = value.as_object_mut().expect("a table file");
     assert!(fields.remove("seconds").is_some(), "the table file's wall time");
 }
+
+#[test]
+fn rounds_of_refined_sampling_get_their_own_table_and_success_map() {
+    let dir = temp_dir("rounds");
+    let o = boxgrasp(&[
+        "evaluate",
+        "builtin:box",
+        "--method",
+        "mvbb",
+        "--rounds",
+        "2",
+        "--boxes",
+        "1",
+        "--per-box",
+        "3",
+        "--success-criterion",
+        "release",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let md = std::fs::read_to_string(dir.join("table.md")).unwrap();
+    assert!(md.contains("Refined sampling: 2 rounds"), "{md}");
+    assert!(md.contains("| round 1 | round 2 | all rounds | one round |"), "{md}");
+    let text = std::fs::read_to_string(dir.join("table.json")).unwrap();
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let schema_path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/schema/table.schema.json");
+    let schema = serde_json::from_str(&std::fs::read_to_string(schema_path).unwrap()).unwrap();
+    assert_eq!(crate::json_schema::errors(&schema, &json), Vec::<String>::new());
+    let refined = &json["refinement"][0];
+    assert_eq!(refined["fitted_to"], "release");
+    let rounds = refined["rounds"].as_array().unwrap();
+    assert_eq!(rounds.len(), 2);
+    assert!(rounds.iter().all(|r| r["poses"] == 3), "{refined}");
+    assert_eq!(refined["all_rounds"]["poses"], 6);
+    assert_eq!(refined["one_round"]["poses"], 6);
+    // Table I's row is round one, the paper's uniform draw.
+    assert_eq!(json["rows"][0]["successes"], rounds[0]["successes"]);
+    let png = std::fs::read(dir.join("box-fixed-rounds.png")).unwrap();
+    assert!(png.starts_with(b"\x89PNG"));
+    std::fs::remove_dir_all(&dir).unwrap();
+
+    let o = boxgrasp(&["evaluate", "builtin:box", "--rounds", "0"]);
+    assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--rounds"));
+}
