@@ -330,6 +330,8 @@ fn plan_on_boxes(
         Ok(r) => r.checks,
         Err(checks) => *checks,
     };
+    // First every box's alignment and collision-free range, then its draws.
+    let mut swept = Vec::new();
     for (box_id, leaf) in decomposition.leaves.iter().enumerate().take(box_count) {
         // A thin box on edge: over the first edge, nearest to up, that has room for the hand.
         let mut sweep_checks = 0;
@@ -375,7 +377,7 @@ fn plan_on_boxes(
             }
         };
         let aligned = alignment.object_from_hand;
-        let mut report = BoxReport {
+        let report = BoxReport {
             box_id,
             node_id: leaf.node_id,
             alignment,
@@ -395,6 +397,18 @@ fn plan_on_boxes(
                 alignment.half_length_m,
             )
             .is_ok();
+        swept.push((report, aligned, range, unseen_only));
+    }
+    // How many poses each box gets: `per_box` each, or, refined, the boxes with a range share
+    // their poses by how likely each is the best (Thompson sampling on earlier rounds' counts).
+    let node_ids: Vec<Option<usize>> =
+        swept.iter().map(|(report, _, range, _)| range.is_ok().then_some(report.node_id)).collect();
+    let wanted = match &params.proposal {
+        Some(p) => p.allocation(&node_ids, per_box, params.seed),
+        None => vec![per_box; node_ids.len()],
+    };
+    for ((mut report, aligned, range, unseen_only), wanted) in swept.into_iter().zip(wanted) {
+        let box_id = report.box_id;
         match range {
             Err(_) if unseen_only => count(Rejection::NoSeenRange, per_box as u64),
             Err(_) => count(Rejection::NoCollisionFreeRange, per_box as u64),
@@ -406,17 +420,17 @@ fn plan_on_boxes(
                 let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
                 rng.set_stream(box_id as u64 | (u64::from(round) << 32));
                 let sampler = match &params.proposal {
-                    Some(p) => p.sampler(leaf.node_id, &range, params.max_alpha_rad),
+                    Some(p) => p.sampler(report.node_id, &range, params.max_alpha_rad),
                     None => Sampler::uniform(&range, params.max_alpha_rad),
                 };
-                let max_tries = per_box.saturating_mul(params.tries_per_pose);
+                let max_tries = wanted.saturating_mul(params.tries_per_pose);
                 let draws =
-                    draw_poses_from(&checker, &aligned, &sampler, (per_box, max_tries), &mut rng);
+                    draw_poses_from(&checker, &aligned, &sampler, (wanted, max_tries), &mut rng);
                 count(Rejection::ObjectContact, draws.object_contact);
                 count(Rejection::SupportPlane, draws.support_plane);
                 count(Rejection::UnseenSpace, draws.unseen_space);
                 count(Rejection::AwayFromPoints, draws.away_from_points);
-                count(Rejection::TriesExhausted, (per_box - draws.poses.len()) as u64);
+                count(Rejection::TriesExhausted, (wanted - draws.poses.len()) as u64);
                 report.tries = draws.tries;
                 report.kept = draws.poses.len();
                 for (object_from_hand, x_t_m, alpha_t_rad) in draws.poses {

@@ -1,12 +1,13 @@
 //! Sampling biased toward success (the paper's Section V, issue 17): after a round of trials,
-//! each box's next poses are drawn from a kernel density around that box's successes in
-//! (x_t, alpha_t), mixed with the uniform draw of method.md section 6 so that no part of the range
-//! is ever ruled out. Collision filtering is unchanged: a drawn pose is still kept only when it is
-//! collision-free.
+//! the next round's poses go to the boxes by how likely each is the best one (Thompson sampling
+//! on each box's successes and failures), and each box's (x_t, alpha_t) are drawn from a kernel
+//! density around its successes, mixed with the uniform draw of method.md section 6 so that no
+//! part of the range is ever ruled out. Collision filtering is unchanged: a drawn pose is still
+//! kept only when it is collision-free.
 
 use std::collections::BTreeMap;
 
-use rand::RngExt;
+use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::Plan;
@@ -14,6 +15,9 @@ use super::variations::XRange;
 
 /// The share of a refined round's draws that stay uniform over the box's range.
 pub const UNIFORM_SHARE: f64 = 0.2;
+
+/// Posterior draws that estimate how likely each box is the best.
+const THOMPSON_DRAWS: usize = 4096;
 
 /// The narrowest kernel, as a share of the range it draws in: a box with one success still
 /// draws around it, not on it.
@@ -61,6 +65,58 @@ impl Proposal {
             }
         }
         self.rounds += 1;
+    }
+
+    /// How many poses each box gets in the next round: `per_box` for each box with a
+    /// collision-free range (`Some(node_id)`), shared by the chance that the box has the highest
+    /// success rate, its rate drawn from Beta(1 + successes, 1 + failures) (Thompson sampling: a
+    /// box tried little keeps a share, a box that failed every time loses it). Boxes without a
+    /// range (`None`) get none. Seeded by `seed` and the round.
+    pub(crate) fn allocation(
+        &self,
+        boxes: &[Option<usize>],
+        per_box: usize,
+        seed: u64,
+    ) -> Vec<usize> {
+        let live: Vec<(usize, f64, f64)> = boxes
+            .iter()
+            .enumerate()
+            .filter_map(|(i, node_id)| {
+                let history = self.boxes.get(&(*node_id)?).cloned().unwrap_or_default();
+                let held = history.successes.len();
+                Some((i, 1.0 + held as f64, 1.0 + history.trials.saturating_sub(held) as f64))
+            })
+            .collect();
+        let mut out = vec![0; boxes.len()];
+        if live.is_empty() {
+            return out;
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        rng.set_stream(u64::MAX - u64::from(self.rounds));
+        let mut wins = vec![0usize; live.len()];
+        for _ in 0..THOMPSON_DRAWS {
+            let rates = live.iter().map(|&(_, a, b)| beta(a, b, &mut rng));
+            let best = rates.enumerate().fold((0, f64::NEG_INFINITY), |best, (k, rate)| {
+                if rate > best.1 { (k, rate) } else { best }
+            });
+            wins[best.0] += 1;
+        }
+        // Largest remainders: the shares add up to exactly per_box x the live boxes.
+        let total = per_box * live.len();
+        let exact: Vec<f64> =
+            wins.iter().map(|&w| w as f64 * total as f64 / THOMPSON_DRAWS as f64).collect();
+        let mut given: Vec<usize> = exact.iter().map(|e| e.floor() as usize).collect();
+        let mut order: Vec<usize> = (0..live.len()).collect();
+        order.sort_by(|&a, &b| {
+            (exact[b] - exact[b].floor()).total_cmp(&(exact[a] - exact[a].floor()))
+        });
+        for &k in order.iter().cycle().take(total - given.iter().sum::<usize>()) {
+            given[k] += 1;
+        }
+        for (&(i, _, _), n) in live.iter().zip(given) {
+            out[i] = n;
+        }
+        out
     }
 
     /// The sampler of box `node_id` over `range` and `|alpha_t| <= max_alpha_rad`: uniform when
@@ -162,6 +218,30 @@ fn bandwidth(successes: &[(f64, f64)], bounds: &Bounds) -> (f64, f64) {
     (within(sigma_x, bounds.x_m.1 - bounds.x_m.0), within(sigma_a, 2.0 * bounds.alpha_rad))
 }
 
+/// A draw of Beta(a, b), as X / (X + Y) of two Gamma draws.
+fn beta(a: f64, b: f64, rng: &mut ChaCha8Rng) -> f64 {
+    let x = gamma(a, rng);
+    let y = gamma(b, rng);
+    x / (x + y)
+}
+
+/// A draw of Gamma(shape, 1) for shape >= 1 (Marsaglia and Tsang, 2000).
+fn gamma(shape: f64, rng: &mut ChaCha8Rng) -> f64 {
+    let d = shape - 1.0 / 3.0;
+    let c = 1.0 / (9.0 * d).sqrt();
+    loop {
+        let (x, _) = standard_normal_pair(rng);
+        let v = (1.0 + c * x).powi(3);
+        if v <= 0.0 {
+            continue;
+        }
+        let u = 1.0 - rng.random::<f64>();
+        if u.ln() < 0.5 * x * x + d - d * v + d * v.ln() {
+            return d * v;
+        }
+    }
+}
+
 /// Two independent standard normal numbers (Box-Muller).
 fn standard_normal_pair(rng: &mut ChaCha8Rng) -> (f64, f64) {
     // 1 - u is in (0, 1]: the logarithm is finite.
@@ -206,6 +286,32 @@ mod tests {
         assert!(share > 0.6, "{share}");
         // The uniform share still reaches the far end of the range.
         assert!(draws.iter().any(|&(x, _)| x < -0.03));
+    }
+
+    #[test]
+    fn poses_go_to_the_boxes_likely_to_be_best_and_add_up() {
+        let mut proposal = Proposal { rounds: 1, ..Proposal::default() };
+        let history = |held: usize| BoxHistory { successes: vec![(0.0, 0.0); held], trials: 40 };
+        proposal.boxes.insert(10, history(36));
+        proposal.boxes.insert(11, history(13));
+        proposal.boxes.insert(12, history(0));
+        // Box 13 was never tried: Beta(1, 1) keeps it a share.
+        let boxes = [Some(10), Some(11), None, Some(12), Some(13)];
+        let shares = proposal.allocation(&boxes, 40, 0);
+        assert_eq!(shares.iter().sum::<usize>(), 4 * 40);
+        assert_eq!(shares[2], 0, "no range, no poses");
+        assert!(shares[0] > 100 && shares[1] < 5 && shares[3] == 0, "{shares:?}");
+        assert!(shares[4] > 10, "{shares:?}");
+        assert_eq!(shares, proposal.allocation(&boxes, 40, 0), "seeded");
+    }
+
+    #[test]
+    fn beta_draws_have_the_beta_mean() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        for (a, b) in [(1.0, 1.0), (37.0, 5.0), (2.0, 41.0)] {
+            let mean = (0..20_000).map(|_| beta(a, b, &mut rng)).sum::<f64>() / 20_000.0;
+            assert!((mean - a / (a + b)).abs() < 0.01, "Beta({a}, {b}): {mean}");
+        }
     }
 
     #[test]
