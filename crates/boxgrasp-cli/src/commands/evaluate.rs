@@ -59,8 +59,8 @@ pub struct Args {
     #[arg(long = "per-box")]
     pub per_box: Option<usize>,
     /// Rounds of refined sampling (mvbb): round 1 is Table I's uniform draw; each later round
-    /// draws every box's poses around the successes, under the first `--success-criterion`, of
-    /// the rounds before it. With more than 1, a second table compares each round with one
+    /// shares its poses among the boxes by Thompson sampling and draws each box's around its
+    /// successes, under the first `--success-criterion`, of the rounds before it. With more than 1, a second table compares each round with one
     /// uniform round of as many poses, and `--out` gets each object's success map of the rounds.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=20))]
     pub rounds: u32,

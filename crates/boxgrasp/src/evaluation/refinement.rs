@@ -75,7 +75,7 @@ pub fn refinement_markdown(rows: &[RefinementRow]) -> String {
     let Some(first) = rows.first() else { return String::new() };
     let rounds = first.rounds.len();
     let mut out = format!(
-        "\nRefined sampling: {rounds} rounds, each drawn around the successes ({}) of the rounds \
+        "\nRefined sampling: {rounds} rounds, each drawn by the successes ({}) of the rounds \
          before it, against one uniform round of the same trials\n\n| object | wrist | criterion |",
         first.fitted_to.name()
     );

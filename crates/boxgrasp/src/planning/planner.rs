@@ -80,8 +80,8 @@ pub struct PlanParams {
     pub surface_points: usize,
     /// Surface baseline: rotations about the palm normal at each point (paper: 8, 45 degrees).
     pub surface_rotations: usize,
-    /// Draw each box's variations around the successes of earlier rounds (mvbb only); `None`:
-    /// uniformly, as the paper does.
+    /// Share the poses among the boxes, and draw each box's variations, by the successes of
+    /// earlier rounds (mvbb only; [`Proposal`]); `None`: `per_box` each, uniformly, as the paper.
     pub proposal: Option<Arc<Proposal>>,
 }
 
@@ -153,8 +153,8 @@ impl Plan {
 /// mvbb (the paper's method): decompose, order the boxes, align the hand to each of the first
 /// `boxes` (hand x along +a1 or -a1, whichever has the longer collision-free x_t range: the box
 /// fit's axis signs are arbitrary, the thumb's side is not), sweep x_t for that range and draw
-/// `per_box` collision-free variations, each box with its own seeded random stream (drawn around
-/// earlier successes when `params.proposal` is given).
+/// `per_box` collision-free variations, each box with its own seeded random stream (shared
+/// among the boxes and drawn around earlier successes when `params.proposal` is given).
 /// surface (the baseline): unfiltered poses along the normals of random surface points, with
 /// `x_t_m = alpha_t_rad = 0` and no box.
 ///
