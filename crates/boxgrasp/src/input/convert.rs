@@ -6,14 +6,21 @@ use std::collections::HashSet;
 use crate::error::{Error, Result};
 use crate::input::resting_pose::{min_height, resting_pose};
 use crate::input::units::choose_units;
-use crate::input::{LoadOptions, Loaded, Object, Records, TriMesh, Units, UpAxis, sample_surface};
+use crate::input::{
+    LoadOptions, Loaded, Object, ReadFrom, Records, TriMesh, Units, UpAxis, sample_surface,
+};
 use crate::math::Vec3;
 
-/// Clean `records` read from `source` into an object.
+/// Clean `records` read from `source` (a `read_from`) into an object.
 ///
 /// # Errors
 /// See [`crate::input::load`].
-pub(crate) fn to_object(source: &str, records: Records, options: &LoadOptions) -> Result<Loaded> {
+pub(crate) fn to_object(
+    source: &str,
+    records: Records,
+    read_from: ReadFrom,
+    options: &LoadOptions,
+) -> Result<Loaded> {
     let fail = |message: String| Error::Object { object: source.to_string(), message };
     let mut warnings = Vec::new();
 
@@ -128,6 +135,7 @@ pub(crate) fn to_object(source: &str, records: Records, options: &LoadOptions) -
         units_guessed: choice.guessed,
         dropped_non_finite,
         warnings,
+        read_from,
     })
 }
 

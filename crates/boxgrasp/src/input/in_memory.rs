@@ -2,7 +2,7 @@
 //! same cleaning and checks as a file, through the one conversion in `convert`.
 
 use crate::error::Result;
-use crate::input::{LoadOptions, Loaded, Object, Records, convert};
+use crate::input::{LoadOptions, Loaded, Object, ReadFrom, Records, convert};
 
 /// The name an object made from points carries in messages and output files.
 pub const POINTS_SOURCE: &str = "<points>";
@@ -39,7 +39,7 @@ impl Object {
             triangles: Vec::new(),
             units: None,
         };
-        convert::to_object(POINTS_SOURCE, records, options)
+        convert::to_object(POINTS_SOURCE, records, ReadFrom::Points, options)
     }
 
     /// An object from an indexed triangle mesh in memory, cleaned and checked as a mesh file is
@@ -68,7 +68,7 @@ impl Object {
             triangles: triangles.into_iter().collect(),
             units: None,
         };
-        convert::to_object(MESH_SOURCE, records, options)
+        convert::to_object(MESH_SOURCE, records, ReadFrom::Mesh, options)
     }
 }
 
@@ -93,6 +93,7 @@ mod tests {
         assert_eq!(memory.object.fingerprint(), file.object.fingerprint());
         assert_eq!(memory.object.support_height_m, file.object.support_height_m);
         assert_eq!(memory.object.source, MESH_SOURCE);
+        assert_eq!((memory.read_from, file.read_from), (ReadFrom::Mesh, ReadFrom::Builtin));
     }
 
     #[test]
@@ -103,6 +104,7 @@ mod tests {
         let loaded = Object::from_points(points, &metres()).unwrap();
         assert_eq!(loaded.object.points.len(), 4);
         assert_eq!(loaded.dropped_non_finite, 2);
+        assert_eq!(loaded.read_from, ReadFrom::Points);
         assert!(loaded.warnings.iter().any(|w| w.contains("dropped 2 of 6")), "{:?}", loaded);
     }
 

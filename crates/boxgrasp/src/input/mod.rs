@@ -10,6 +10,7 @@ pub mod obj;
 mod object;
 pub mod pcd;
 pub mod ply;
+mod read_from;
 mod records;
 pub mod resting_pose;
 mod sampling;
@@ -22,6 +23,7 @@ pub mod xyz;
 pub use builtin::{BUILTINS, builtin, builtin_names};
 pub use in_memory::{MESH_SOURCE, POINTS_SOURCE};
 pub use object::{Object, TriMesh, Units};
+pub use read_from::ReadFrom;
 pub use records::{DEFAULT_MAX_LINE_BYTES, DEFAULT_MAX_POINTS, FormatError, Limits, Records};
 pub use records::{MAX_QUOTED_CHARS, clip_message, max_stdin_bytes, quote, read_file};
 pub use sampling::sample_surface;
@@ -126,6 +128,8 @@ pub struct Loaded {
     pub dropped_non_finite: usize,
     /// Human-readable notes: units guessed, points dropped...
     pub warnings: Vec<String>,
+    /// What the object was read from: a file format, a built-in, or points or a mesh in memory.
+    pub read_from: ReadFrom,
 }
 
 /// The file extensions [`load`] reads.
@@ -145,6 +149,18 @@ pub enum Format {
 }
 
 impl Format {
+    /// The format's usual file extension, lowercase (`ply`, `pcd`, `stl`, `obj`, `xyz`, `shl`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Format::Ply => "ply",
+            Format::Pcd => "pcd",
+            Format::Stl => "stl",
+            Format::Obj => "obj",
+            Format::Xyz => "xyz",
+            Format::Shl => "shl",
+        }
+    }
+
     /// The format of a file extension (case-insensitive), `None` for any other.
     pub fn from_extension(extension: &str) -> Option<Self> {
         Some(match extension.to_ascii_lowercase().as_str() {
@@ -330,8 +346,12 @@ pub fn load(source: &str, options: &LoadOptions) -> Result<Loaded> {
             },
             ..options.clone()
         };
-        return convert::to_object(source, records, &options);
+        return convert::to_object(source, records, ReadFrom::Builtin, &options);
     }
-    let records = read_records_as(std::path::Path::new(source), options.format, &options.limits())?;
-    convert::to_object(source, records, options)
+    let path = std::path::Path::new(source);
+    let limits = options.limits();
+    let (bytes, format) = read_source(path, options.format, &limits)?;
+    let records = parse_records(path, &bytes, format, &limits)?;
+    drop(bytes);
+    convert::to_object(source, records, ReadFrom::File(format), options)
 }

@@ -27,6 +27,7 @@ fn every_format_reads_the_same_kettle() {
         let object = &loaded.object;
         assert_eq!(object.points.len(), 8041, "{source}");
         assert_eq!(loaded.dropped_non_finite, 0, "{source}");
+        assert_eq!(loaded.read_from.name(), path.extension().unwrap(), "{source}");
         let sum_x_mm: f64 = object.points.iter().map(|p| p.x * 1000.0).sum();
         // Text formats keep 6 to 9 significant digits: 1e-6 relative over 8041 points.
         assert!(
