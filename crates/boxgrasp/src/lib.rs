@@ -37,6 +37,8 @@
 //! # Ok::<(), boxgrasp::Error>(())
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod dataset;
 pub mod decomposition;
 pub mod error;

@@ -4,14 +4,7 @@
 //! same on every machine, every run and every boxgrasp version.
 
 /// FNV-1a, 64 bits (Fowler, Noll, Vo), over `bytes`.
-///
-/// ```
-/// use boxgrasp::dataset::fnv1a64;
-/// // The reference values of the FNV test suite.
-/// assert_eq!(fnv1a64(b""), 0xcbf2_9ce4_8422_2325);
-/// assert_eq!(fnv1a64(b"a"), 0xaf63_dc4c_8601_ec8c);
-/// ```
-pub fn fnv1a64(bytes: &[u8]) -> u64 {
+pub(crate) fn fnv1a64(bytes: &[u8]) -> u64 {
     let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
     for &byte in bytes {
         hash ^= u64::from(byte);
@@ -22,12 +15,7 @@ pub fn fnv1a64(bytes: &[u8]) -> u64 {
 
 /// SplitMix64's output function (Steele, Lea, Flood 2014): mixes every input bit into every
 /// output bit, so that nearby FNV values (IDs differing in their last byte) land far apart.
-///
-/// ```
-/// // The first output of SplitMix64 seeded with 0.
-/// assert_eq!(boxgrasp::dataset::splitmix64(0x9e37_79b9_7f4a_7c15), 0xe220_a839_7b1d_cdaf);
-/// ```
-pub fn splitmix64(x: u64) -> u64 {
+pub(crate) fn splitmix64(x: u64) -> u64 {
     let mut z = x;
     z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
@@ -49,7 +37,7 @@ pub fn object_seed(seed: u64, id: &str) -> u64 {
 }
 
 /// A digest as written in the files: 16 lowercase hex digits.
-pub fn hex_digest(bytes: &[u8]) -> String {
+pub(crate) fn hex_digest(bytes: &[u8]) -> String {
     format!("{:016x}", fnv1a64(bytes))
 }
 
@@ -59,6 +47,11 @@ mod tests {
 
     #[test]
     fn the_hashes_are_the_published_functions() {
+        // The reference values of the FNV test suite.
+        assert_eq!(fnv1a64(b""), 0xcbf2_9ce4_8422_2325);
+        assert_eq!(fnv1a64(b"a"), 0xaf63_dc4c_8601_ec8c);
+        // The first output of SplitMix64 seeded with 0.
+        assert_eq!(splitmix64(0x9e37_79b9_7f4a_7c15), 0xe220_a839_7b1d_cdaf);
         assert_eq!(fnv1a64(b"foobar"), 0x8594_4171_f739_67e8);
         // SplitMix64 seeded with 1234567: its first output.
         assert_eq!(

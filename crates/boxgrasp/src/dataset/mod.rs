@@ -25,10 +25,9 @@ mod shard;
 
 pub use batch_file::BatchFile;
 pub use config::{BatchConfig, Inputs, hand_digest, object_digest, params_digest};
-pub use hash::{fnv1a64, hex_digest, object_seed, splitmix64};
+pub use hash::object_seed;
 pub use manifest::{Manifest, ManifestEntry};
 pub use merge::{DatasetGrasp, Merged, merge};
-pub use npz::{NpyArray, NpyData, crc32, npy_bytes, npz_bytes};
 pub use object_id::object_id;
 pub use object_outputs::{ObjectError, ObjectFolder, ObjectStatus, ObjectSummary};
 pub use shard::Shard;

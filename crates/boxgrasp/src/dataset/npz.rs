@@ -8,7 +8,7 @@ use crate::error::{Error, Result};
 
 /// An array's values, in C order.
 #[derive(Clone, Debug, PartialEq)]
-pub enum NpyData {
+pub(crate) enum NpyData {
     /// `<f8`.
     F64(Vec<f64>),
     /// `<i8`.
@@ -32,7 +32,7 @@ impl NpyData {
 
 /// One named array of an NPZ file.
 #[derive(Clone, Debug, PartialEq)]
-pub struct NpyArray {
+pub(crate) struct NpyArray {
     /// Its key in `numpy.load(...)` (the zip holds `NAME.npy`).
     pub name: String,
     pub shape: Vec<usize>,
@@ -41,19 +41,9 @@ pub struct NpyArray {
 
 /// The `.npy` file of `array`.
 ///
-/// ```
-/// use boxgrasp::dataset::{NpyArray, NpyData, npy_bytes};
-/// let a = NpyArray { name: "x".into(), shape: vec![2], data: NpyData::I64(vec![1, 2]) };
-/// let bytes = npy_bytes(&a)?;
-/// assert_eq!(&bytes[..8], b"\x93NUMPY\x01\x00");
-/// // A 128-byte header (magic, version, length, the dict padded to 64 bytes), then 2 x 8 bytes.
-/// assert_eq!(bytes.len(), 128 + 16);
-/// # Ok::<(), boxgrasp::Error>(())
-/// ```
-///
 /// # Errors
 /// The shape does not hold the data's count.
-pub fn npy_bytes(array: &NpyArray) -> Result<Vec<u8>> {
+pub(crate) fn npy_bytes(array: &NpyArray) -> Result<Vec<u8>> {
     let count: usize = array.shape.iter().product();
     if count != array.data.len() {
         return Err(Error::Parameter {
@@ -109,7 +99,7 @@ pub fn npy_bytes(array: &NpyArray) -> Result<Vec<u8>> {
 /// # Errors
 /// An array whose shape does not hold its data, or a file past the plain zip's limits (4 GiB,
 /// 65535 arrays): split the dataset.
-pub fn npz_bytes(arrays: &[NpyArray]) -> Result<Vec<u8>> {
+pub(crate) fn npz_bytes(arrays: &[NpyArray]) -> Result<Vec<u8>> {
     let too_large = || Error::Parameter {
         name: "npz",
         message: "the arrays pass 4 GiB, the most a plain zip holds: merge fewer objects into \
@@ -176,11 +166,8 @@ pub fn npz_bytes(arrays: &[NpyArray]) -> Result<Vec<u8>> {
 }
 
 /// CRC-32 (IEEE 802.3, reflected, polynomial 0xEDB88320), as zip files check their entries.
-///
-/// ```
-/// assert_eq!(boxgrasp::dataset::crc32(b"123456789"), 0xcbf4_3926);
-/// ```
-pub fn crc32(bytes: &[u8]) -> u32 {
+
+pub(crate) fn crc32(bytes: &[u8]) -> u32 {
     static TABLE: std::sync::OnceLock<[u32; 256]> = std::sync::OnceLock::new();
     let table = TABLE.get_or_init(|| {
         let mut table = [0u32; 256];
@@ -206,6 +193,17 @@ mod tests {
 
     fn u32_at(b: &[u8], at: usize) -> usize {
         u32::from_le_bytes([b[at], b[at + 1], b[at + 2], b[at + 3]]) as usize
+    }
+
+    #[test]
+    fn an_array_is_magic_a_padded_header_then_its_data() {
+        let a = NpyArray { name: "x".into(), shape: vec![2], data: NpyData::I64(vec![1, 2]) };
+        let bytes = npy_bytes(&a).unwrap();
+        assert_eq!(&bytes[..8], b"\x93NUMPY\x01\x00");
+        // A 128-byte header (magic, version, length, the dict padded to 64 bytes), then 2 x 8 bytes.
+        assert_eq!(bytes.len(), 128 + 16);
+        // The CRC-32 check value.
+        assert_eq!(crc32(b"123456789"), 0xcbf4_3926);
     }
 
     #[test]

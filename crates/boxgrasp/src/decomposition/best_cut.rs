@@ -10,12 +10,13 @@ use crate::math::{Real, Vec3, greater, lesser};
 
 /// The cheapest cut of a node's points.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Cut {
+pub(crate) struct Cut {
     /// The box axis (0, 1, 2) the cut is perpendicular to: points with coordinate `<= value`
     /// go to the first side.
     pub axis: usize,
     /// The other axis of the face the cost was measured on.
     pub face_axis: usize,
+    /// The cut's coordinate along `axis`, in the box's frame, m.
     pub value: Real,
     /// Points on the first side.
     pub first_count: usize,
@@ -28,7 +29,7 @@ pub struct Cut {
 /// The cut of least cost (by `cut_cost`) over all faces and axes of `local` (points in the box's
 /// frame), among the cuts leaving at least `min_points` points on each side; `None` when there
 /// is none. Ties keep the first in the order axis 0, 1, 2, face axis ascending, value ascending.
-pub fn best_cut(local: &[Vec3], min_points: usize, cut_cost: CutCost) -> Option<Cut> {
+pub(crate) fn best_cut(local: &[Vec3], min_points: usize, cut_cost: CutCost) -> Option<Cut> {
     let n = local.len();
     let min_points = min_points.max(1);
     if n < 2 * min_points {

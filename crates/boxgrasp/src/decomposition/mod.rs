@@ -6,7 +6,7 @@ mod box_order;
 mod fit_and_split;
 mod params;
 
-pub use best_cut::{Cut, best_cut, best_cut_cost_brute_force};
+pub use best_cut::best_cut_cost_brute_force;
 pub use box_order::{BoxOrder, order_boxes, order_boxes_by_node_ids, select_boxes};
 pub use fit_and_split::{BoxNode, Decomposition, check_decomposition, decompose, fit_box};
 pub use params::{CutCost, DecomposeParams, Fit, SplitCriterion};

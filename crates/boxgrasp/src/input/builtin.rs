@@ -18,7 +18,7 @@ pub const BUILTINS: &[(&str, &str)] = &[
 ];
 
 /// The list of built-in names for messages: `builtin:mug, builtin:pot, ...`.
-pub fn builtin_names() -> String {
+pub(crate) fn builtin_names() -> String {
     BUILTINS.iter().map(|(name, _)| format!("builtin:{name}")).collect::<Vec<_>>().join(", ")
 }
 

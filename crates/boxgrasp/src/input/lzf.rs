@@ -7,13 +7,7 @@
 ///
 /// # Errors
 /// A message saying where the data is corrupt.
-///
-/// ```
-/// // A literal run of 3 bytes, then a back-reference copying them again (length 3, offset 3).
-/// let data = [2, b'a', b'b', b'c', 0b001_00000, 2];
-/// assert_eq!(boxgrasp::input::lzf::decompress(&data, 6).unwrap(), b"abcabc");
-/// ```
-pub fn decompress(input: &[u8], expected_len: usize) -> Result<Vec<u8>, String> {
+pub(crate) fn decompress(input: &[u8], expected_len: usize) -> Result<Vec<u8>, String> {
     // Grown as the data expands (LZF at most 88x), not reserved up front from the claim.
     let mut out: Vec<u8> = Vec::with_capacity(expected_len.min(input.len().saturating_mul(4)));
     let mut ip = 0usize;
@@ -70,6 +64,13 @@ pub fn decompress(input: &[u8], expected_len: usize) -> Result<Vec<u8>, String> 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_literal_run_then_a_back_reference() {
+        // A literal run of 3 bytes, then a back-reference copying them again (length 3, offset 3).
+        let data = [2, b'a', b'b', b'c', 0b001_00000, 2];
+        assert_eq!(decompress(&data, 6).unwrap(), b"abcabc");
+    }
 
     #[test]
     fn corrupt_blocks_are_errors() {

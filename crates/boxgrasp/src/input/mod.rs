@@ -4,7 +4,7 @@
 mod builtin;
 mod convert;
 mod in_memory;
-pub mod lzf;
+mod lzf;
 mod mesh;
 pub mod obj;
 mod object;
@@ -17,10 +17,11 @@ mod sampling;
 mod shapes;
 pub mod shl;
 pub mod stl;
-pub mod units;
+mod units;
 pub mod xyz;
 
-pub use builtin::{BUILTINS, builtin, builtin_names};
+pub use builtin::{BUILTINS, builtin};
+use builtin::builtin_names;
 pub use in_memory::{MESH_SOURCE, POINTS_SOURCE};
 pub use object::{Object, TriMesh, Units};
 pub use read_from::ReadFrom;

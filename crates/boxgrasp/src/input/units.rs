@@ -4,14 +4,16 @@
 use crate::input::Units;
 
 /// Largest plausible extent of an object in metres: anything larger was millimetres.
-pub const MAX_EXTENT_M: f64 = 3.0;
+pub(crate) const MAX_EXTENT_M: f64 = 3.0;
 /// Smallest plausible extent of an object in millimetres: anything smaller was metres.
-pub const MIN_EXTENT_MM: f64 = 5.0;
+pub(crate) const MIN_EXTENT_MM: f64 = 5.0;
 
 /// The unit decided for an object and whether it was a guess.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct UnitChoice {
+pub(crate) struct UnitChoice {
+    /// The unit the file's numbers are in.
     pub units: Units,
+    /// Whether `units` was guessed from the size (neither the user nor the format said).
     pub guessed: bool,
 }
 
@@ -21,14 +23,7 @@ pub struct UnitChoice {
 /// # Errors
 /// A message saying what to pass instead, for an object over 3 m across read as metres or under
 /// 5 mm across read as millimetres.
-///
-/// ```
-/// use boxgrasp::input::{Units, units::choose_units};
-/// let guess = choose_units(231.0, None, None).unwrap();
-/// assert_eq!((guess.units, guess.guessed), (Units::Millimetres, true));
-/// assert!(choose_units(231.0, Some(Units::Metres), None).is_err());
-/// ```
-pub fn choose_units(
+pub(crate) fn choose_units(
     extent: f64,
     given: Option<Units>,
     from_format: Option<Units>,
@@ -68,5 +63,17 @@ impl Units {
             Units::Millimetres => "millimetres",
             Units::Metres => "metres",
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_large_object_is_guessed_millimetres_and_refused_as_metres() {
+        let guess = choose_units(231.0, None, None).unwrap();
+        assert_eq!((guess.units, guess.guessed), (Units::Millimetres, true));
+        assert!(choose_units(231.0, Some(Units::Metres), None).is_err());
     }
 }
