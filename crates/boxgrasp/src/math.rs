@@ -47,8 +47,10 @@ impl Default for Pose {
 }
 
 impl Pose {
+    /// No rotation, no translation: frames a and b coincide.
     pub const IDENTITY: Pose = Pose { rotation: Quat::IDENTITY, translation: Vec3::ZERO };
 
+    /// `a_from_b` from b's rotation and origin in a; the quaternion is normalised.
     pub fn new(rotation: Quat, translation: Vec3) -> Self {
         Self { rotation: rotation.normalize(), translation }
     }
@@ -58,10 +60,12 @@ impl Pose {
         Self::new(Quat::from_mat3(&rotation), translation)
     }
 
+    /// A pure translation: b's origin at `translation` in a, axes parallel.
     pub fn from_translation(translation: Vec3) -> Self {
         Self { rotation: Quat::IDENTITY, translation }
     }
 
+    /// A pure rotation about a's origin (normalised).
     pub fn from_rotation(rotation: Quat) -> Self {
         Self::new(rotation, Vec3::ZERO)
     }
@@ -71,10 +75,12 @@ impl Pose {
         Mat3::from_quat(self.rotation)
     }
 
+    /// A point given in b, expressed in a: `p_in_a = a_from_b * p_in_b`.
     pub fn transform_point(&self, p_in_b: Vec3) -> Vec3 {
         self.rotation * p_in_b + self.translation
     }
 
+    /// A direction given in b, expressed in a (rotated only, not translated).
     pub fn transform_vector(&self, v_in_b: Vec3) -> Vec3 {
         self.rotation * v_in_b
     }

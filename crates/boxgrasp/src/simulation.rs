@@ -39,9 +39,11 @@ pub enum SuccessCriterion {
 }
 
 impl SuccessCriterion {
+    /// Every criterion, in the order results and tables list them.
     pub const ALL: [SuccessCriterion; 3] =
         [SuccessCriterion::Authors, SuccessCriterion::Release, SuccessCriterion::Lift];
 
+    /// The name files and the CLI's `--criteria` use: `authors`, `release`, `lift`.
     pub fn name(self) -> &'static str {
         match self {
             SuccessCriterion::Authors => "authors",
@@ -99,6 +101,7 @@ pub enum BodyKind {
 }
 
 impl BodyKind {
+    /// The name files and the CLI's `--body` use: `mesh`, `hulls`.
     pub fn name(self) -> &'static str {
         match self {
             BodyKind::Mesh => "mesh",
@@ -122,6 +125,7 @@ pub enum WristMode {
 }
 
 impl WristMode {
+    /// The name files and the CLI's `--wrist` use: `fixed`, `compliant`.
     pub fn name(self) -> &'static str {
         match self {
             WristMode::Fixed => "fixed",
@@ -195,7 +199,9 @@ mod measured {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct CriterionResult {
+    /// The criterion this entry judges.
     pub criterion: SuccessCriterion,
+    /// Whether the hand held the object by this criterion.
     pub outcome: Outcome,
     /// Object displacement in the palm frame from the end of closing to the end, metres. This
     /// and the next two are NaN when the simulation diverged (an invalid outcome), and absent
@@ -216,6 +222,7 @@ pub struct CriterionResult {
 }
 
 impl CriterionResult {
+    /// Whether the outcome is [`Outcome::Success`].
     pub fn success(&self) -> bool {
         self.outcome == Outcome::Success
     }
@@ -275,6 +282,7 @@ pub struct TrialResult {
     /// Set when the closing phase itself was invalid (every criterion is then invalid).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub invalid_reason: Option<String>,
+    /// One result per requested criterion, in the order requested.
     pub criteria: Vec<CriterionResult>,
     /// Simulated time, s (all phases and criteria).
     pub simulated_s: f64,
@@ -327,6 +335,7 @@ pub trait PhysicsEngine: Send + Sync {
 
 /// A prepared scene and what the user should know about how it was built.
 pub struct Prepared<S> {
+    /// The engine's scene, ready for [`PhysicsEngine::run`].
     pub scene: S,
     /// For example: the mesh is not closed and the mass comes from its convex hull.
     pub warnings: Vec<String>,
@@ -336,8 +345,11 @@ pub struct Prepared<S> {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Tally {
+    /// Trials that ran this criterion.
     pub poses: usize,
+    /// Of those, how many held the object.
     pub successes: usize,
+    /// Of those, how many the simulation could not judge (diverged); not failures.
     pub invalid: usize,
     /// Successes whose object was ejected at the end of closing (only the authors' rule, which
     /// has no contact check, can count those).

@@ -18,6 +18,7 @@ use crate::simulation::{BodyKind, SuccessCriterion, TrialSettings};
 pub struct BatchConfig {
     /// The hand as given: a built-in name or a hand file's path.
     pub hand: String,
+    /// The planner's parameters for every object; `seed` is the run's seed.
     pub plan: PlanParams,
     /// Success criteria run, in order.
     pub criteria: Vec<SuccessCriterion>,

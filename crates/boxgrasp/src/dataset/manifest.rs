@@ -34,6 +34,7 @@ pub struct ManifestEntry {
 pub struct Manifest {
     /// Where the list came from (the manifest's path or the glob), for messages.
     pub origin: String,
+    /// One entry per object, in the manifest's order.
     pub entries: Vec<ManifestEntry>,
 }
 

@@ -107,6 +107,7 @@ impl ObjectError {
 /// The files of one object's folder.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ObjectFolder {
+    /// The folder itself, `DIR/objects/ID`.
     pub path: PathBuf,
 }
 
@@ -129,18 +130,22 @@ impl ObjectFolder {
         Self { path: dir.join("objects").join(id) }
     }
 
+    /// The object's plan, `grasps.json` (a [`PlanFile`]).
     pub fn grasps(&self) -> PathBuf {
         self.path.join("grasps.json")
     }
 
+    /// The object's trials, `results.json` (a [`ResultsFile`]).
     pub fn results(&self) -> PathBuf {
         self.path.join("results.json")
     }
 
+    /// `summary.json` ([`ObjectSummary`]), written last: it marks the object complete.
     pub fn summary(&self) -> PathBuf {
         self.path.join("summary.json")
     }
 
+    /// `error.json` ([`ObjectError`]), written instead when the object failed.
     pub fn error(&self) -> PathBuf {
         self.path.join("error.json")
     }

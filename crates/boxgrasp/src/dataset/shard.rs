@@ -8,7 +8,9 @@ use crate::error::{Error, Result};
 /// One job's share of a run: shard `index` of `count`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Shard {
+    /// This job's shard, from 0, below `count`.
     pub index: u64,
+    /// How many jobs the run is split into.
     pub count: u64,
 }
 

@@ -18,7 +18,9 @@ pub struct BoxNode {
     pub node_id: usize,
     /// The parent's `node_id` (`None` for the root).
     pub parent: Option<usize>,
+    /// Splits from the root to this node (root = 0).
     pub depth: u32,
+    /// The box fitted to this leaf's points, object frame.
     pub oriented_box: OrientedBox,
     /// Indices into the object's points held by this leaf, ascending.
     pub point_indices: Vec<u32>,

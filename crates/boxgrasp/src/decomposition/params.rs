@@ -43,7 +43,9 @@ pub enum CutCost {
 /// Parameters of [`decompose`](super::decompose).
 #[derive(Clone, Debug, PartialEq)]
 pub struct DecomposeParams {
+    /// How each node's box is fitted to its points.
     pub fit: Fit,
+    /// When a split is accepted (with `threshold`).
     pub criterion: SplitCriterion,
     /// Threshold `t` in (0, 1].
     pub threshold: f64,

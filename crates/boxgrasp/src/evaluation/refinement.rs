@@ -10,9 +10,13 @@ use crate::simulation::{SuccessCriterion, Tally, TrialResult, WristMode};
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct RoundRate {
+    /// Trials in the set.
     pub poses: usize,
+    /// Trials the criterion calls a success.
     pub successes: usize,
+    /// Trials the simulation could not judge (in `poses`, not in `successes`).
     pub invalid: usize,
+    /// `successes / poses` (0 with no poses), a share in [0, 1].
     pub success_rate: f64,
 }
 
@@ -32,9 +36,11 @@ impl RoundRate {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct RefinementRow {
+    /// The object's name in the table (as [`Row::object`](crate::evaluation::Row)).
     pub object: String,
     /// How the palm was held.
     pub wrist: WristMode,
+    /// The success criterion the row counts.
     pub criterion: SuccessCriterion,
     /// The criterion the proposal was fitted to (the first one asked for).
     pub fitted_to: SuccessCriterion,

@@ -13,23 +13,31 @@ fn is_fixed(wrist: &WristMode) -> bool {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Row {
+    /// The object's name in the table (`NAME=` given to `evaluate`, else the file's stem).
     pub object: String,
     /// Where the object was read from.
     pub source: String,
     /// The object's body in the trial (`mesh` or `hulls`) and its mass.
     pub body: BodyKind,
+    /// The object's mass in the trials, kg.
     pub object_mass_kg: f64,
+    /// How the poses were planned: the paper's boxes (`mvbb`) or its surface baseline.
     pub method: Method,
     /// How the palm was held (absent: fixed, the authors' model).
     #[serde(default, skip_serializing_if = "is_fixed")]
     pub wrist: WristMode,
+    /// The success criterion the row counts.
     pub criterion: SuccessCriterion,
+    /// Trials run (the planned poses).
     pub poses: usize,
+    /// Trials the criterion calls a success.
     pub successes: usize,
+    /// Trials the simulation could not judge; counted in `poses`, not in `successes`.
     pub invalid: usize,
     /// Successes whose object had been knocked away (no link touching it, still moving) at the
     /// end of closing: only the authors' rule counts those.
     pub ejected_successes: usize,
+    /// `successes / poses` (0 with no poses), a share in [0, 1].
     pub success_rate: f64,
 }
 
@@ -37,12 +45,16 @@ pub struct Row {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Average {
+    /// The planning method averaged.
     pub method: Method,
     /// How the palm was held (absent: fixed).
     #[serde(default, skip_serializing_if = "is_fixed")]
     pub wrist: WristMode,
+    /// The success criterion averaged.
     pub criterion: SuccessCriterion,
+    /// Objects in the mean.
     pub objects: usize,
+    /// Mean of the objects' success rates (each object weighs the same, whatever its poses).
     pub success_rate: f64,
 }
 

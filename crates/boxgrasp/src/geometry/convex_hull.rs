@@ -6,7 +6,9 @@ use crate::math::{Vec3, lower_corner, upper_corner};
 /// A closed convex hull: vertices and outward (counter-clockwise) triangles.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ConvexHull {
+    /// The hull's corners, a subset of the input points.
     pub vertices: Vec<Vec3>,
+    /// Indices into `vertices`, counter-clockwise seen from outside.
     pub triangles: Vec<[u32; 3]>,
 }
 

@@ -8,13 +8,16 @@ use crate::math::{Real, Vec2};
 /// direction and its left perpendicular.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Rectangle {
+    /// The rectangle's centre, in the polygon's coordinates.
     pub center: Vec2,
     /// Unit vector of the first side; the second is its left perpendicular.
     pub axis: Vec2,
+    /// Half the side lengths: `x` along `axis`, `y` along its left perpendicular.
     pub half_extents: Vec2,
 }
 
 impl Rectangle {
+    /// Width times height, in the polygon's units squared.
     pub fn area(&self) -> Real {
         4.0 * self.half_extents.x * self.half_extents.y
     }

@@ -55,6 +55,7 @@ pub struct MinVolumeSearch {
     /// The pattern search on the best direction starts with this step (radians) and stops
     /// below `final_step_rad`.
     pub initial_step_rad: Real,
+    /// The pattern search stops when its step falls below this, radians.
     pub final_step_rad: Real,
     /// The pattern search starts from this many of the box's axes (1 to 3; the first is the
     /// direction the coarse search found).

@@ -13,10 +13,12 @@ pub struct OrientedBox {
 }
 
 impl OrientedBox {
+    /// The box's volume, m^3.
     pub fn volume(&self) -> Real {
         8.0 * self.half_extents.x * self.half_extents.y * self.half_extents.z
     }
 
+    /// The box's centre in world coordinates (the origin of its frame).
     pub fn center(&self) -> Vec3 {
         self.world_from_box.translation
     }

@@ -25,8 +25,11 @@ struct Node {
 /// the half extents of its axis-aligned bounding box.
 #[derive(Clone, Copy, Debug)]
 pub struct BoxQuery {
+    /// The box's centre, object frame.
     pub center: Vec3,
+    /// The box's unit, orthogonal axes, object frame.
     pub axes: [Vec3; 3],
+    /// Half the side lengths along `axes`, metres.
     pub half_extents: Vec3,
     abs_axes: [Vec3; 3],
     aabb_half: Vec3,
@@ -125,10 +128,12 @@ impl PointTree {
         Self { nodes, points, original }
     }
 
+    /// How many points the tree holds.
     pub fn len(&self) -> usize {
         self.points.len()
     }
 
+    /// Whether the tree holds no points (every query is then false).
     pub fn is_empty(&self) -> bool {
         self.points.is_empty()
     }

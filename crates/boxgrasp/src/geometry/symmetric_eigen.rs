@@ -9,7 +9,9 @@ use crate::math::{Mat3, Real, Vec3};
 /// form a right-handed orthonormal frame).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SymmetricEigen {
+    /// The eigenvalues, largest first (`x >= y >= z`).
     pub values: Vec3,
+    /// Column `i` is the unit eigenvector of `values[i]`.
     pub vectors: Mat3,
 }
 

@@ -15,8 +15,11 @@ use crate::math::{Pose, Vec3};
 /// One collision box of the open hand, in the hand frame.
 #[derive(Clone, Debug, PartialEq)]
 pub struct HandBox {
+    /// The part it covers, as the hand file names it (`palm`, `thumb`, `jaw_left`...).
     pub name: String,
+    /// The box's centre and axes in the hand frame.
     pub hand_from_box: Pose,
+    /// Half the side lengths along the box's axes, metres.
     pub half_extents: Vec3,
 }
 
@@ -26,6 +29,7 @@ pub struct HandBox {
 /// the object, y along the fingers, x across the palm (thumb on +x).
 #[derive(Clone, Debug, PartialEq)]
 pub struct HandModel {
+    /// The hand's name from its file (`softhand-paper`), written into output files.
     pub name: String,
     /// The frame convention in words, written into output files.
     pub frame: String,

@@ -20,8 +20,8 @@ pub mod stl;
 mod units;
 pub mod xyz;
 
-pub use builtin::{BUILTINS, builtin};
 use builtin::builtin_names;
+pub use builtin::{BUILTINS, builtin};
 pub use in_memory::{MESH_SOURCE, POINTS_SOURCE};
 pub use object::{Object, TriMesh, Units};
 pub use read_from::ReadFrom;
@@ -84,6 +84,8 @@ impl std::str::FromStr for UpAxis {
 pub struct LoadOptions {
     /// `None`: guess from the object's size (and say so in a warning).
     pub units: Option<Units>,
+    /// Which way is up in the file's frame, or `Auto` to find the resting pose; the object
+    /// frame's +z is then this direction.
     pub up: UpAxis,
     /// For a mesh: replace the vertices by this many area-weighted surface samples.
     pub sample_points: Option<usize>,
@@ -139,13 +141,17 @@ pub const EXTENSIONS: &[&str] = &["ply", "pcd", "stl", "obj", "xyz", "shl"];
 /// A file format [`load`] reads.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Format {
+    /// PLY, ascii or binary: vertices, and faces when present.
     Ply,
+    /// PCL's point clouds: `ascii`, `binary` or `binary_compressed`.
     Pcd,
-    /// Ascii or binary.
+    /// STL triangles, ascii or binary (duplicate vertices merged).
     Stl,
+    /// Wavefront OBJ: `v` and `f` lines.
     Obj,
-    /// Also `.txt`.
+    /// One `x y z` per line. Also `.txt`.
     Xyz,
+    /// The paper's object files: a point count, then `x y z` per line, metres.
     Shl,
 }
 

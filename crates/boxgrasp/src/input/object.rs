@@ -7,14 +7,18 @@ use crate::math::Vec3;
 #[serde(rename_all = "lowercase")]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum Units {
+    /// The file's numbers are millimetres: divided by 1000 on reading.
     Millimetres,
+    /// The file's numbers are metres: taken as they are.
     Metres,
 }
 
 /// An indexed triangle mesh, metres.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct TriMesh {
+    /// Vertex positions, metres.
     pub vertices: Vec<Vec3>,
+    /// Indices into `vertices`, three per triangle, in the source's winding order.
     pub triangles: Vec<[u32; 3]>,
 }
 
@@ -25,7 +29,9 @@ pub struct TriMesh {
 #[derive(Clone, Debug)]
 #[non_exhaustive]
 pub struct Object {
-    /// Where it came from: a file path or `builtin:NAME`.
+    /// Where it came from: a file path, `-` (stdin), `builtin:NAME`, or
+    /// [`POINTS_SOURCE`](crate::input::POINTS_SOURCE) / [`MESH_SOURCE`](crate::input::MESH_SOURCE)
+    /// for an object made in memory.
     pub source: String,
     /// Finite points, metres. For a mesh: its vertices (or a surface sample).
     pub points: Vec<Vec3>,

@@ -17,10 +17,12 @@ pub struct Records {
 /// A format error found by a pure reader; the loader adds the file name.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct FormatError {
+    /// What is wrong, with the line or element when known; no file name.
     pub message: String,
 }
 
 impl FormatError {
+    /// An error with no position (a header field, a count).
     pub fn new(message: impl Into<String>) -> Self {
         Self { message: message.into() }
     }

@@ -28,9 +28,12 @@ pub struct SceneParams {
     pub voxel_m: f64,
     /// Statistical outlier removal: neighbours looked at, and standard deviations allowed.
     pub outlier_neighbours: usize,
+    /// A point goes when its mean neighbour distance is more than this many standard
+    /// deviations above the cloud's mean.
     pub outlier_std_ratio: f64,
     /// Distance within which points belong to the support plane.
     pub plane_threshold_m: f64,
+    /// RANSAC hypotheses drawn for the support plane.
     pub plane_iterations: usize,
     /// The expected up direction; `None`: the world's +z when the world is known, else the
     /// camera's -y (an optical frame's y points down the image).
@@ -47,6 +50,7 @@ pub struct SceneParams {
     pub max_gap_to_support_m: f64,
     /// A hand box may reach this far behind the seen surface (depth noise).
     pub unseen_margin_m: f64,
+    /// Seed of the RANSAC draws: the same seed, the same support and clusters.
     pub seed: u64,
 }
 
@@ -93,6 +97,7 @@ pub struct Cluster {
     pub id: usize,
     /// Its points, cloud frame, metres (downsampled and cleaned).
     pub points: Vec<Vec3>,
+    /// Mean of its points, cloud frame, metres.
     pub centroid: Vec3,
     /// Axis-aligned extent in the cloud's frame, metres.
     pub size_m: Vec3,
@@ -100,6 +105,7 @@ pub struct Cluster {
     pub height_m: f64,
     /// From the camera to its centroid, metres.
     pub distance_m: f64,
+    /// Whether it is planned on, and if not why.
     pub kind: ClusterKind,
 }
 
@@ -126,17 +132,23 @@ pub struct SceneCounts {
 /// A scene taken apart.
 #[derive(Clone, Debug)]
 pub struct Scene {
+    /// The cloud file as the user named it.
     pub source: String,
+    /// How many points each step kept.
     pub counts: SceneCounts,
+    /// The table (or shelf) the clusters stand on, cloud frame.
     pub support: SupportPlane,
     /// The downsampled points within the threshold of the support plane (for display).
     pub support_points: Vec<Vec3>,
     /// Nearest to the camera first.
     pub clusters: Vec<Cluster>,
+    /// The space the camera saw free, which the planner keeps hand boxes in.
     pub seen_space: Arc<DepthImage>,
     /// Whether the seen space came from the organised image (else a projection of the points).
     pub seen_space_organised: bool,
+    /// The camera (an optical frame: z forward, x right, y down) in the cloud's frame.
     pub cloud_from_camera: Pose,
+    /// The world in the cloud's frame, when known (as [`SensorCloud::cloud_from_world`](crate::perception::SensorCloud)).
     pub cloud_from_world: Option<Pose>,
 }
 

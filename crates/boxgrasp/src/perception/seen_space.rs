@@ -14,14 +14,21 @@ use crate::planning::{BoxQuery, SeenSpace};
 /// 1)` in the camera's optical frame, up to depth (camera z) `depth[v * width + u]`.
 #[derive(Clone, Debug)]
 pub struct DepthImage {
+    /// Image columns.
     pub width: usize,
+    /// Image rows.
     pub height: usize,
+    /// Focal length along u, pixels.
     pub fx: f64,
+    /// Focal length along v, pixels.
     pub fy: f64,
+    /// Principal point's u, pixels.
     pub cx: f64,
+    /// Principal point's v, pixels.
     pub cy: f64,
     /// Camera z of the nearest return per pixel, metres; NaN where there was none.
     pub depth_m: Vec<f32>,
+    /// The cloud's frame in the camera's optical frame (the inverse of `cloud_from_camera`).
     pub camera_from_cloud: Pose,
     /// The camera's centre in the cloud's frame (kept: every box query needs it).
     eye: Vec3,

@@ -21,6 +21,7 @@ pub struct SensorCloud {
     pub cloud_from_world: Option<Pose>,
     /// The unit the file was read in, and whether the user gave it.
     pub units: Units,
+    /// Whether the user gave `units` (else metres, the unit of ROS and PCL clouds, assumed).
     pub units_given: bool,
 }
 

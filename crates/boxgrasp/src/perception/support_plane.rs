@@ -12,7 +12,9 @@ use crate::math::{Mat3, Vec3};
 /// side, where the objects are).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Plane {
+    /// Unit normal, pointing to the objects' side.
     pub normal: Vec3,
+    /// Signed distance of the plane from the frame's origin along `normal`, metres.
     pub offset_m: f64,
 }
 
@@ -33,13 +35,16 @@ pub struct PlaneSearch {
     /// The expected up direction; planes tilted more than `max_tilt_rad` from it are skipped
     /// (so a wall, larger in view than the table, is not taken for the support).
     pub up_hint: Vec3,
+    /// The most a plane may tilt from `up_hint`, radians.
     pub max_tilt_rad: f64,
+    /// Seed of the RANSAC draws.
     pub seed: u64,
 }
 
 /// The support plane found and its inliers.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SupportPlane {
+    /// The plane, refined by least squares on its inliers.
     pub plane: Plane,
     /// How many of the searched points lie within the threshold of it.
     pub inliers: usize,

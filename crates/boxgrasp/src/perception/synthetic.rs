@@ -16,11 +16,17 @@ use crate::perception::SensorCloud;
 /// A pinhole depth camera: image size and intrinsics, pixels.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Camera {
+    /// Image columns.
     pub width: usize,
+    /// Image rows.
     pub height: usize,
+    /// Focal length along u, pixels.
     pub fx: f64,
+    /// Focal length along v, pixels.
     pub fy: f64,
+    /// Principal point's u, pixels.
     pub cx: f64,
+    /// Principal point's v, pixels.
     pub cy: f64,
 }
 
@@ -47,11 +53,13 @@ pub struct SceneSpec {
     pub object: TriMesh,
     /// The camera's position in the world, metres; it looks at the object's centre.
     pub eye: Vec3,
+    /// Image size and intrinsics of the rendering camera.
     pub camera: Camera,
     /// Depth noise, flying pixels and dropouts.
     pub sensor_faults: bool,
     /// A 6 x 6 x 10 cm box 30 cm to the object's side, and a wall 45 cm behind it.
     pub clutter: bool,
+    /// Seed of the sensor faults' noise: the same seed, the same cloud.
     pub seed: u64,
 }
 
@@ -64,6 +72,7 @@ pub struct RenderedScene {
     pub object: TriMesh,
     /// The table, clutter box and wall, world frame.
     pub surroundings: Vec<[Vec3; 3]>,
+    /// The camera's optical frame (z forward, x right, y down) in the world, the true pose.
     pub world_from_camera: Pose,
 }
 

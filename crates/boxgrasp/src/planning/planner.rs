@@ -60,8 +60,11 @@ impl Method {
 /// Parameters of [`plan`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlanParams {
+    /// The paper's box-aligned poses (`Mvbb`) or its surface-normal baseline.
     pub method: Method,
+    /// How the object is split into the boxes the hand is aligned to.
     pub decompose: DecomposeParams,
+    /// Which boxes come first (the first `boxes` of them get poses).
     pub order: BoxOrder,
     /// How many boxes (in order) get poses.
     pub boxes: usize,
@@ -69,6 +72,7 @@ pub struct PlanParams {
     pub per_box: usize,
     /// Overrides the hand's standoff, metres.
     pub standoff_m: Option<f64>,
+    /// Seed of every random draw (x_t, alpha_t, surface points): the same seed, the same plan.
     pub seed: u64,
     /// Grasp exactly these boxes, by `node_id`, in this order (overrides `order` and `boxes`).
     pub box_selection: Option<Vec<usize>>,
@@ -110,7 +114,9 @@ impl Default for PlanParams {
 pub struct BoxReport {
     /// Index into the plan's boxes (`decomposition.leaves`).
     pub box_id: usize,
+    /// The box's node in the decomposition tree ([`BoxNode::node_id`](crate::decomposition::BoxNode)).
     pub node_id: usize,
+    /// The hand pose aligned to the box, before variations.
     pub alignment: Alignment,
     /// Whether the hand was turned half a turn (hand x = -a1) for a longer x_t range.
     pub flipped: bool,
@@ -120,14 +126,18 @@ pub struct BoxReport {
     pub sweep_checks: usize,
     /// Poses drawn and poses kept.
     pub tries: usize,
+    /// Drawn poses that passed every check and are in the plan's grasps.
     pub kept: usize,
 }
 
 /// The result of planning: the boxes (in order), the kept poses and why others were rejected.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Plan {
+    /// The method the poses were planned with.
     pub method: Method,
+    /// The object's boxes, in the order they were given poses (`box_id` indexes its leaves).
     pub decomposition: Decomposition,
+    /// The kept poses, box by box, in the order drawn.
     pub grasps: Vec<Grasp>,
     /// How many poses were asked for (`boxes * per_box`, or the baseline's points x rotations).
     pub poses_wanted: usize,
@@ -234,6 +244,7 @@ pub fn plan_in_seen_space(
 
 /// The most boxes, and poses per box, a plan takes (both well past any real use).
 pub const MAX_BOXES: usize = 10_000;
+/// See [`MAX_BOXES`]; also the most surface points of the baseline.
 pub const MAX_PER_BOX: usize = 100_000;
 /// The largest object planned on, metres.
 pub const MAX_OBJECT_SIZE_M: f64 = 100.0;

@@ -40,6 +40,7 @@ pub struct Proposal {
     /// How many rounds of trials it was fitted on; also the next round's random stream, so that
     /// each round draws new poses.
     pub rounds: u32,
+    /// Each box's successes so far, by the box's `node_id`.
     pub boxes: BTreeMap<usize, BoxHistory>,
 }
 

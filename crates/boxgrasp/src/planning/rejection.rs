@@ -60,6 +60,7 @@ impl Rejection {
         }
     }
 
+    /// Every reason, in the order files and the CLI's summary list them.
     pub const ALL: [Rejection; 8] = [
         Rejection::ObjectContact,
         Rejection::SupportPlane,

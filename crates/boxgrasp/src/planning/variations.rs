@@ -15,7 +15,9 @@ pub const SWEEP_STEP_M: f64 = 0.001;
 /// The x_t range of the sweep: from the first to the last collision-free step.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct XRange {
+    /// The first collision-free x_t, m (along the box's longest axis, from its centre).
     pub min_m: f64,
+    /// The last collision-free x_t, m.
     pub max_m: f64,
     /// How many sweep positions were checked to find the range.
     pub checks: usize,
@@ -59,10 +61,15 @@ pub fn collision_free_x_range(
 pub struct BoxDraws {
     /// `(object_from_hand, x_t_m, alpha_t_rad)` of every kept pose, in draw order.
     pub poses: Vec<(Pose, f64, f64)>,
+    /// Draws made, kept or not.
     pub tries: usize,
+    /// Draws rejected for [`Rejection::ObjectContact`](crate::planning::Rejection).
     pub object_contact: u64,
+    /// Draws rejected for [`Rejection::SupportPlane`](crate::planning::Rejection).
     pub support_plane: u64,
+    /// Draws rejected for [`Rejection::UnseenSpace`](crate::planning::Rejection).
     pub unseen_space: u64,
+    /// Draws rejected for [`Rejection::AwayFromPoints`](crate::planning::Rejection).
     pub away_from_points: u64,
 }
 
