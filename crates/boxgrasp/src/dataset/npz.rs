@@ -166,7 +166,6 @@ pub(crate) fn npz_bytes(arrays: &[NpyArray]) -> Result<Vec<u8>> {
 }
 
 /// CRC-32 (IEEE 802.3, reflected, polynomial 0xEDB88320), as zip files check their entries.
-
 pub(crate) fn crc32(bytes: &[u8]) -> u32 {
     static TABLE: std::sync::OnceLock<[u32; 256]> = std::sync::OnceLock::new();
     let table = TABLE.get_or_init(|| {
