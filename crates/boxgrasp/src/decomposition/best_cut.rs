@@ -437,7 +437,7 @@ const MAX_BUCKETS: usize = 256;
 const _: () = assert!(MAX_BUCKETS <= 1 << u8::BITS, "a bucket number fits in a byte");
 
 /// The score (cost or share, by `cut_cost`) of the best cut by trying every axis, face and value against every point, O(n^2):
-/// the reference [`best_cut`] is tested against.
+/// the reference the fast cut search of [`decompose`](super::decompose) is tested against.
 pub fn best_cut_cost_brute_force(
     local: &[Vec3],
     min_points: usize,
