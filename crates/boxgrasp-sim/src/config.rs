@@ -16,39 +16,75 @@ const MAX_INVALID_RERUNS: u32 = 4;
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SimulationConfig {
+    /// Fixed physics step, s (rapier; the authors' ADAMS used a variable step).
     pub time_step_s: f64,
+    /// Most reruns of an invalid trial, first with twice the solver iterations, then also at
+    /// half the step.
     pub invalid_reruns: u32,
+    /// rapier solver iterations per step (doubled on a rerun).
     pub solver_iterations: usize,
+    /// Closing time with the object on the table, s (the authors': 3 s).
     pub closing_s: f64,
+    /// Time each post-closing criterion (`release`, `lift`) runs without the table, s.
     pub hold_s: f64,
+    /// A hand-object contact starting before this time fails the pose, s (the authors': 10 ms).
     pub early_contact_s: f64,
+    /// A contact point this close counts as early contact, m; 0: only a real overlap.
     pub early_contact_distance_m: f64,
+    /// Coulomb friction coefficient between hand and object (ADAMS' dynamic one).
     pub hand_object_friction: f64,
+    /// Coulomb friction coefficient between hand parts.
     pub hand_hand_friction: f64,
+    /// Coulomb friction coefficient between object and table.
     pub object_table_friction: f64,
     /// The table top sits this far below the object's support plane, m.
     pub table_gap_m: f64,
+    /// Density that weighs the object from its volume, kg/m^3 (unless a mass is given).
     pub object_density_kg_m3: f64,
+    /// Contact stiffness as the natural frequency of rapier's soft contacts, Hz (rapier's 30 Hz
+    /// default lets a phalanx sink centimetres into the object).
     pub contact_natural_frequency_hz: f64,
+    /// The same for contacts with a fixed body (the palm, the table), Hz.
     pub fixed_contact_natural_frequency_hz: f64,
+    /// A body faster than this makes the trial invalid (a numerical failure), m/s.
     pub max_speed_m_s: f64,
+    /// A contact deeper than this makes the trial invalid, m.
     pub max_penetration_m: f64,
+    /// A link touches the object when a contact point is closer than this, m.
     pub contact_distance_m: f64,
+    /// The authors' Table I rule: at the end of closing the object frame's origin moves slower
+    /// than this (exactly 0, an object never touched, fails), m/s.
     pub authors_max_speed_m_s: f64,
+    /// An object no link touches and faster than this at the end of closing was ejected, m/s.
     pub ejected_min_speed_m_s: f64,
+    /// The `release` criterion: the object slower than this at the end (and still touched), m/s.
     pub release_max_speed_m_s: f64,
+    /// The `lift` criterion's gravity along `-up`, m/s^2.
     pub lift_gravity_m_s2: f64,
+    /// The `lift` criterion: the most the object may move in the palm frame, m.
     pub lift_max_displacement_m: f64,
+    /// The `lift` criterion: the most the object may turn in the palm frame, degrees.
     pub lift_max_rotation_deg: f64,
+    /// The `lift` criterion: the fewest hand links that must still touch the object.
     pub lift_min_links: usize,
+    /// Mass of the tiny link between the twin axes of a rolling joint, kg (no collision shape).
     pub rolling_link_mass_kg: f64,
+    /// Gear the twin axes of each rolling joint 1:1, as ADAMS does (false: they move apart).
     pub couple_twin_axes: bool,
+    /// Collide the hand's parts with each other as the ADAMS model does (distals against palm
+    /// and neighbours).
     pub hand_self_contacts: bool,
+    /// VHACD voxel resolution for the object's convex parts.
     pub vhacd_resolution: u32,
+    /// VHACD's largest concavity kept in a part (parry's `VHACDParameters::concavity`).
     pub vhacd_concavity: f64,
+    /// Most convex parts VHACD keeps.
     pub vhacd_max_parts: usize,
+    /// The synergy actuation and return spring of the flexion joints (`[simulation.flexion]`).
     pub flexion: Flexion,
+    /// The palm's collision box (`[simulation.palm]`).
     pub palm: Palm,
+    /// The fingers, each a chain of phalanxes and joints (`[[simulation.fingers]]`).
     pub fingers: Vec<Finger>,
     /// How the palm is held (absent from a hand file: the fixed palm of the ADAMS model).
     #[serde(default)]

@@ -28,8 +28,11 @@ use crate::trials::{TrialBatch, run_trials};
 
 /// One object's outputs, before they are written.
 pub struct Labelled {
+    /// Its `grasps.json`: the planned poses.
     pub plan: PlanFile,
+    /// Its `results.json`: one trial per pose.
     pub results: ResultsFile,
+    /// Its `summary.json`, written last.
     pub summary: ObjectSummary,
 }
 
@@ -89,8 +92,11 @@ pub fn label_object(
 pub struct BatchRun<'a> {
     /// The dataset folder (`--out`).
     pub dir: &'a Path,
+    /// Every object of the run (the shard picks its own).
     pub manifest: &'a Manifest,
+    /// Hand, planner, criteria and body, the same for every object.
     pub config: &'a BatchConfig,
+    /// This job's share of the manifest.
     pub shard: Shard,
     /// Only these IDs (of this shard), e.g. one Ray task's object (`None`: all).
     pub only: Option<&'a [String]>,
@@ -112,7 +118,9 @@ pub enum ObjectOutcome {
 /// One finished object, as progress reports it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ObjectEvent {
+    /// The object's ID in the manifest (its folder's name).
     pub id: String,
+    /// Done, skipped or failed.
     pub outcome: ObjectOutcome,
     /// Why a complete object was redone (its file changed...), if it was.
     pub redone_because: Option<String>,
@@ -125,8 +133,11 @@ pub struct ObjectEvent {
 pub struct BatchReport {
     /// This shard's objects.
     pub objects: usize,
+    /// Objects planned, simulated and written by this run.
     pub done: usize,
+    /// Objects already complete from an earlier run with the same inputs.
     pub skipped: usize,
+    /// Objects that failed (each has its `error.json`).
     pub failed: usize,
     /// Trials run (skipped objects' not counted).
     pub trials: usize,
@@ -138,7 +149,9 @@ pub struct BatchReport {
 pub struct BatchProgress<'a> {
     /// Called with this shard's object count before the first object.
     pub start: &'a (dyn Fn(usize) + Sync),
+    /// Called after every trial, of any object.
     pub trial: &'a (dyn Fn() + Sync),
+    /// Called when an object is finished, done, skipped or failed.
     pub object: &'a (dyn Fn(&ObjectEvent) + Sync),
 }
 

@@ -17,6 +17,7 @@ use crate::{RapierEngine, Scene};
 
 /// A prepared scene and the trials run on it.
 pub struct Simulation {
+    /// The rapier scene the trials ran on (reusable for more poses).
     pub scene: Scene,
     /// What the user should know about how the scene was built (see
     /// [`boxgrasp::simulation::Prepared`]).

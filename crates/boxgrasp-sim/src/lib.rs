@@ -5,6 +5,8 @@
 //! into convex parts by VHACD and weighed from its closed mesh, and each trial follows the
 //! protocol of method.md section 8.
 
+#![warn(missing_docs)]
+
 mod config;
 pub mod dataset;
 pub mod evaluation;

@@ -17,13 +17,16 @@ use crate::config::SimulationConfig;
 pub struct ObjectBody {
     /// The convex parts, as one compound shape.
     pub shape: SharedShape,
+    /// How many convex parts the compound holds.
     pub parts: usize,
     /// Mass, centre of mass and inertia in the object frame.
     pub mass_properties: MassProperties,
+    /// The object's mass, kg (given, or from its volume and the density).
     pub mass_kg: f64,
     /// Whether the mesh is closed ([`boxgrasp::input::TriMesh::is_closed`]: every edge once in each direction);
     /// true for hulls.
     pub closed: bool,
+    /// Whether the parts come from the mesh (VHACD) or the leaf boxes' hulls.
     pub kind: BodyKind,
 }
 

@@ -9,12 +9,15 @@ use crate::object_body::ObjectBody;
 /// The hand model, the object's body and support, and the criteria to run.
 #[derive(Clone)]
 pub struct Scene {
+    /// The hand's `[simulation]` table: its bodies, joints and the trial's settings.
     pub config: SimulationConfig,
+    /// The object's rigid body.
     pub object: ObjectBody,
     /// The object's up direction (object frame).
     pub up: Vec3,
     /// The object frame's origin: the point of the support plane below the root box's centre
     /// (the authors' rule reads its speed; the table is placed under it).
     pub origin: Vec3,
+    /// The criteria every trial on this scene judges, in order.
     pub criteria: Vec<SuccessCriterion>,
 }
