@@ -11,14 +11,25 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 pub enum Error {
     /// The output path's extension names no format this crate writes.
     #[error("{path}: unknown output format; {expected}")]
-    UnknownFormat { path: PathBuf, expected: &'static str },
+    UnknownFormat {
+        /// The output path as given.
+        path: PathBuf,
+        /// The extensions that are written, for the message.
+        expected: &'static str,
+    },
     /// The inputs do not fit together (a grasps file for another object, results for poses
     /// that are not in the grasps file, no data to draw...).
     #[error("{message}")]
-    Input { message: String },
+    Input {
+        /// Which inputs disagree, and how.
+        message: String,
+    },
     /// The drawing library failed (a bug or an impossible size).
     #[error("drawing failed: {message}")]
-    Draw { message: String },
+    Draw {
+        /// The drawing library's error.
+        message: String,
+    },
     /// Writing the output file failed (nothing was left behind).
     #[error(transparent)]
     Output(#[from] boxgrasp::Error),

@@ -18,7 +18,9 @@ pub enum OutputFormat {
 /// A figure format (PNG or SVG).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ImageFormat {
+    /// A bitmap, `.png`.
     Png,
+    /// Vector graphics, `.svg`: scales without blur, larger for dense clouds.
     Svg,
 }
 

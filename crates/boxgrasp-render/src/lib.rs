@@ -22,6 +22,8 @@
 //! assert_eq!(&png[1..4], b"PNG");
 //! ```
 
+#![warn(missing_docs)]
+
 mod bitmap_text;
 mod canvas;
 mod error;

@@ -10,10 +10,12 @@ use boxgrasp::simulation::{SuccessCriterion, TrialResult};
 /// Outcomes keyed by grasp (pose) id, as in the grasps file.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct PoseOutcomes {
+    /// Each pose's outcome, by its grasp id; a pose absent has no result.
     pub by_pose_id: BTreeMap<usize, Outcome>,
 }
 
 impl PoseOutcomes {
+    /// No outcomes: every pose drawn without a result.
     pub fn new() -> Self {
         Self::default()
     }
@@ -23,14 +25,17 @@ impl PoseOutcomes {
         self.by_pose_id.insert(pose_id, outcome)
     }
 
+    /// The outcome of pose `pose_id`, `None` when it has none.
     pub fn get(&self, pose_id: usize) -> Option<Outcome> {
         self.by_pose_id.get(&pose_id).copied()
     }
 
+    /// How many poses have an outcome.
     pub fn len(&self) -> usize {
         self.by_pose_id.len()
     }
 
+    /// Whether no pose has an outcome.
     pub fn is_empty(&self) -> bool {
         self.by_pose_id.is_empty()
     }

@@ -19,6 +19,7 @@ use crate::outcomes::{Outcome, PoseOutcomes};
 pub struct SceneBox {
     /// Position in the grasp order (0 = grasped first); picks the box's colour.
     pub id: usize,
+    /// The box in the object frame.
     pub oriented_box: OrientedBox,
     /// Drawn highlighted: the boxes the planner put hand poses on (or the first box).
     pub selected: bool,
@@ -29,6 +30,7 @@ pub struct SceneBox {
 pub struct ScenePose {
     /// The grasp id of the grasps file.
     pub id: usize,
+    /// The box it was aligned to ([`SceneBox::id`]); `None` for a surface-baseline pose.
     pub box_id: Option<usize>,
     /// `p_in_object = object_from_hand * p_in_hand`.
     pub object_from_hand: Pose,
@@ -41,14 +43,17 @@ pub struct ScenePose {
 pub struct Scene {
     /// Shown in figure titles and as the glTF scene name (usually the object source).
     pub title: String,
+    /// The object's points, object frame, metres.
     pub points: Vec<Vec3>,
     /// Unit vector pointing up in the object frame; views keep it vertical.
     pub up: Vec3,
+    /// The decomposition's boxes, in grasp order.
     pub boxes: Vec<SceneBox>,
     /// The hand's name, for the legend.
     pub hand_name: String,
     /// The open hand's collision boxes in the hand frame: what each pose draws.
     pub hand_boxes: Vec<HandBox>,
+    /// The hand poses to draw, each as the hand's boxes placed at the pose.
     pub poses: Vec<ScenePose>,
     /// Named groups of points shown around the object, light and unshaded: a sensor scene's
     /// support plane first, then its other clusters. Under the object in figures, nodes in

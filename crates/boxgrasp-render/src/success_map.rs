@@ -24,6 +24,7 @@ pub struct SuccessSample {
     pub x_t_m: f64,
     /// Rotation about the hand's x from the aligned pose, radians.
     pub alpha_t_rad: f64,
+    /// Whether the trial held the object (drawn green, else red).
     pub success: bool,
     /// The round of refined sampling that drew it (0: the first, or the only one).
     pub round: usize,

@@ -19,6 +19,7 @@ impl View {
     /// The three standard views of a full figure.
     pub const STANDARD: [View; 3] = [View::Front, View::Side, View::Top];
 
+    /// The view's name in panel titles (`front view`) and the CLI's `--view`.
     pub fn name(self) -> &'static str {
         match self {
             View::Front => "front",
@@ -57,11 +58,15 @@ impl View {
 /// page), and depth `p . toward_viewer` (larger = nearer).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Projection {
+    /// Unit object-frame direction drawn to the right.
     pub right: Vec3,
+    /// Unit object-frame direction drawn up the page.
     pub screen_up: Vec3,
+    /// Unit object-frame direction out of the page, towards the viewer.
     pub toward_viewer: Vec3,
     /// The object axis the horizontal picture axis shows (`x`, `-y`, ...), or `""` when oblique.
     pub right_name: &'static str,
+    /// The same for the vertical picture axis.
     pub up_name: &'static str,
 }
 
@@ -71,6 +76,7 @@ impl Projection {
         (p.dot(self.right), p.dot(self.screen_up))
     }
 
+    /// How near `p` is to the viewer (larger = nearer), in `p`'s unit: draw far to near.
     pub fn depth(&self, p: Vec3) -> f64 {
         p.dot(self.toward_viewer)
     }
