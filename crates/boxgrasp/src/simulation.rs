@@ -347,9 +347,9 @@ pub struct Prepared<S> {
 pub struct Tally {
     /// Trials that ran this criterion.
     pub poses: usize,
-    /// Of those, how many held the object.
+    /// Trials of this criterion that held the object.
     pub successes: usize,
-    /// Of those, how many the simulation could not judge (diverged); not failures.
+    /// Trials of this criterion the simulation could not judge (diverged): not failures.
     pub invalid: usize,
     /// Successes whose object was ejected at the end of closing (only the authors' rule, which
     /// has no contact check, can count those).

@@ -36,7 +36,7 @@ impl RoundRate {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct RefinementRow {
-    /// The object's name in the table (as [`Row::object`](crate::evaluation::Row)).
+    /// The object's name in the table, as in Table I's rows.
     pub object: String,
     /// How the palm was held.
     pub wrist: WristMode,
