@@ -10,12 +10,13 @@ use crate::math::{Real, Vec3, greater, lesser};
 
 /// The cheapest cut of a node's points.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Cut {
+pub(crate) struct Cut {
     /// The box axis (0, 1, 2) the cut is perpendicular to: points with coordinate `<= value`
     /// go to the first side.
     pub axis: usize,
     /// The other axis of the face the cost was measured on.
     pub face_axis: usize,
+    /// The cut's coordinate along `axis`, in the box's frame, m.
     pub value: Real,
     /// Points on the first side.
     pub first_count: usize,
@@ -28,7 +29,7 @@ pub struct Cut {
 /// The cut of least cost (by `cut_cost`) over all faces and axes of `local` (points in the box's
 /// frame), among the cuts leaving at least `min_points` points on each side; `None` when there
 /// is none. Ties keep the first in the order axis 0, 1, 2, face axis ascending, value ascending.
-pub fn best_cut(local: &[Vec3], min_points: usize, cut_cost: CutCost) -> Option<Cut> {
+pub(crate) fn best_cut(local: &[Vec3], min_points: usize, cut_cost: CutCost) -> Option<Cut> {
     let n = local.len();
     let min_points = min_points.max(1);
     if n < 2 * min_points {
@@ -436,7 +437,7 @@ const MAX_BUCKETS: usize = 256;
 const _: () = assert!(MAX_BUCKETS <= 1 << u8::BITS, "a bucket number fits in a byte");
 
 /// The score (cost or share, by `cut_cost`) of the best cut by trying every axis, face and value against every point, O(n^2):
-/// the reference [`best_cut`] is tested against.
+/// the reference the fast cut search of [`decompose`](super::decompose) is tested against.
 pub fn best_cut_cost_brute_force(
     local: &[Vec3],
     min_points: usize,
