@@ -25,6 +25,16 @@ pub(crate) trait Picture {
 
 /// Draw `picture` into the bytes of a `format` file.
 pub(crate) fn render<P: Picture>(picture: &P, format: ImageFormat) -> Result<Vec<u8>> {
+    render_at(picture, format, None)
+}
+
+/// [`render`], saying the resolution `dpi` in the file when given: a PNG pHYs chunk, an SVG
+/// size in millimetres (its viewBox stays in pixels).
+pub(crate) fn render_at<P: Picture>(
+    picture: &P,
+    format: ImageFormat,
+    dpi: Option<f64>,
+) -> Result<Vec<u8>> {
     crate::font::ensure_registered();
     let (width, height) = picture.size_px();
     match format {
@@ -37,7 +47,7 @@ pub(crate) fn render<P: Picture>(picture: &P, format: ImageFormat) -> Result<Vec
                 picture.draw(&root, format)?;
                 root.present().map_err(draw_error)?;
             }
-            encode_png(&rgb, width, height)
+            encode_png(&rgb, width, height, dpi)
         }
         ImageFormat::Svg => {
             let mut svg = String::new();
@@ -47,6 +57,9 @@ pub(crate) fn render<P: Picture>(picture: &P, format: ImageFormat) -> Result<Vec
                 picture.draw(&root, format)?;
                 root.present().map_err(draw_error)?;
             }
+            if let Some(dpi) = dpi {
+                svg = physical_svg_size(&svg, width, height, dpi);
+            }
             Ok(svg.into_bytes())
         }
     }
@@ -54,7 +67,7 @@ pub(crate) fn render<P: Picture>(picture: &P, format: ImageFormat) -> Result<Vec
 
 /// An 8-bit RGB buffer as PNG bytes, with at most 256 colours (see [`palette`]): a third of
 /// the data of RGB, so figures of crowded wireframes stay small enough for a README.
-fn encode_png(rgb: &[u8], width: u32, height: u32) -> Result<Vec<u8>> {
+fn encode_png(rgb: &[u8], width: u32, height: u32, dpi: Option<f64>) -> Result<Vec<u8>> {
     let png_error = |e: png::EncodingError| Error::Draw { message: format!("PNG encoding: {e}") };
     let (palette, indices) = palette(rgb);
     let mut bytes = Vec::new();
@@ -65,11 +78,24 @@ fn encode_png(rgb: &[u8], width: u32, height: u32) -> Result<Vec<u8>> {
         encoder.set_palette(palette.iter().flatten().copied().collect::<Vec<u8>>());
         encoder.set_compression(png::Compression::Best);
         encoder.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
+        if let Some(dpi) = dpi {
+            let ppm = crate::figure_options::pixels_per_metre(dpi);
+            let unit = png::Unit::Meter;
+            encoder.set_pixel_dims(Some(png::PixelDimensions { xppu: ppm, yppu: ppm, unit }));
+        }
         let mut writer = encoder.write_header().map_err(png_error)?;
         writer.write_image_data(&indices).map_err(png_error)?;
         writer.finish().map_err(png_error)?;
     }
     Ok(bytes)
+}
+
+/// The SVG with its `width` and `height` in millimetres at `dpi` (plotters writes pixels).
+fn physical_svg_size(svg: &str, width: u32, height: u32, dpi: f64) -> String {
+    let mm = |px: u32| f64::from(px) / dpi * 25.4;
+    let pixels = format!("width=\"{width}\" height=\"{height}\"");
+    let physical = format!("width=\"{:.2}mm\" height=\"{:.2}mm\"", mm(width), mm(height));
+    svg.replacen(&pixels, &physical, 1)
 }
 
 /// A palette of at most 256 colours and each pixel's index into it. A figure has few flat

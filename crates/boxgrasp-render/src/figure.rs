@@ -6,6 +6,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::error::{Error, Result, draw_error};
+use crate::figure_options::{FigureOptions, Scale};
 use crate::format::ImageFormat;
 use crate::legend::{self, LegendItem, Swatch};
 use crate::outcomes::Outcome;
@@ -22,8 +23,26 @@ const TITLE_PX: u32 = 40;
 /// # Errors
 /// No views, or a scene without points.
 pub fn render_figure(scene: &Scene, views: &[View], format: ImageFormat) -> Result<Vec<u8>> {
-    canvas::render(&SceneFigure::new(scene, views)?, format)
+    render_figure_with(scene, views, format, &FigureOptions::default())
 }
+
+/// [`render_figure`] at the width, resolution and text size of `options`.
+///
+/// # Errors
+/// As [`render_figure`]; also options that [`FigureOptions::check`] refuses, or a width that
+/// leaves too little room to plot each view.
+pub fn render_figure_with(
+    scene: &Scene,
+    views: &[View],
+    format: ImageFormat,
+    options: &FigureOptions,
+) -> Result<Vec<u8>> {
+    options.check()?;
+    canvas::render_at(&SceneFigure::new(scene, views, options)?, format, options.dpi)
+}
+
+/// The narrowest plot of one view, design pixels.
+const MIN_PLOT_PX: u32 = 120;
 
 /// Write a figure of `scene` to `path`, in the format its extension names (`.png`, `.svg`),
 /// whole or not at all.
@@ -40,6 +59,9 @@ pub fn write_figure(path: &Path, scene: &Scene, views: &[View]) -> Result<()> {
 struct SceneFigure<'a> {
     scene: &'a Scene,
     views: &'a [View],
+    scale: Scale,
+    width_px: u32,
+    title_px: u32,
     panel_px: (u32, u32),
     legend: Vec<LegendItem>,
     legend_px: u32,
@@ -47,7 +69,7 @@ struct SceneFigure<'a> {
 }
 
 impl<'a> SceneFigure<'a> {
-    fn new(scene: &'a Scene, views: &'a [View]) -> Result<Self> {
+    fn new(scene: &'a Scene, views: &'a [View], options: &FigureOptions) -> Result<Self> {
         if views.is_empty() {
             return Err(Error::Input { message: "no view to draw: name at least one view".into() });
         }
@@ -57,18 +79,44 @@ impl<'a> SceneFigure<'a> {
             });
         }
         // Plot areas come out square (see `panel`): labels take 90 px across and 86 px down.
-        let panel_px = if views.len() == 1 { (820, 816) } else { (540, 536) };
-        let width = panel_px.0 * views.len() as u32;
+        let scale = options.scale();
+        let n = views.len() as u32;
+        let design_panel_w = if n == 1 { 820 } else { 540 };
+        let width = options.width_px.unwrap_or(scale.px(design_panel_w) * n);
+        let panel_w = width / n;
+        let (across, down) = panel::chrome_px(&scale);
+        if panel_w < across + scale.px(MIN_PLOT_PX) {
+            return Err(Error::Input {
+                message: format!(
+                    "a figure {width} px wide leaves {} px to plot each of its {n} view(s): \
+                     give at least {} px, or a smaller font",
+                    panel_w.saturating_sub(across),
+                    (across + scale.px(MIN_PLOT_PX)) * n
+                ),
+            });
+        }
+        let panel_px = (panel_w, panel_w - across + down);
         let legend = legend_items(scene);
-        let legend_px = legend::height_px(&legend, width);
+        let legend_px = legend::height_px_scaled(&legend, width, &scale);
         let half_span_mm = panel::half_span_mm(scene, views);
-        Ok(Self { scene, views, panel_px, legend, legend_px, half_span_mm })
+        let title_px = scale.text_px(TITLE_PX as i32) as u32;
+        Ok(Self {
+            scene,
+            views,
+            scale,
+            width_px: width,
+            title_px,
+            panel_px,
+            legend,
+            legend_px,
+            half_span_mm,
+        })
     }
 }
 
 impl canvas::Picture for SceneFigure<'_> {
     fn size_px(&self) -> (u32, u32) {
-        (self.panel_px.0 * self.views.len() as u32, TITLE_PX + self.panel_px.1 + self.legend_px)
+        (self.width_px, self.title_px + self.panel_px.1 + self.legend_px)
     }
 
     fn draw<DB: DrawingBackend>(
@@ -76,15 +124,18 @@ impl canvas::Picture for SceneFigure<'_> {
         root: &DrawingArea<DB, Shift>,
         format: ImageFormat,
     ) -> Result<()> {
-        let (title_area, rest) = root.split_vertically(TITLE_PX);
+        let (title_area, rest) = root.split_vertically(self.title_px);
         let (panels, legend_area) = rest.split_vertically(self.panel_px.1);
+        let title = figure_title(self.scene);
+        let room = self.width_px.saturating_sub(2 * self.scale.px(10));
+        let title_font = crate::font::fit_px(&title, self.scale.font(20.0), FontStyle::Bold, room);
         title_area
-            .titled(&figure_title(self.scene), ("sans-serif", 20.0, FontStyle::Bold).into_font())
+            .titled(&title, ("sans-serif", title_font, FontStyle::Bold).into_font())
             .map_err(draw_error)?;
         for (area, view) in panels.split_evenly((1, self.views.len())).iter().zip(self.views) {
-            panel::draw(area, self.scene, *view, self.half_span_mm, format)?;
+            panel::draw(area, self.scene, *view, self.half_span_mm, format, &self.scale)?;
         }
-        legend::draw(&legend_area, &self.legend)
+        legend::draw_scaled(&legend_area, &self.legend, &self.scale)
     }
 }
 

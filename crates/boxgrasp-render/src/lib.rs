@@ -26,6 +26,7 @@ mod bitmap_text;
 mod canvas;
 mod error;
 mod figure;
+mod figure_options;
 mod font;
 mod format;
 mod glb;
@@ -40,7 +41,8 @@ mod view;
 pub mod wireframe;
 
 pub use error::{Error, Result};
-pub use figure::{render_figure, write_figure};
+pub use figure::{render_figure, render_figure_with, write_figure};
+pub use figure_options::{DESIGN_DPI, DPI_RANGE, FONT_SCALE_RANGE, FigureOptions, MAX_WIDTH_PX};
 pub use format::{ImageFormat, OutputFormat};
 pub use glb::{check_scene_path, scene_glb_bytes, write_scene_glb};
 pub use outcomes::{Outcome, PoseOutcomes};

@@ -9,6 +9,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::error::{Result, draw_error};
+use crate::figure_options::Scale;
 use crate::format::ImageFormat;
 use crate::plot_math::{clip_segment, label_decimals, round_length_below};
 use crate::scene::Scene;
@@ -22,6 +23,14 @@ const LABEL_FONT_PX: f64 = 14.0;
 const AXIS_LABELS: usize = 7;
 /// Depth shade levels of the points.
 const SHADES: f64 = 16.0;
+
+/// The room a panel keeps around its plot, pixels `(across, down)`: the axis labels, the
+/// margins and the view's title (90 and 86 at the design size).
+pub(crate) fn chrome_px(scale: &Scale) -> (u32, u32) {
+    let across = scale.text_px(64) as u32 + scale.px(8) + scale.px(18);
+    let down = scale.text_px(26) as u32 + scale.text_px(44) as u32 + 2 * scale.px(8);
+    (across, down)
+}
 
 /// How far each view reaches from the object's centre, mm: the object with a margin, and the
 /// hand poses unless they reach so far that the object would shrink to a speck.
@@ -61,21 +70,24 @@ pub(crate) fn draw<DB: DrawingBackend>(
     view: View,
     half_span_mm: f64,
     format: ImageFormat,
+    scale: &Scale,
 ) -> Result<()> {
     let projection = view.projection(scene.up);
     let title = match (projection.right_name, projection.up_name) {
         ("", _) | (_, "") => format!("{} view", view.name()),
         (right, up) => format!("{} view ({right}-{up} plane)", view.name()),
     };
-    let area = area.titled(&title, ("sans-serif", TITLE_FONT_PX)).map_err(draw_error)?;
+    let area =
+        area.titled(&title, ("sans-serif", scale.font(TITLE_FONT_PX))).map_err(draw_error)?;
     // An oblique view's screen axes are no object axes: millimetres along them mean nothing, so
     // it has no axes (the scale bar still measures lengths in the view plane).
     let oblique = projection.right_name.is_empty() || projection.up_name.is_empty();
-    let (x_label_px, y_label_px) = if oblique { (0, 0) } else { (44, 64) };
+    let (x_label_px, y_label_px) =
+        if oblique { (0, 0) } else { (scale.text_px(44), scale.text_px(64)) };
     let build = |x: Range<f64>, y: Range<f64>| {
         ChartBuilder::on(&area)
-            .margin(8)
-            .margin_right(18)
+            .margin(scale.px(8))
+            .margin_right(scale.px(18))
             .x_label_area_size(x_label_px)
             .y_label_area_size(y_label_px)
             .build_cartesian_2d(x, y)
@@ -110,16 +122,16 @@ pub(crate) fn draw<DB: DrawingBackend>(
         .y_labels(AXIS_LABELS)
         .x_label_formatter(&label)
         .y_label_formatter(&label)
-        .label_style(("sans-serif", LABEL_FONT_PX))
-        .axis_desc_style(("sans-serif", LABEL_FONT_PX + 1.0))
+        .label_style(("sans-serif", scale.font(LABEL_FONT_PX)))
+        .axis_desc_style(("sans-serif", scale.font(LABEL_FONT_PX + 1.0)))
         .bold_line_style(style::GRID)
         .light_line_style(TRANSPARENT)
         .draw()
         .map_err(draw_error)?;
 
-    draw_context(&mut chart, scene, &projection, mm_per_px, format)?;
-    draw_points(&mut chart, scene, &projection, mm_per_px, format)?;
-    let segment_style = |color: RGBColor, width: u32| color.stroke_width(width);
+    draw_context(&mut chart, scene, &projection, mm_per_px, format, scale)?;
+    draw_points(&mut chart, scene, &projection, mm_per_px, format, scale)?;
+    let segment_style = |color: RGBColor, width: u32| color.stroke_width(scale.px(width));
     for b in scene.boxes.iter().filter(|b| !b.selected) {
         let corners = oriented_box_corners(&b.oriented_box);
         let style = segment_style(style::box_color(b.id), style::OTHER_BOX_WIDTH_PX);
@@ -129,7 +141,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
     let mut poses: Vec<_> = scene.poses.iter().collect();
     poses.sort_by_key(|p| std::cmp::Reverse(p.outcome));
     for pose in poses {
-        let style = style::hand_line(style::outcome_color(pose.outcome)).stroke_width(1);
+        let style = style::hand_line(style::outcome_color(pose.outcome)).stroke_width(scale.px(1));
         for hand_box in &scene.hand_boxes {
             let corners = hand_box_corners(&pose.object_from_hand, hand_box);
             draw_segments(&mut chart, edges(&corners), &projection, &x, &y, style)?;
@@ -140,7 +152,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
         let style = segment_style(style::box_color(b.id), style::SELECTED_BOX_WIDTH_PX);
         draw_segments(&mut chart, edges(&corners), &projection, &x, &y, style)?;
     }
-    draw_scale_bar(&mut chart, &x, &y, mm_per_px)
+    draw_scale_bar(&mut chart, &x, &y, mm_per_px, scale)
 }
 
 type Chart<'a, DB> = ChartContext<
@@ -157,10 +169,11 @@ fn draw_points<DB: DrawingBackend>(
     projection: &Projection,
     mm_per_px: f64,
     format: ImageFormat,
+    scale: &Scale,
 ) -> Result<()> {
     let (cell_px, radius_px) = match format {
-        ImageFormat::Png => (2.0, 2),
-        ImageFormat::Svg => (4.0, 3),
+        ImageFormat::Png => (2.0 * scale.line, scale.px(2)),
+        ImageFormat::Svg => (4.0 * scale.line, scale.px(3)),
     };
     let (plot_w, plot_h) = chart.plotting_area().dim_in_pixel();
     let (x, y) = (chart.x_range(), chart.y_range());
@@ -208,13 +221,14 @@ fn draw_context<DB: DrawingBackend>(
     projection: &Projection,
     mm_per_px: f64,
     format: ImageFormat,
+    scale: &Scale,
 ) -> Result<()> {
     if scene.context.is_empty() {
         return Ok(());
     }
     let (cell_px, radius_px) = match format {
-        ImageFormat::Png => (2.0, 1),
-        ImageFormat::Svg => (4.0, 2),
+        ImageFormat::Png => (2.0 * scale.line, scale.px(1)),
+        ImageFormat::Svg => (4.0 * scale.line, scale.px(2)),
     };
     let (x, y) = (chart.x_range(), chart.y_range());
     let cell_mm = cell_px * mm_per_px;
@@ -262,20 +276,21 @@ fn draw_scale_bar<DB: DrawingBackend>(
     x: &Range<f64>,
     y: &Range<f64>,
     mm_per_px: f64,
+    scale: &Scale,
 ) -> Result<()> {
     let length_mm = round_length_below(0.25 * (x.end - x.start));
     let label =
         if length_mm >= 1.0 { format!("{length_mm:.0} mm") } else { format!("{length_mm} mm") };
-    let px = |n: f64| n * mm_per_px;
+    let px = |n: f64| n * scale.line * mm_per_px;
     let (u0, v0) = (x.start + px(22.0), y.start + px(16.0));
     let tick = px(5.0);
-    let text_h = px(LABEL_FONT_PX + 4.0);
+    let text_h = (scale.font(LABEL_FONT_PX) + 4.0 * scale.line) * mm_per_px;
     let patch = Rectangle::new(
         [(u0 - px(8.0), v0 - px(8.0)), (u0 + length_mm + px(8.0), v0 + tick + text_h + px(4.0))],
         RGBAColor(255, 255, 255, 0.85).filled(),
     );
-    let bar = BLACK.stroke_width(3);
-    let text_style = TextStyle::from(("sans-serif", LABEL_FONT_PX).into_font())
+    let bar = BLACK.stroke_width(scale.px(3));
+    let text_style = TextStyle::from(("sans-serif", scale.font(LABEL_FONT_PX)).into_font())
         .color(&BLACK)
         .pos(Pos::new(HPos::Center, VPos::Bottom));
     chart.plotting_area().draw(&patch).map_err(draw_error)?;

@@ -13,6 +13,7 @@ pub mod fixtures;
 mod free_closing;
 mod hand_body;
 mod object_body;
+mod open_hand;
 mod scene;
 mod trial;
 mod trials;
@@ -23,6 +24,7 @@ pub use dataset::{BatchReport, BatchRun, label_object, run_batch};
 pub use evaluation::{Refinement, Simulation, evaluate_method, refine_method, simulate};
 pub use free_closing::{free_closing, free_closing_palm_motion};
 pub use object_body::ObjectBody;
+pub use open_hand::{open_hand_links, open_links};
 pub use scene::Scene;
 pub use trials::{TrialBatch, run_trials};
 

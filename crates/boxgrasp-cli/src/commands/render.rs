@@ -12,8 +12,10 @@ use boxgrasp_render::{
 
 use super::decomposition_args::{BoxOrderArg, DecompositionArgs, parse_box_order};
 use super::object::ObjectArgs;
+mod figure_args;
 mod pose_outcomes;
 
+use figure_args::FigureArgs;
 use pose_outcomes::read_pose_outcomes;
 
 /// Options of `boxgrasp render`.
@@ -48,6 +50,8 @@ pub struct Args {
     /// Which views a figure shows: `all` is front, side and top side by side.
     #[arg(long, value_enum, default_value = "all")]
     pub view: ViewArg,
+    #[command(flatten)]
+    pub figure: FigureArgs,
     #[command(flatten)]
     pub decomposition: DecompositionArgs,
     /// Output file: FIGURE.png, FIGURE.svg or SCENE.glb, or `-` for stdout (with --out-format).
@@ -105,6 +109,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if output::is_stdout(&args.out) {
         super::report::data_on_stdout();
     }
+    if format == OutputFormat::Glb && args.figure.any_size() {
+        anyhow::bail!(
+            "{}: --width, --dpi and --font-scale size a figure: write it as .png or .svg",
+            args.out.display()
+        );
+    }
     if args.success_map && format == OutputFormat::Glb {
         anyhow::bail!(
             "{}: a success map is a figure: write it as .png or .svg",
@@ -119,8 +129,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             let plan: PlanFile = output::read_output_file(path)?;
             let hand = super::trials::hand_of_plan(args.hand.as_deref(), &plan)
                 .with_context(|| format!("cannot draw the hand poses of {}", path.display()))?;
-            let scene = Scene::from_plan_file(object, &plan, &hand)
+            let mut scene = Scene::from_plan_file(object, &plan, &hand)
                 .with_context(|| path.display().to_string())?;
+            scene.hand_boxes = args.figure.hand_boxes(&hand)?;
             plan_file = Some(plan);
             scene
         }
@@ -173,7 +184,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         OutputFormat::Glb => boxgrasp_render::scene_glb_bytes(&scene)
             .with_context(|| args.out.display().to_string())?,
         OutputFormat::Png | OutputFormat::Svg => {
-            boxgrasp_render::render_figure(&scene, &args.view.views(), image_format)?
+            let options = args.figure.options();
+            boxgrasp_render::render_figure_with(&scene, &args.view.views(), image_format, &options)?
         }
     };
     output::write_file_or_stdout(&args.out, &bytes)?;

@@ -176,3 +176,99 @@ fn grasps_and_results_are_drawn_and_foreign_results_refused() {
     assert!(!refused.exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The pHYs chunk's data (x and y pixels per unit, unit byte), if the PNG has one.
+fn phys(png: &[u8]) -> Option<(u32, u32, u8)> {
+    let at = png.windows(4).position(|w| w == b"pHYs")? + 4;
+    let word = |i: usize| u32::from_be_bytes(png[at + i..at + i + 4].try_into().unwrap());
+    Some((word(0), word(4), png[at + 8]))
+}
+
+/// The width in a PNG's IHDR (the first chunk, after the 8-byte signature).
+fn png_width(png: &[u8]) -> u32 {
+    assert_eq!(&png[12..16], b"IHDR");
+    u32::from_be_bytes(png[16..20].try_into().unwrap())
+}
+
+#[test]
+fn width_dpi_and_font_scale_size_the_figure_and_bad_values_are_usage_errors() {
+    let dir = temp_dir("size");
+    let out = dir.join("mug.png");
+    let o = out.to_str().unwrap();
+    let (code, stderr) = boxgrasp(&[
+        "render",
+        "builtin:mug",
+        "--view",
+        "top",
+        "--width",
+        "700",
+        "--dpi",
+        "300",
+        "--font-scale",
+        "0.8",
+        "--out",
+        o,
+    ]);
+    assert_eq!(code, Some(0), "{stderr}");
+    let png = std::fs::read(&out).unwrap();
+    assert_eq!(png_width(&png), 700);
+    assert_eq!(phys(&png), Some((11811, 11811, 1)));
+    for (flag, value) in [
+        ("--width", "0"),
+        ("--width", "20001"),
+        ("--width", "-5"),
+        ("--dpi", "NaN"),
+        ("--dpi", "0"),
+        ("--font-scale", "nan"),
+        ("--font-scale", "0"),
+    ] {
+        let bad = dir.join("bad.png");
+        let (code, stderr) =
+            boxgrasp(&["render", "builtin:mug", flag, value, "--out", bad.to_str().unwrap()]);
+        assert_eq!(code, Some(2), "{flag} {value}: {stderr}");
+        assert!(stderr.contains(flag), "{flag} {value}: {stderr}");
+        assert!(!bad.exists());
+    }
+    // Too narrow for three views: a clear error naming the width needed, nothing written.
+    let (code, stderr) = boxgrasp(&["render", "builtin:mug", "--width", "300", "--out", o]);
+    assert!(code == Some(1) && stderr.contains("at least"), "{stderr}");
+    let glb = dir.join("mug.glb");
+    let (code, stderr) =
+        boxgrasp(&["render", "builtin:mug", "--dpi", "300", "--out", glb.to_str().unwrap()]);
+    assert!(code == Some(1) && stderr.contains(".png or .svg"), "{stderr}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn the_hand_is_drawn_as_its_links_with_hand_shape_links() {
+    let dir = temp_dir("links");
+    let grasps = dir.join("grasps.json");
+    let g = grasps.to_str().unwrap();
+    let (code, stderr) = boxgrasp(&["plan", "builtin:mug", "--per-box", "1", "--out", g]);
+    assert_eq!(code, Some(0), "{stderr}");
+    let mut sizes = Vec::new();
+    for shape in ["collision", "links"] {
+        let out = dir.join(format!("{shape}.svg"));
+        let (code, stderr) = boxgrasp(&[
+            "render",
+            "builtin:mug",
+            "--grasps",
+            g,
+            "--max-poses",
+            "1",
+            "--view",
+            "front",
+            "--hand-shape",
+            shape,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, Some(0), "{stderr}");
+        let svg = std::fs::read_to_string(&out).unwrap();
+        // Each box is 12 edges, drawn as one polyline each where inside the plot.
+        sizes.push(svg.matches("<polyline").count());
+    }
+    // The collision boxes of softhand are a few; the links are the palm and 19 phalanges.
+    assert!(sizes[1] >= sizes[0] + 12 * 10, "polylines {sizes:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

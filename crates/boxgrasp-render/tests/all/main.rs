@@ -4,5 +4,6 @@
 mod common;
 
 mod builtin_mug;
+mod figure_size;
 mod figures;
 mod scene_glb;

@@ -1,0 +1,171 @@
+//! The open hand's links (palm and phalanges) as boxes in the hand frame, from the hand file's
+//! `[simulation]` kinematics alone: what a figure draws to show the hand as a hand, with no
+//! physics world built. The poses are those `hand_body::build_hand` gives the bodies at the
+//! start of a trial (every joint at zero; a test checks the two agree).
+
+use boxgrasp::error::Result;
+use boxgrasp::hand::{HandBox, HandModel};
+use boxgrasp::math::{Mat3, Pose, Vec3};
+
+use crate::config::{Finger, SimulationConfig};
+
+/// The open hand's palm and phalanges of `hand` (names as the trial's links, e.g.
+/// `index_distal`), each a pose in the hand frame and half extents, metres.
+///
+/// # Errors
+/// The hand has no `[simulation]` table (and is no softhand preset), or a malformed one.
+pub fn open_hand_links(hand: &HandModel) -> Result<Vec<HandBox>> {
+    Ok(open_links(&SimulationConfig::of_hand(hand)?))
+}
+
+/// [`open_hand_links`] of a parsed table.
+pub fn open_links(config: &SimulationConfig) -> Vec<HandBox> {
+    let mut links = vec![HandBox {
+        name: "palm".into(),
+        hand_from_box: Pose::from_translation(mm(config.palm.center_mm)),
+        half_extents: mm(config.palm.size_mm) * 0.5,
+    }];
+    for finger in &config.fingers {
+        links.extend(finger_links(finger));
+    }
+    links
+}
+
+fn mm(p: [f64; 3]) -> Vec3 {
+    Vec3::from_array(p) * 0.001
+}
+
+/// One finger's phalanges, proximal first (see `hand_body::add_finger`, which places them the
+/// same way): phalanx k runs from the distal axis of rolling joint k-1 (or the palm joint) to
+/// the proximal axis of joint k; the distal phalanx reaches past its axis by its length less
+/// the rolling surfaces' overlap.
+fn finger_links(finger: &Finger) -> Vec<HandBox> {
+    let axes: Vec<Vec3> = finger.axes_mm.iter().map(|p| mm(*p)).collect();
+    let base = mm(finger.palm_joint_mm);
+    let joints = axes.len() / 2;
+    let along =
+        if axes.len() >= 2 { (axes[axes.len() - 1] - axes[0]).normalize() } else { Vec3::Y };
+    let mut flex_axis = Vec3::from_array(finger.flexion_axis).normalize();
+    if flex_axis.cross(along).z < 0.0 {
+        flex_axis = -flex_axis;
+    }
+    let mut segments: Vec<(Vec3, Vec3)> = Vec::new();
+    for k in 0..=joints {
+        let start = if k == 0 { base } else { axes[2 * k - 1] };
+        let end = if k < joints {
+            axes[2 * k]
+        } else {
+            let overhang = if k >= 2 {
+                let (s, e) = segments[k - 1];
+                ((finger.phalanges[k - 1].length_mm * 0.001 - (e - s).length()) * 0.5).max(0.0)
+            } else {
+                0.008
+            };
+            start + along * (finger.phalanges[k].length_mm * 0.001 - 2.0 * overhang)
+        };
+        segments.push((start, end));
+    }
+    segments
+        .iter()
+        .zip(&finger.phalanges)
+        .map(|((start, end), phalanx)| {
+            let dir = (*end - *start).try_normalize().unwrap_or(along);
+            let x = (flex_axis - dir * flex_axis.dot(dir)).try_normalize().unwrap_or(Vec3::X);
+            let rotation = Mat3::from_cols(x, dir, x.cross(dir));
+            HandBox {
+                name: format!("{}_{}", finger.name, phalanx.name),
+                hand_from_box: Pose::from_axes(rotation, (*start + *end) * 0.5),
+                half_extents: Vec3::new(phalanx.width_mm, phalanx.length_mm, phalanx.thickness_mm)
+                    * 0.0005,
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use rapier3d::prelude::PhysicsWorld;
+
+    use super::*;
+
+    #[test]
+    fn each_finger_stays_within_its_reach_and_points_along_the_fingers() {
+        let config = SimulationConfig::softhand().unwrap();
+        let links = open_links(&config);
+        let corners = |b: &HandBox| {
+            [-1.0, 1.0].into_iter().flat_map(move |sx| {
+                [-1.0, 1.0].into_iter().flat_map(move |sy| {
+                    [-1.0, 1.0].into_iter().map(move |sz| {
+                        b.hand_from_box.transform_point(Vec3::new(sx, sy, sz) * b.half_extents)
+                    })
+                })
+            })
+        };
+        for finger in &config.fingers {
+            let base = mm(finger.palm_joint_mm);
+            let length: f64 = finger.phalanges.iter().map(|p| p.length_mm * 0.001).sum();
+            let widest =
+                finger.phalanges.iter().map(|p| p.width_mm.max(p.thickness_mm)).fold(0.0, f64::max);
+            let reach = length + widest * 0.001;
+            let own: Vec<&HandBox> =
+                links.iter().filter(|l| l.name.starts_with(&format!("{}_", finger.name))).collect();
+            assert_eq!(own.len(), finger.phalanges.len(), "{}", finger.name);
+            for link in &own {
+                for c in corners(link) {
+                    assert!((c - base).length() <= reach, "{}: {c} beyond {reach} m", link.name);
+                }
+            }
+            // Open: the tip is the farthest link from the palm joint, away along the finger.
+            let distal = own.last().unwrap().hand_from_box.translation;
+            let proximal = own[0].hand_from_box.translation;
+            assert!(
+                (distal - base).length() > (proximal - base).length() + 0.04,
+                "{}",
+                finger.name
+            );
+        }
+        // The long fingers point along +y of the hand frame, past the palm.
+        let palm_top = links[0].hand_from_box.translation.y + links[0].half_extents.y;
+        let tip = links.iter().find(|l| l.name == "middle_distal").unwrap();
+        assert!(tip.hand_from_box.translation.y > palm_top, "{tip:?}");
+    }
+
+    #[test]
+    fn the_links_are_where_the_trial_builds_them() {
+        let config = SimulationConfig::softhand().unwrap();
+        let links = open_links(&config);
+        assert_eq!(links.len(), 1 + 19, "palm and 19 phalanges");
+        let mut world = PhysicsWorld::new();
+        let bodies = crate::hand_body::build_hand(&mut world, &config);
+        assert_eq!(bodies.link_colliders.len(), links.len());
+        for ((handle, name), link) in bodies.link_colliders.iter().zip(&links) {
+            assert_eq!(name, &link.name);
+            let collider = &world.colliders[*handle];
+            let position = collider.position();
+            let t = position.translation;
+            let at = Vec3::new(f64::from(t.x), f64::from(t.y), f64::from(t.z));
+            assert!((at - link.hand_from_box.translation).length() < 1e-5, "{name}: {at}");
+            let shape = collider.shape();
+            let half = match (shape.as_cuboid(), shape.as_round_cuboid()) {
+                (Some(c), _) => c.half_extents,
+                (_, Some(r)) => {
+                    r.inner_shape.half_extents + rapier3d::prelude::Vector::splat(r.border_radius)
+                }
+                _ => panic!("{name}: not a box"),
+            };
+            for axis in 0..3 {
+                // The link's box axis `axis`, in the hand frame, from both.
+                let mut unit = [0.0_f32; 3];
+                unit[axis] = 1.0;
+                let ours =
+                    link.hand_from_box.transform_vector(Vec3::from_array(unit.map(f64::from)));
+                let theirs = position.rotation * rapier3d::prelude::Vector::from_array(unit);
+                let theirs =
+                    Vec3::new(f64::from(theirs.x), f64::from(theirs.y), f64::from(theirs.z));
+                assert!((ours - theirs).length() < 1e-5, "{name} axis {axis}: {ours} {theirs}");
+                let h = f64::from(half[axis]);
+                assert!((h - link.half_extents[axis]).abs() < 1e-6, "{name}: {h}");
+            }
+        }
+    }
+}
