@@ -65,11 +65,10 @@ fn layout(items: &[LegendItem], width_px: u32, scale: &Scale) -> Vec<Placed> {
                 x = pad;
             }
             // Alone on its row and still too wide: drop characters from the end.
-            while x + swatch_gap + text_w(&label) > right && label.chars().count() > 1 {
-                label.pop();
-                while label.ends_with('\u{2026}') || label.ends_with(' ') {
-                    label.pop();
-                }
+            let mut kept = label.chars().count();
+            while x + swatch_gap + text_w(&label) > right && kept > 1 {
+                kept -= 1;
+                label = item.label.chars().take(kept).collect::<String>().trim_end().to_string();
                 label.push('\u{2026}');
             }
             let placed = Placed { row, x, label };
@@ -142,9 +141,10 @@ mod tests {
             .map(|i| LegendItem::new(Swatch::Dot(BLACK), format!("legend item number {i}")))
             .chain([LegendItem::new(
                 Swatch::Dot(BLACK),
-                "a label far longer than the strip is wide",
+                "a label far longer than the strip is wide ".repeat(3),
             )])
             .collect();
+        crate::font::ensure_registered();
         for (width, scale) in [(300, Scale::ONE), (1000, Scale { line: 3.0, text: 3.0 })] {
             let font = font(&scale);
             let placed = layout(&items, width, &scale);
@@ -154,7 +154,8 @@ mod tests {
                 let end = p.x + scale.text_px(SWATCH_PX + GAP_PX) + text_w as i32;
                 assert!(end <= width as i32 - scale.text_px(PAD_PX), "{} ends at {end}", p.label);
             }
-            assert!(placed.last().unwrap().label.ends_with('\u{2026}'));
+            let last = &placed.last().unwrap().label;
+            assert!(last.ends_with('\u{2026}') && last.starts_with("a label far"), "{last}");
         }
     }
 }

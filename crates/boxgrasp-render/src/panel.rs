@@ -27,7 +27,7 @@ const SHADES: f64 = 16.0;
 /// The room a panel keeps around its plot, pixels `(across, down)`: the axis labels, the
 /// margins and the view's title (90 and 86 at the design size).
 pub(crate) fn chrome_px(scale: &Scale) -> (u32, u32) {
-    let across = scale.text_px(64) as u32 + scale.px(8) + scale.px(18);
+    let across = scale.text_px(64) as u32 + scale.text_px(8) as u32 + scale.px(18);
     let down = scale.text_px(26) as u32 + scale.text_px(44) as u32 + 2 * scale.px(8);
     (across, down)
 }
@@ -87,6 +87,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
     let build = |x: Range<f64>, y: Range<f64>| {
         ChartBuilder::on(&area)
             .margin(scale.px(8))
+            .margin_left(scale.text_px(8))
             .margin_right(scale.px(18))
             .x_label_area_size(x_label_px)
             .y_label_area_size(y_label_px)

@@ -78,10 +78,14 @@ fn svg_with_dpi_has_its_size_in_millimetres_and_its_view_box_in_pixels() {
 /// Whether every pixel of the image's `columns` leftmost and rightmost columns is white.
 fn edges_are_white(png: &[u8], columns: u32) -> bool {
     let (width, _, rgb) = decode_png(png);
-    rgb.chunks_exact(3).enumerate().all(|(i, p)| {
-        let x = i as u32 % width;
-        (columns..width - columns).contains(&x) || p == [255, 255, 255]
-    })
+    let first = rgb.chunks_exact(3).enumerate().find(|(i, p)| {
+        let x = *i as u32 % width;
+        !(columns..width - columns).contains(&x) && *p != [255, 255, 255]
+    });
+    if let Some((i, p)) = first {
+        eprintln!("not white at x {} y {}: {p:?}", i as u32 % width, i as u32 / width);
+    }
+    first.is_none()
 }
 
 #[test]
