@@ -92,14 +92,14 @@ mod tests {
     fn each_finger_stays_within_its_reach_and_points_along_the_fingers() {
         let config = SimulationConfig::softhand().unwrap();
         let links = open_links(&config);
-        let corners = |b: &HandBox| {
-            [-1.0, 1.0].into_iter().flat_map(move |sx| {
-                [-1.0, 1.0].into_iter().flat_map(move |sy| {
-                    [-1.0, 1.0].into_iter().map(move |sz| {
-                        b.hand_from_box.transform_point(Vec3::new(sx, sy, sz) * b.half_extents)
-                    })
+        let corners = |b: &HandBox| -> Vec<Vec3> {
+            (0..8)
+                .map(|k| {
+                    let sign = |bit: usize| if k & (1 << bit) == 0 { -1.0 } else { 1.0 };
+                    let local = Vec3::new(sign(0), sign(1), sign(2)) * b.half_extents;
+                    b.hand_from_box.transform_point(local)
                 })
-            })
+                .collect()
         };
         for finger in &config.fingers {
             let base = mm(finger.palm_joint_mm);

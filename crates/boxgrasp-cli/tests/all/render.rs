@@ -216,15 +216,16 @@ fn width_dpi_and_font_scale_size_the_figure_and_bad_values_are_usage_errors() {
     for (flag, value) in [
         ("--width", "0"),
         ("--width", "20001"),
-        ("--width", "-5"),
+        ("--width", "-5.5"),
         ("--dpi", "NaN"),
         ("--dpi", "0"),
         ("--font-scale", "nan"),
         ("--font-scale", "0"),
     ] {
         let bad = dir.join("bad.png");
+        let flag_value = format!("{flag}={value}");
         let (code, stderr) =
-            boxgrasp(&["render", "builtin:mug", flag, value, "--out", bad.to_str().unwrap()]);
+            boxgrasp(&["render", "builtin:mug", &flag_value, "--out", bad.to_str().unwrap()]);
         assert_eq!(code, Some(2), "{flag} {value}: {stderr}");
         assert!(stderr.contains(flag), "{flag} {value}: {stderr}");
         assert!(!bad.exists());
