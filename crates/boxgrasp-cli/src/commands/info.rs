@@ -18,6 +18,8 @@ pub struct Args {
 #[derive(serde::Serialize)]
 pub struct Info {
     pub source: String,
+    /// What the object was read as: `ply`, `pcd`, `stl`, `obj`, `xyz`, `shl` or `builtin`.
+    pub format: &'static str,
     pub points: usize,
     pub triangles: usize,
     pub mesh_closed: bool,
@@ -67,6 +69,7 @@ impl Info {
         let (lo, hi) = object.bounds();
         Info {
             source: object.source.clone(),
+            format: loaded.read_from.name(),
             points: object.points.len(),
             triangles: object.mesh.as_ref().map_or(0, |m| m.triangles.len()),
             mesh_closed: object.mesh.as_ref().is_some_and(|m| m.is_closed()),
@@ -93,11 +96,12 @@ impl Info {
             (n, false) => format!("{n} triangles, open"),
         };
         format!(
-            "object      {}\npoints      {}\nmesh        {mesh}\nbounds min  {} m\nbounds max  {} m\n\
+            "object      {}\nformat      {}\npoints      {}\nmesh        {mesh}\nbounds min  {} m\nbounds max  {} m\n\
              size        {:.4} x {:.4} x {:.4} m\nunits       {}{}\nup          {}\n\
              support     {:.4} m along up\ndropped     {} non-finite points\n\
              box pca     {}\nbox min-vol {}\n",
             self.source,
+            self.format,
             self.points,
             v(self.bounds_min),
             v(self.bounds_max),

@@ -22,6 +22,7 @@ fn info_json_on_the_builtin_mug() {
     assert!(info["points"].as_u64().unwrap() > 1000);
     assert!(info["triangles"].as_u64().unwrap() > 1000);
     assert_eq!(info["units_assumed"], "metres");
+    assert_eq!(info["format"], "builtin");
     assert_eq!(info["dropped_non_finite"], 0);
     assert_eq!(info["up"], serde_json::json!([0.0, 0.0, 1.0]));
     let min = info["bounds_min"].as_array().unwrap();
@@ -35,7 +36,9 @@ fn info_text_and_builtin_list() {
     let output = boxgrasp(&["info", "builtin:pot"]);
     assert!(output.status.success());
     let text = stdout(&output);
-    for line in ["points", "mesh", "bounds min", "units       metres", "up", "dropped"] {
+    let lines =
+        ["format      builtin", "points", "mesh", "bounds min", "units       metres", "dropped"];
+    for line in lines {
         assert!(text.contains(line), "`{line}` missing in:\n{text}");
     }
     let list = boxgrasp(&["info", "builtin:list"]);
