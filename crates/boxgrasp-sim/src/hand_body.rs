@@ -219,9 +219,66 @@ fn couple(
 }
 
 /// One phalanx segment: where its rolling surfaces start and end.
-struct Segment {
-    start: Vector,
-    end: Vector,
+pub(crate) struct Segment {
+    pub(crate) start: Vector,
+    pub(crate) end: Vector,
+}
+
+/// Where one finger's phalanges lie with every joint at zero, hand frame, metres: what the trial
+/// builds (`add_finger`) and what a figure draws (`open_hand`).
+pub(crate) struct FingerLayout {
+    /// The palm joint.
+    pub(crate) base: Vector,
+    /// From the first rolling axis to the last: the open finger's direction.
+    pub(crate) along: Vector,
+    /// The flexion axis, signed so that a positive angle moves the tip towards the palm normal.
+    pub(crate) flex_axis: Vector,
+    /// One per phalanx, proximal first.
+    pub(crate) segments: Vec<Segment>,
+}
+
+impl FingerLayout {
+    pub(crate) fn of(finger: &Finger) -> Self {
+        let axes: Vec<Vector> = finger.axes_mm.iter().map(|p| mm(*p)).collect();
+        let base = mm(finger.palm_joint_mm);
+        let joints = axes.len() / 2;
+        let along =
+            if axes.len() >= 2 { (axes[axes.len() - 1] - axes[0]).normalize() } else { Vector::Y };
+        // Flexion closes the hand: the tip moves towards the palm normal (+z) for a positive angle.
+        let mut flex_axis = v3(finger.flexion_axis).normalize();
+        if flex_axis.cross(along).z < 0.0 {
+            flex_axis = -flex_axis;
+        }
+        // Phalanx k runs from the distal axis of pair k-1 (or the palm joint) to the proximal
+        // axis of pair k; the distal phalanx reaches past its axis by its own length.
+        let mut segments: Vec<Segment> = Vec::new();
+        for k in 0..=joints {
+            let start = if k == 0 { base } else { axes[2 * k - 1] };
+            let end = if k < joints {
+                axes[2 * k]
+            } else {
+                // The rolling surfaces overlap the axis as the middle phalanges do:
+                // (length - gap) / 2.
+                let overhang = if k >= 2 {
+                    let prev = &segments[k - 1];
+                    let gap = (prev.end - prev.start).length();
+                    ((finger.phalanges[k - 1].length_mm as f32 * 0.001 - gap) * 0.5).max(0.0)
+                } else {
+                    0.008
+                };
+                start + along * (finger.phalanges[k].length_mm as f32 * 0.001 - 2.0 * overhang)
+            };
+            segments.push(Segment { start, end });
+        }
+        Self { base, along, flex_axis, segments }
+    }
+
+    /// A phalanx's axes as columns: y along it, x the flexion axis made square to it.
+    pub(crate) fn axes(&self, segment: &Segment) -> Matrix {
+        let dir = (segment.end - segment.start).normalize_or(self.along);
+        let x = (self.flex_axis - dir * self.flex_axis.dot(dir)).normalize_or(Vector::X);
+        Matrix::from_cols(x, dir, x.cross(dir))
+    }
 }
 
 fn add_finger(
@@ -232,36 +289,10 @@ fn add_finger(
     couplings: &mut Vec<(MultibodyJointHandle, MultibodyJointHandle)>,
 ) {
     let finger: &Finger = &config.fingers[finger_index];
+    let layout = FingerLayout::of(finger);
+    let (base, flex_axis, segments) = (layout.base, layout.flex_axis, &layout.segments);
+    let joints = segments.len() - 1;
     let axes: Vec<Vector> = finger.axes_mm.iter().map(|p| mm(*p)).collect();
-    let base = mm(finger.palm_joint_mm);
-    let joints = axes.len() / 2;
-    let along =
-        if axes.len() >= 2 { (axes[axes.len() - 1] - axes[0]).normalize() } else { Vector::Y };
-    // Flexion closes the hand: the tip moves towards the palm normal (+z) for a positive angle.
-    let mut flex_axis = v3(finger.flexion_axis).normalize();
-    if flex_axis.cross(along).z < 0.0 {
-        flex_axis = -flex_axis;
-    }
-    // Phalanx k runs from the distal axis of pair k-1 (or the palm joint) to the proximal axis
-    // of pair k; the distal phalanx reaches past its axis by its own length.
-    let mut segments = Vec::new();
-    for k in 0..=joints {
-        let start = if k == 0 { base } else { axes[2 * k - 1] };
-        let end = if k < joints {
-            axes[2 * k]
-        } else {
-            // The rolling surfaces overlap the axis as the middle phalanges do: (length - gap) / 2.
-            let overhang = if k >= 2 {
-                let prev = &segments[k - 1] as &Segment;
-                let gap = (prev.end - prev.start).length();
-                ((finger.phalanges[k - 1].length_mm as f32 * 0.001 - gap) * 0.5).max(0.0)
-            } else {
-                0.008
-            };
-            start + along * (finger.phalanges[k].length_mm as f32 * 0.001 - 2.0 * overhang)
-        };
-        segments.push(Segment { start, end });
-    }
     let flex_limit = (config.flexion.limit_deg as f32).to_radians();
     let mut rolling_joints = Vec::new();
     // Each finger is its own multibody, rooted at a fixed body that coincides with the palm:
@@ -277,9 +308,7 @@ fn add_finger(
             1 => LinkRole::FirstMiddle,
             _ => LinkRole::Other,
         };
-        let dir = (segment.end - segment.start).normalize_or(along);
-        let x = (flex_axis - dir * flex_axis.dot(dir)).normalize_or(Vector::X);
-        let rotation = Rotation::from_mat3(&Matrix::from_cols(x, dir, x.cross(dir)));
+        let rotation = Rotation::from_mat3(&layout.axes(segment));
         // Rounded edges (3 mm): a sharp box corner digs into the object and gives poor normals.
         let border = 0.003_f32;
         let shape = ColliderBuilder::round_cuboid(

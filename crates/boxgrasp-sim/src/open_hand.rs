@@ -8,6 +8,7 @@ use boxgrasp::hand::{HandBox, HandModel};
 use boxgrasp::math::{Mat3, Pose, Vec3};
 
 use crate::config::{Finger, SimulationConfig};
+use crate::hand_body::FingerLayout;
 
 /// The open hand's palm and phalanges of `hand` (names as the trial's links, e.g.
 /// `index_distal`), each a pose in the hand frame and half extents, metres.
@@ -35,46 +36,20 @@ fn mm(p: [f64; 3]) -> Vec3 {
     Vec3::from_array(p) * 0.001
 }
 
-/// One finger's phalanges, proximal first (see `hand_body::add_finger`, which places them the
-/// same way): phalanx k runs from the distal axis of rolling joint k-1 (or the palm joint) to
-/// the proximal axis of joint k; the distal phalanx reaches past its axis by its length less
-/// the rolling surfaces' overlap.
+/// One finger's phalanges, proximal first, placed by [`FingerLayout`] as the trial places them.
 fn finger_links(finger: &Finger) -> Vec<HandBox> {
-    let axes: Vec<Vec3> = finger.axes_mm.iter().map(|p| mm(*p)).collect();
-    let base = mm(finger.palm_joint_mm);
-    let joints = axes.len() / 2;
-    let along =
-        if axes.len() >= 2 { (axes[axes.len() - 1] - axes[0]).normalize() } else { Vec3::Y };
-    let mut flex_axis = Vec3::from_array(finger.flexion_axis).normalize();
-    if flex_axis.cross(along).z < 0.0 {
-        flex_axis = -flex_axis;
-    }
-    let mut segments: Vec<(Vec3, Vec3)> = Vec::new();
-    for k in 0..=joints {
-        let start = if k == 0 { base } else { axes[2 * k - 1] };
-        let end = if k < joints {
-            axes[2 * k]
-        } else {
-            let overhang = if k >= 2 {
-                let (s, e) = segments[k - 1];
-                ((finger.phalanges[k - 1].length_mm * 0.001 - (e - s).length()) * 0.5).max(0.0)
-            } else {
-                0.008
-            };
-            start + along * (finger.phalanges[k].length_mm * 0.001 - 2.0 * overhang)
-        };
-        segments.push((start, end));
-    }
-    segments
+    let layout = FingerLayout::of(finger);
+    let f64s = |v: rapier3d::math::Vector| Vec3::new(v.x.into(), v.y.into(), v.z.into());
+    layout
+        .segments
         .iter()
         .zip(&finger.phalanges)
-        .map(|((start, end), phalanx)| {
-            let dir = (*end - *start).try_normalize().unwrap_or(along);
-            let x = (flex_axis - dir * flex_axis.dot(dir)).try_normalize().unwrap_or(Vec3::X);
-            let rotation = Mat3::from_cols(x, dir, x.cross(dir));
+        .map(|(segment, phalanx)| {
+            let axes = layout.axes(segment);
+            let rotation = Mat3::from_cols(f64s(axes.x_axis), f64s(axes.y_axis), f64s(axes.z_axis));
             HandBox {
                 name: format!("{}_{}", finger.name, phalanx.name),
-                hand_from_box: Pose::from_axes(rotation, (*start + *end) * 0.5),
+                hand_from_box: Pose::from_axes(rotation, f64s(segment.start + segment.end) * 0.5),
                 half_extents: Vec3::new(phalanx.width_mm, phalanx.length_mm, phalanx.thickness_mm)
                     * 0.0005,
             }
