@@ -194,7 +194,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 })
                 .with_context(|| format!("refining mvbb grasps of {source}"))?;
                 let wrist = scene.config.wrist.mode;
-                let results: Vec<_> = refined.rounds.iter().map(|(_, r)| r.clone()).collect();
+                let results: Vec<&[_]> = refined.rounds.iter().map(|(_, r)| &r[..]).collect();
                 refinement.extend(refinement_rows(
                     (name, wrist),
                     &results,
@@ -207,7 +207,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     super::report::wrote(&path)?;
                 }
                 let body = (scene.object.kind, scene.object.mass_kg);
-                let mut rows = rows_of(name, source, body, method, &results[0], &criteria);
+                let mut rows = rows_of(name, source, body, method, results[0], &criteria);
                 rows.iter_mut().for_each(|r| r.wrist = wrist);
                 rows
             } else {

@@ -30,6 +30,15 @@ impl RoundRate {
             success_rate: tally.success_rate(),
         }
     }
+
+    /// The rate of several sets together.
+    fn sum(rates: &[RoundRate]) -> Self {
+        let (poses, successes, invalid) = rates
+            .iter()
+            .fold((0, 0, 0), |(p, s, i), r| (p + r.poses, s + r.successes, i + r.invalid));
+        let tally = Tally { poses, successes, invalid, ejected_successes: 0 };
+        Self { poses, successes, invalid, success_rate: tally.success_rate() }
+    }
 }
 
 /// One object and criterion of `evaluate --rounds`.
@@ -56,21 +65,24 @@ pub struct RefinementRow {
 /// same budget.
 pub fn refinement_rows(
     (object, wrist): (&str, WristMode),
-    rounds: &[Vec<TrialResult>],
+    rounds: &[&[TrialResult]],
     one_round: &[TrialResult],
     criteria: &[SuccessCriterion],
 ) -> Vec<RefinementRow> {
-    let all: Vec<TrialResult> = rounds.iter().flatten().cloned().collect();
     criteria
         .iter()
-        .map(|&criterion| RefinementRow {
-            object: object.to_string(),
-            wrist,
-            criterion,
-            fitted_to: criteria[0],
-            rounds: rounds.iter().map(|r| RoundRate::of(r, criterion)).collect(),
-            all_rounds: RoundRate::of(&all, criterion),
-            one_round: RoundRate::of(one_round, criterion),
+        .map(|&criterion| {
+            let per_round: Vec<RoundRate> =
+                rounds.iter().map(|r| RoundRate::of(r, criterion)).collect();
+            RefinementRow {
+                object: object.to_string(),
+                wrist,
+                criterion,
+                fitted_to: criteria[0],
+                all_rounds: RoundRate::sum(&per_round),
+                rounds: per_round,
+                one_round: RoundRate::of(one_round, criterion),
+            }
         })
         .collect()
 }

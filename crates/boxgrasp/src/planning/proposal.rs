@@ -83,9 +83,9 @@ impl Proposal {
             .iter()
             .enumerate()
             .filter_map(|(i, node_id)| {
-                let history = self.boxes.get(&(*node_id)?).cloned().unwrap_or_default();
-                let held = history.successes.len();
-                Some((i, 1.0 + held as f64, 1.0 + history.trials.saturating_sub(held) as f64))
+                let (held, trials) =
+                    self.boxes.get(&(*node_id)?).map_or((0, 0), |h| (h.successes.len(), h.trials));
+                Some((i, 1.0 + held as f64, 1.0 + trials.saturating_sub(held) as f64))
             })
             .collect();
         let mut out = vec![0; boxes.len()];
@@ -122,13 +122,18 @@ impl Proposal {
 
     /// The sampler of box `node_id` over `range` and `|alpha_t| <= max_alpha_rad`: uniform when
     /// the box has had no success.
-    pub(crate) fn sampler(&self, node_id: usize, range: &XRange, max_alpha_rad: f64) -> Sampler {
-        let bounds = Bounds { x_m: (range.min_m, range.max_m), alpha_rad: max_alpha_rad };
+    pub(crate) fn sampler(
+        &self,
+        node_id: usize,
+        range: &XRange,
+        max_alpha_rad: f64,
+    ) -> Sampler<'_> {
+        let bounds = Bounds::of(range, max_alpha_rad);
         match self.boxes.get(&node_id) {
             Some(history) if !history.successes.is_empty() => Sampler::Kernel {
                 bounds,
                 bandwidth: bandwidth(&history.successes, &bounds),
-                centers: history.successes.clone(),
+                centers: &history.successes,
             },
             _ => Sampler::Uniform(bounds),
         }
@@ -143,6 +148,10 @@ pub(crate) struct Bounds {
 }
 
 impl Bounds {
+    fn of(range: &XRange, max_alpha_rad: f64) -> Self {
+        Self { x_m: (range.min_m, range.max_m), alpha_rad: max_alpha_rad }
+    }
+
     fn contains(&self, (x, alpha): (f64, f64)) -> bool {
         (self.x_m.0..=self.x_m.1).contains(&x) && alpha.abs() <= self.alpha_rad
     }
@@ -162,20 +171,20 @@ impl Bounds {
 
 /// How one box's `(x_t_m, alpha_t_rad)` are drawn.
 #[derive(Clone, Debug, PartialEq)]
-pub(crate) enum Sampler {
+pub(crate) enum Sampler<'a> {
     Uniform(Bounds),
     /// A Gaussian kernel on each earlier success, mixed with the uniform draw
     /// ([`UNIFORM_SHARE`]), truncated to the bounds.
     Kernel {
         bounds: Bounds,
         bandwidth: (f64, f64),
-        centers: Vec<(f64, f64)>,
+        centers: &'a [(f64, f64)],
     },
 }
 
-impl Sampler {
-    pub(crate) fn uniform(range: &XRange, max_alpha_rad: f64) -> Sampler {
-        Sampler::Uniform(Bounds { x_m: (range.min_m, range.max_m), alpha_rad: max_alpha_rad })
+impl Sampler<'_> {
+    pub(crate) fn uniform(range: &XRange, max_alpha_rad: f64) -> Sampler<'static> {
+        Sampler::Uniform(Bounds::of(range, max_alpha_rad))
     }
 
     pub(crate) fn draw(&self, rng: &mut ChaCha8Rng) -> (f64, f64) {
@@ -205,18 +214,18 @@ impl Sampler {
 /// few successes neither collapses onto them nor spreads over the whole range.
 fn bandwidth(successes: &[(f64, f64)], bounds: &Bounds) -> (f64, f64) {
     let n = successes.len() as f64;
-    let spread = |values: &mut dyn Iterator<Item = f64>| {
-        let v: Vec<f64> = values.collect();
-        let mean = v.iter().sum::<f64>() / n;
-        (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n).sqrt()
+    let spread = |value: fn(&(f64, f64)) -> f64| {
+        let mean = successes.iter().map(value).sum::<f64>() / n;
+        (successes.iter().map(|s| (value(s) - mean).powi(2)).sum::<f64>() / n).sqrt()
     };
-    let sigma_x = spread(&mut successes.iter().map(|s| s.0));
-    let sigma_a = spread(&mut successes.iter().map(|s| s.1));
     let scott = n.powf(-1.0 / 6.0);
     let within = |sigma: f64, width: f64| {
         (sigma * scott).clamp(MIN_BANDWIDTH_SHARE * width, MAX_BANDWIDTH_SHARE * width)
     };
-    (within(sigma_x, bounds.x_m.1 - bounds.x_m.0), within(sigma_a, 2.0 * bounds.alpha_rad))
+    (
+        within(spread(|s| s.0), bounds.x_m.1 - bounds.x_m.0),
+        within(spread(|s| s.1), 2.0 * bounds.alpha_rad),
+    )
 }
 
 /// A draw of Beta(a, b), as X / (X + Y) of two Gamma draws.
