@@ -2,6 +2,7 @@
 `boxgrasp batch` on a local Ray (skipped, saying why, where Ray is not installed)."""
 
 import json
+import os
 import subprocess
 
 import numpy as np
@@ -51,6 +52,9 @@ def test_ray_tasks_give_the_labels_of_the_command_line(cli, tmp_path):
     try:
         import ray
     except ImportError as e:
+        # CI installs Ray (the README's optional line) and sets this, so a broken install fails.
+        if os.environ.get("BOXGRASP_REQUIRE_RAY"):
+            raise
         pytest.skip(f"ray is not installed ({e}); `pip install ray` to run this test")
     import boxgrasp.ray
 
