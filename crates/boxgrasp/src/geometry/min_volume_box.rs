@@ -47,6 +47,12 @@ pub struct MinVolumeSearch {
     pub coarse_grid_columns: usize,
     /// Columns per side of the grids of the polish (axes of the coarse box).
     pub grid_columns: usize,
+    /// Clouds over this size are polished on grids of `fine_grid_columns` instead: the hull
+    /// of a coarse grid's extremes misses a large cloud's near the box's edges, so the polish
+    /// optimised a slightly wrong volume (0.18% on 100k samples of a PaCMan mug).
+    pub fine_grid_points: usize,
+    /// Columns per side of the polish grids of clouds over `fine_grid_points`.
+    pub fine_grid_columns: usize,
     /// Facet normals are binned on a cube map with this many bins per face side; the largest
     /// facet of each bin is tried first.
     pub direction_bins: usize,
@@ -68,6 +74,8 @@ impl Default for MinVolumeSearch {
             exact_hull_points: 4096,
             coarse_grid_columns: 16,
             grid_columns: 32,
+            fine_grid_points: 50_000,
+            fine_grid_columns: 64,
             direction_bins: 8,
             refined_bins: 0,
             initial_step_rad: 0.02,
@@ -107,8 +115,12 @@ fn search_min_volume_box(points: &[Vec3], search: &MinVolumeSearch) -> Option<Or
     if reduced {
         // The grid keeps the extremes along its own axes best: reduce again in the frame found,
         // and polish the box on that reduction.
-        let sample =
-            normalise(&hull_candidates(points, reference, axes, search.grid_columns, search));
+        let columns = if points.len() > search.fine_grid_points {
+            search.fine_grid_columns
+        } else {
+            search.grid_columns
+        };
+        let sample = normalise(&hull_candidates(points, reference, axes, columns, search));
         if let Some(hull) = convex_hull_fast(&sample) {
             axes = HullShadow::new(&hull.vertices, &hull.triangles).polish(axes, search);
         }

@@ -10,6 +10,13 @@ use crate::math::{Real, Vec3};
 /// A point is outside a facet when it is farther than this above its plane (the points are
 /// normalised to a unit box first).
 const OUTSIDE: Real = 1e-9;
+/// The finished hull may be concave by this much at an edge (unit box) and still count as
+/// convex. A point within [`OUTSIDE`] of a large facet, taken as not seeing it, leaves an edge
+/// concave by that distance times how much farther the facet reaches than the point: beside
+/// exactly flat faces of many points (CAD exports, the built-ins) 1e-8 to 2e-5. A broken
+/// construction (a flipped facet) is off by the facet's own size; this is 10 um on a 10 cm object,
+/// and the min-volume fit grows its box to every input point anyway.
+const CONCAVE: Real = 1e-4;
 /// A new facet whose doubled area is below this is a sliver: give up.
 const SLIVER: Real = 1e-14;
 const NONE: u32 = u32::MAX;
@@ -82,16 +89,22 @@ pub(crate) fn quickhull(points: &[Vec3]) -> Option<(Vec<u32>, Vec<[u32; 3]>)> {
         }
         let eye = facets[f].farthest;
         let eye_point = points[eye as usize];
-        find_horizon(&mut facets, f as u32, eye, eye_point, &mut visible, &mut horizon)?;
-        // The horizon must be one simple loop: each edge starts where the previous one ended,
-        // and no vertex is passed twice.
-        let closes = horizon.len() >= 3
-            && (0..horizon.len()).all(|i| horizon[i].1 == horizon[(i + 1) % horizon.len()].0);
-        loop_starts.clear();
-        loop_starts.extend(horizon.iter().map(|h| h.0));
-        loop_starts.sort_unstable();
-        loop_starts.dedup();
-        if !closes || loop_starts.len() != horizon.len() {
+        // The horizon must be one simple loop. Where the eye is within `OUTSIDE` of a facet
+        // among those it sees (exactly flat faces), that facet can make a hole or a pinch in
+        // the seen region: then the facets it is nearly level with are taken as seen too, the
+        // dent that leaves bounded by `CONCAVE` at the end.
+        let mut simple = false;
+        for sees in [OUTSIDE, -OUTSIDE, -1e-7, -1e-6] {
+            for &g in &visible {
+                facets[g as usize].seen_by = NONE;
+            }
+            find_horizon(&mut facets, f as u32, eye, eye_point, sees, &mut visible, &mut horizon)?;
+            if is_simple_loop(&horizon, &mut loop_starts) {
+                simple = true;
+                break;
+            }
+        }
+        if !simple {
             return None;
         }
         // The cone of new facets over the horizon, each joined to its outer facet and to its
@@ -141,7 +154,7 @@ pub(crate) fn quickhull(points: &[Vec3]) -> Option<(Vec<u32>, Vec<[u32; 3]>)> {
                 return None;
             }
             let far = other.vertices.iter().find(|v| !facet.vertices.contains(v))?;
-            if facet.distance(points[*far as usize]) > 10.0 * OUTSIDE {
+            if facet.distance(points[*far as usize]) > CONCAVE {
                 return None;
             }
         }
@@ -155,6 +168,18 @@ pub(crate) fn quickhull(points: &[Vec3]) -> Option<(Vec<u32>, Vec<[u32; 3]>)> {
     }
     let triangles = triangles.into_iter().map(|t| t.map(|v| new_index[v as usize])).collect();
     Some((used, triangles))
+}
+
+/// Whether the horizon is one simple loop: each edge starts where the previous one ended, and
+/// no vertex is passed twice.
+fn is_simple_loop(horizon: &[(u32, u32, u32)], starts: &mut Vec<u32>) -> bool {
+    let closes = horizon.len() >= 3
+        && (0..horizon.len()).all(|i| horizon[i].1 == horizon[(i + 1) % horizon.len()].0);
+    starts.clear();
+    starts.extend(horizon.iter().map(|h| h.0));
+    starts.sort_unstable();
+    starts.dedup();
+    closes && starts.len() == horizon.len()
 }
 
 /// The edge `k` of a facet, as (from, to).
@@ -193,14 +218,16 @@ fn add_outside(facet: &mut Facet, next_outside: &mut [u32], p: u32, distance: Re
     }
 }
 
-/// The facets `eye` sees, starting from `start` (which it sees), and the horizon: the edges
-/// between a seen and an unseen facet, in order around the seen region, each with its unseen
-/// facet. A depth-first walk that turns the same way at every facet (Lloyd's).
+/// The facets `eye` sees (it is more than `sees` above them), starting from `start` (which it
+/// sees), and the horizon: the edges between a seen and an unseen facet, in order around the
+/// seen region, each with its unseen facet. A depth-first walk that turns the same way at every
+/// facet (Lloyd's).
 fn find_horizon(
     facets: &mut [Facet],
     start: u32,
     eye: u32,
     eye_point: Vec3,
+    sees: Real,
     visible: &mut Vec<u32>,
     horizon: &mut Vec<(u32, u32, u32)>,
 ) -> Option<()> {
@@ -226,7 +253,7 @@ fn find_horizon(
         if neighbour.seen_by == eye {
             continue;
         }
-        if neighbour.distance(eye_point) > OUTSIDE {
+        if neighbour.distance(eye_point) > sees {
             facets[g as usize].seen_by = eye;
             visible.push(g);
             // Enter g across the edge it shares with f, then look across its other two edges.
@@ -294,6 +321,57 @@ fn initial_simplex(points: &[Vec3]) -> Option<[u32; 4]> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A pot's points as CAD gives them: a base disk exactly on one plane, a wall, a solid
+    /// handle. With the concavity allowed at 1e-8 the construction gave up on it (edges beside
+    /// the base concave by 1e-8 to 5e-8) and parry's hull, the fallback, held 7x the cloud's
+    /// memory on a 300k-point pot.
+    #[test]
+    fn hull_of_an_exactly_flat_base() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let mut points = Vec::new();
+        for _ in 0..20_000 {
+            let angle: f64 = rng.random_range(0.0..std::f64::consts::TAU);
+            let (r, z) = if rng.random_bool(0.7) {
+                (0.1, rng.random_range(0.0..0.12))
+            } else {
+                (0.1 * rng.random::<f64>().sqrt(), 0.0)
+            };
+            points.push(Vec3::new(r * angle.cos(), r * angle.sin(), z));
+        }
+        for _ in 0..4000 {
+            let (x, y, z) = (
+                rng.random_range(0.1..0.26),
+                rng.random_range(-0.0125..0.0125),
+                rng.random_range(0.05..0.07),
+            );
+            points.push(Vec3::new(x, y, z));
+        }
+        let points: Vec<Vec3> =
+            points.iter().map(|p| (*p - Vec3::new(0.08, 0.0, 0.06)) / 0.36).collect();
+        let (indices, triangles) = quickhull(&points).expect("a hull");
+        let vertices: Vec<Vec3> = indices.iter().map(|&i| points[i as usize]).collect();
+        let volume = |vertices: &[Vec3], triangles: &[[u32; 3]]| -> f64 {
+            triangles
+                .iter()
+                .map(|t| {
+                    let [a, b, c] = t.map(|i| vertices[i as usize]);
+                    a.dot(b.cross(c)) / 6.0
+                })
+                .sum()
+        };
+        let (parry_vertices, parry_triangles) =
+            parry3d_f64::transformation::try_convex_hull(&points).unwrap();
+        let expected = volume(&parry_vertices, &parry_triangles);
+        let found = volume(&vertices, &triangles);
+        assert!((found - expected).abs() <= 1e-6 * expected, "{found} against parry's {expected}");
+        for t in &triangles {
+            let [a, b, c] = t.map(|i| vertices[i as usize]);
+            let normal = (b - a).cross(c - a).normalize_or_zero();
+            assert!(points.iter().all(|p| normal.dot(*p - a) <= CONCAVE), "a point outside");
+        }
+    }
 
     #[test]
     fn cube_with_inner_points() {
