@@ -50,7 +50,23 @@ enum Command {
     Man(commands::man::Args),
 }
 
+/// Heap blocks of 1 MB and more (clouds, the decomposition's copies of a node's points) are
+/// taken from and given back to the system directly. glibc's own threshold rises with every such
+/// block freed, up to 32 MB, and then keeps the freed clouds in its heap: a 1M-point `decompose`
+/// peaked at 3.7x its points' bytes in RSS for 2.6x in live heap (BENCHMARKS.md).
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+fn release_large_blocks_to_the_system() {
+    // SAFETY: mallopt sets one allocator parameter; no other thread exists yet.
+    unsafe {
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 1 << 20);
+    }
+}
+
+#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+fn release_large_blocks_to_the_system() {}
+
 fn main() -> std::process::ExitCode {
+    release_large_blocks_to_the_system();
     let args: Vec<std::ffi::OsString> = std::env::args_os().collect();
     commands::help::warn_renamed_flags(&args);
     let matches = commands::help::decorate(Cli::command()).get_matches_from(&args);
