@@ -13,6 +13,7 @@ pub mod merge;
 pub mod moveit_args;
 pub mod object;
 pub mod plan;
+pub mod refine_args;
 pub mod render;
 pub mod report;
 pub mod scene;

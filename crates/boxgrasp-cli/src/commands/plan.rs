@@ -12,6 +12,7 @@ use boxgrasp::planning::{self, Method, Plan, PlanParams, Rejection};
 use super::decomposition_args::{BoxOrderArg, DecompositionArgs, parse_box_order};
 use super::moveit_args::MoveitArgs;
 use super::object::ObjectArgs;
+use super::refine_args::{RefineArgs, check_same_boxes};
 
 /// Options of `boxgrasp plan`.
 #[derive(clap::Args)]
@@ -29,6 +30,8 @@ pub struct Args {
     pub scene: Option<PathBuf>,
     #[command(flatten)]
     pub moveit: MoveitArgs,
+    #[command(flatten)]
+    pub refine: RefineArgs,
 }
 
 /// The planning options, shared by `plan` and `batch`.
@@ -110,10 +113,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     ));
     let loaded = args.object.load()?;
     let object = &loaded.object;
-    let params = args.planning.params();
+    let rounds = args.refine.read(object)?;
+    let params = PlanParams { proposal: args.refine.proposal(&rounds)?, ..args.planning.params() };
     let plan = planning::plan(object, &hand, &params)
         .with_context(|| format!("planning grasps of {}", object.source))?;
     let file = boxgrasp::output::PlanFile::with_moveit(object, &hand, &params, &plan, &frames);
+    check_same_boxes(&rounds, &file)?;
     if let Some(path) = &args.scene {
         let scene = boxgrasp_render::Scene::from_plan(object, &plan, &hand);
         boxgrasp_render::write_scene_glb(path, &scene)?;

@@ -129,3 +129,68 @@ fn a_write_that_fails_midway_keeps_the_old_file_and_leaves_no_temporary_file() {
     assert_eq!(left, vec![std::ffi::OsString::from("plan.json")], "no temporary file");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `plan --refine`: a round of trials read back from a grasps file with outcomes draws the next
+/// round's poses (issue 17); the same files give the same plan, and bad rounds are refused.
+#[test]
+fn refine_draws_the_next_round_from_a_simulated_grasps_file() {
+    let first = temp_path("refine-1");
+    let (first_s, dir) = (first.to_str().unwrap(), first.parent().unwrap().to_path_buf());
+    let small = ["--boxes", "2", "--per-box", "4"];
+    let output = boxgrasp(&[&["plan", "builtin:mug", "--out", first_s][..], &small].concat());
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let message = error_of(&[&["plan", "builtin:mug", "--refine", first_s][..], &small].concat());
+    assert!(message.contains("--update-grasps"), "{message}");
+
+    let o = boxgrasp(&[
+        "simulate",
+        "builtin:mug",
+        "--grasps",
+        first_s,
+        "--success-criterion",
+        "authors",
+        "--update-grasps",
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let refined = |name: &str| {
+        let out = dir.join(name);
+        let o = boxgrasp(
+            &[
+                &["plan", "builtin:mug", "--refine", first_s, "--out", out.to_str().unwrap()][..],
+                &small,
+            ]
+            .concat(),
+        );
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        std::fs::read(out).unwrap()
+    };
+    let second = refined("refine-2.json");
+    assert_eq!(second, refined("refine-2-again.json"), "the same rounds, the same plan");
+    let json: serde_json::Value = serde_json::from_slice(&second).unwrap();
+    let poses = |json: &serde_json::Value| -> Vec<(f64, f64)> {
+        json["grasps"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|g| (g["x_t_m"].as_f64().unwrap(), g["alpha_t_rad"].as_f64().unwrap()))
+            .collect()
+    };
+    let round_one: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&first).unwrap()).unwrap();
+    assert!(!poses(&json).is_empty());
+    assert!(
+        poses(&json).iter().all(|p| !poses(&round_one).contains(p)),
+        "the refined round draws new poses"
+    );
+
+    let message = error_of(
+        &[&["plan", "builtin:mug", "--refine", first_s, "--success-criterion", "lift"][..], &small]
+            .concat(),
+    );
+    assert!(message.contains("was not simulated under `lift`"), "{message}");
+    let message = error_of(&["plan", "builtin:pot", "--refine", first_s]);
+    assert!(message.contains("another object"), "{message}");
+    let o = boxgrasp(&["plan", "builtin:mug", "--success-criterion", "authors"]);
+    assert_eq!(o.status.code(), Some(2), "--success-criterion needs --refine");
+}

@@ -20,7 +20,7 @@ pub use planner::{
     BoxReport, Grasp, MAX_BOXES, MAX_OBJECT_SIZE_M, MAX_PER_BOX, Method, Plan, PlanParams, plan,
     plan_in_seen_space, plan_on_decomposition,
 };
-pub use proposal::{BoxHistory, Proposal, UNIFORM_SHARE};
+pub use proposal::{BoxHistory, BoxTrial, Proposal, UNIFORM_SHARE};
 pub use rejection::Rejection;
 pub use surface::{mesh_vertex_normals, surface_poses};
 pub use variations::{BoxDraws, SWEEP_STEP_M, XRange, collision_free_x_range, draw_poses};

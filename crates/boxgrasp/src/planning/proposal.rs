@@ -25,6 +25,19 @@ const MIN_BANDWIDTH_SHARE: f64 = 0.05;
 /// The widest kernel, as a share of the range.
 const MAX_BANDWIDTH_SHARE: f64 = 0.25;
 
+/// One trial of a pose on a box, as the proposal learns from it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BoxTrial {
+    /// The box's decomposition node.
+    pub node_id: usize,
+    /// The pose's translation along the hand's x from the aligned pose, metres.
+    pub x_t_m: f64,
+    /// The pose's rotation about the hand's x from the aligned pose, radians.
+    pub alpha_t_rad: f64,
+    /// Whether the hand held the object.
+    pub held: bool,
+}
+
 /// What earlier rounds found on one box.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct BoxHistory {
@@ -55,14 +68,20 @@ impl Proposal {
     /// When `held` and the plan's grasps differ in length (a caller's bug).
     pub fn add_round(&mut self, plan: &Plan, held: &[bool]) {
         assert_eq!(plan.grasps.len(), held.len(), "one outcome per grasp");
-        for (grasp, &held) in plan.grasps.iter().zip(held) {
-            let Some(node_id) = grasp.box_id.map(|b| plan.box_reports[b].node_id) else {
-                continue;
-            };
-            let history = self.boxes.entry(node_id).or_default();
+        let trials = plan.grasps.iter().zip(held).filter_map(|(grasp, &held)| {
+            let node_id = plan.box_reports[grasp.box_id?].node_id;
+            Some(BoxTrial { node_id, x_t_m: grasp.x_t_m, alpha_t_rad: grasp.alpha_t_rad, held })
+        });
+        self.add_trials(trials);
+    }
+
+    /// Add one round given as its trials (a grasps file read back, `plan --refine`).
+    pub fn add_trials(&mut self, trials: impl IntoIterator<Item = BoxTrial>) {
+        for trial in trials {
+            let history = self.boxes.entry(trial.node_id).or_default();
             history.trials += 1;
-            if held {
-                history.successes.push((grasp.x_t_m, grasp.alpha_t_rad));
+            if trial.held {
+                history.successes.push((trial.x_t_m, trial.alpha_t_rad));
             }
         }
         self.rounds += 1;
