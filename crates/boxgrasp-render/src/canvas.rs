@@ -23,13 +23,8 @@ pub(crate) trait Picture {
     ) -> Result<()>;
 }
 
-/// Draw `picture` into the bytes of a `format` file.
-pub(crate) fn render<P: Picture>(picture: &P, format: ImageFormat) -> Result<Vec<u8>> {
-    render_at(picture, format, None)
-}
-
-/// [`render`], saying the resolution `dpi` in the file when given: a PNG pHYs chunk, an SVG
-/// size in millimetres (its viewBox stays in pixels).
+/// Draw `picture` into the bytes of a `format` file, saying the resolution `dpi` in the file
+/// when given: a PNG pHYs chunk, an SVG size in millimetres (its viewBox stays in pixels).
 pub(crate) fn render_at<P: Picture>(
     picture: &P,
     format: ImageFormat,

@@ -90,6 +90,7 @@ pub(crate) struct Scale {
 }
 
 impl Scale {
+    #[cfg(test)]
     pub const ONE: Scale = Scale { line: 1.0, text: 1.0 };
 
     /// A length of lines or margins, at least one pixel.

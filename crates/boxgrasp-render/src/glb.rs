@@ -116,6 +116,14 @@ fn check_finite_scene(scene: &Scene) -> Result<()> {
         }
     }
     for pose in &scene.poses {
+        for hand_box in pose.hand_boxes.iter().flatten() {
+            if !box_corners(&hand_box.hand_from_box, hand_box.half_extents)
+                .iter()
+                .all(|c| f32_finite(*c))
+            {
+                return fail(format!("hand box `{}` of pose {}", hand_box.name, pose.id));
+            }
+        }
         let pose_in_file = pose.object_from_hand.translation - origin;
         if !(f32_finite(pose_in_file)
             && quat_xyzw(pose.object_from_hand.rotation).iter().all(|c| c.is_finite()))
@@ -181,7 +189,20 @@ fn build_glb(scene: &Scene) -> Vec<u8> {
                     "outcome": pose.outcome.map(outcome_name),
                 },
             });
-            if !corners.is_empty() {
+            if let Some(own) = &pose.hand_boxes {
+                // A closed hand: a mesh of its own.
+                let corners: Vec<Vec3> = own
+                    .iter()
+                    .flat_map(|b| box_corners(&b.hand_from_box, b.half_extents))
+                    .collect();
+                if !corners.is_empty() {
+                    let name = format!("hand_closed_{}", pose.id);
+                    let material = gltf.material(&name, style::outcome_color(pose.outcome));
+                    let indices = edge_indices(own.len());
+                    let mesh = gltf.mesh(&name, &corners, Some(&indices), MODE_LINES, material);
+                    node["mesh"] = json!(mesh);
+                }
+            } else if !corners.is_empty() {
                 let mesh = match hand_meshes.iter().find(|(o, _)| *o == pose.outcome) {
                     Some((_, mesh)) => *mesh,
                     None => {

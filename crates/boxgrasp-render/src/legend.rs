@@ -78,26 +78,13 @@ fn layout(items: &[LegendItem], width_px: u32, scale: &Scale) -> Vec<Placed> {
         .collect()
 }
 
-/// The height a strip `width_px` wide needs for `items`.
-pub(crate) fn height_px(items: &[LegendItem], width_px: u32) -> u32 {
-    height_px_scaled(items, width_px, &Scale::ONE)
-}
-
-/// [`height_px`] at `scale`.
+/// The height a strip `width_px` wide needs for `items` at `scale`.
 pub(crate) fn height_px_scaled(items: &[LegendItem], width_px: u32, scale: &Scale) -> u32 {
     let rows = layout(items, width_px, scale).last().map_or(0, |p| p.row + 1);
     (rows * scale.text_px(ROW_PX) + 2 * scale.text_px(PAD_PX)) as u32
 }
 
-/// Draw `items` on `area` (as wide as given to [`height_px`]).
-pub(crate) fn draw<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    items: &[LegendItem],
-) -> Result<()> {
-    draw_scaled(area, items, &Scale::ONE)
-}
-
-/// [`draw`] at `scale` (as given to [`height_px_scaled`]).
+/// Draw `items` on `area` at `scale` (as wide and at the scale given to [`height_px_scaled`]).
 pub(crate) fn draw_scaled<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     items: &[LegendItem],

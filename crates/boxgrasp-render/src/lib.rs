@@ -49,5 +49,7 @@ pub use format::{ImageFormat, OutputFormat};
 pub use glb::{check_scene_path, scene_glb_bytes, write_scene_glb};
 pub use outcomes::{Outcome, PoseOutcomes};
 pub use scene::{Scene, SceneBox, ScenePose};
-pub use success_map::{SuccessSample, render_success_map, write_success_map};
+pub use success_map::{
+    SuccessSample, render_success_map, render_success_map_with, write_success_map,
+};
 pub use view::{Projection, View};

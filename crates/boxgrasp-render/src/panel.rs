@@ -52,7 +52,7 @@ pub(crate) fn half_span_mm(scene: &Scene, views: &[View]) -> f64 {
                 .fold(all_half, f64::max);
         }
         for pose in &scene.poses {
-            for hand_box in &scene.hand_boxes {
+            for hand_box in scene.pose_boxes(pose) {
                 let corners = hand_box_corners(&pose.object_from_hand, hand_box);
                 all_half = corners.into_iter().map(reach).fold(all_half, f64::max);
             }
@@ -143,7 +143,7 @@ pub(crate) fn draw<DB: DrawingBackend>(
     poses.sort_by_key(|p| std::cmp::Reverse(p.outcome));
     for pose in poses {
         let style = style::hand_line(style::outcome_color(pose.outcome)).stroke_width(scale.px(1));
-        for hand_box in &scene.hand_boxes {
+        for hand_box in scene.pose_boxes(pose) {
             let corners = hand_box_corners(&pose.object_from_hand, hand_box);
             draw_segments(&mut chart, edges(&corners), &projection, &x, &y, style)?;
         }

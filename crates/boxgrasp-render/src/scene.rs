@@ -36,6 +36,9 @@ pub struct ScenePose {
     pub object_from_hand: Pose,
     /// The trial outcome, when results were given.
     pub outcome: Option<Outcome>,
+    /// The boxes this pose draws instead of the scene's [`Scene::hand_boxes`], hand frame: the
+    /// hand as a trial left it (closed), when the results say.
+    pub hand_boxes: Option<Vec<HandBox>>,
 }
 
 /// Everything a figure or a scene file shows, in the object frame, metres.
@@ -51,7 +54,8 @@ pub struct Scene {
     pub boxes: Vec<SceneBox>,
     /// The hand's name, for the legend.
     pub hand_name: String,
-    /// The open hand's collision boxes in the hand frame: what each pose draws.
+    /// The open hand's boxes in the hand frame (collision boxes or links): what each pose
+    /// draws unless it has its own.
     pub hand_boxes: Vec<HandBox>,
     /// The hand poses to draw, each as the hand's boxes placed at the pose.
     pub poses: Vec<ScenePose>,
@@ -112,6 +116,7 @@ impl Scene {
                 box_id: g.box_id,
                 object_from_hand: g.object_from_hand,
                 outcome: None,
+                hand_boxes: None,
             })
             .collect();
         scene.select_boxes_with_poses();
@@ -213,6 +218,11 @@ impl Scene {
         Ok(())
     }
 
+    /// The boxes `pose` is drawn with: its own (a closed hand) or the scene's.
+    pub fn pose_boxes<'a>(&'a self, pose: &'a ScenePose) -> &'a [HandBox] {
+        pose.hand_boxes.as_deref().unwrap_or(&self.hand_boxes)
+    }
+
     /// Centre of the points' axis-aligned bounds (the origin of every view); zero when empty.
     pub fn center(&self) -> Vec3 {
         let Some(first) = self.points.first() else { return Vec3::ZERO };
@@ -234,5 +244,6 @@ fn scene_pose(record: &GraspRecord) -> Result<ScenePose> {
         box_id: record.box_id,
         object_from_hand: record.object_from_hand()?,
         outcome: None,
+        hand_boxes: None,
     })
 }

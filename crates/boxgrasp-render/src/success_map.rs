@@ -10,6 +10,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::error::{Error, Result, draw_error};
+use crate::figure_options::{FigureOptions, Scale};
 use crate::format::ImageFormat;
 use crate::legend::{self, LegendItem, Swatch};
 use crate::plot_math::label_decimals;
@@ -47,7 +48,24 @@ pub fn render_success_map(
     samples: &[SuccessSample],
     format: ImageFormat,
 ) -> Result<Vec<u8>> {
-    canvas::render(&SuccessMap::new(title, samples)?, format)
+    render_success_map_with(title, samples, format, &FigureOptions::default())
+}
+
+/// [`render_success_map`] at the width, resolution and text size of `options` (as the scene
+/// figures take them: `--width`, `--dpi`, `--font-scale`). The panels keep the layout's shape:
+/// a given width scales their height with it.
+///
+/// # Errors
+/// As [`render_success_map`]; also options that [`FigureOptions::check`] refuses, or a width
+/// too narrow to plot each panel.
+pub fn render_success_map_with(
+    title: &str,
+    samples: &[SuccessSample],
+    format: ImageFormat,
+    options: &FigureOptions,
+) -> Result<Vec<u8>> {
+    options.check()?;
+    canvas::render_at(&SuccessMap::new(title, samples, options)?, format, options.dpi)
 }
 
 /// Write the success map of `samples` to `path` (`.png` or `.svg`), whole or not at all.
@@ -74,6 +92,8 @@ const MIN_WIDTH_PX: u32 = 800;
 const TITLE_PX: u32 = 40;
 const MAX_COLUMNS: usize = 3;
 const LABELS: usize = 7;
+/// The narrowest plot a panel keeps besides its labels and margins, design pixels.
+const MIN_PLOT_PX: u32 = 120;
 
 struct SuccessMap<'a> {
     title: &'a str,
@@ -85,10 +105,15 @@ struct SuccessMap<'a> {
     rows: usize,
     legend: Vec<LegendItem>,
     legend_px: u32,
+    scale: Scale,
+    width_px: u32,
+    /// One panel's height, pixels.
+    panel_h_px: u32,
+    title_px: u32,
 }
 
 impl<'a> SuccessMap<'a> {
-    fn new(title: &'a str, samples: &[SuccessSample]) -> Result<Self> {
+    fn new(title: &'a str, samples: &[SuccessSample], options: &FigureOptions) -> Result<Self> {
         if samples.is_empty() {
             return Err(Error::Input {
                 message: "no simulated poses to draw in the success map".into(),
@@ -121,17 +146,48 @@ impl<'a> SuccessMap<'a> {
             LegendItem::new(Swatch::Dot(style::SUCCESS), "grasp held"),
             LegendItem::new(Swatch::Cross(style::FAILURE), "grasp failed"),
         ];
-        let legend_px = legend::height_px(&legend, (PANEL_PX.0 * columns as u32).max(MIN_WIDTH_PX));
-        Ok(Self { title, by_box, panels, columns, rows, legend, legend_px })
+        let scale = options.scale();
+        let design_w = (PANEL_PX.0 * columns as u32).max(MIN_WIDTH_PX);
+        let default_w = scale.px(design_w);
+        let width_px = options.width_px.unwrap_or(default_w);
+        let needed =
+            scale.text_px(60 + 8 + 4) as u32 + scale.px(6 + 4 + 12) + scale.px(MIN_PLOT_PX);
+        if width_px / (columns as u32) < needed {
+            return Err(Error::Input {
+                message: format!(
+                    "a success map {width_px} px wide leaves {} px to plot each of its {columns} \
+                     column(s) of panels: give at least {} px",
+                    width_px / columns as u32,
+                    needed * columns as u32
+                ),
+            });
+        }
+        // A given width keeps the panels' shape: their height grows with it.
+        let panel_h_px = (f64::from(scale.px(PANEL_PX.1)) * f64::from(width_px)
+            / f64::from(default_w))
+        .round()
+        .max(1.0) as u32;
+        let legend_px = legend::height_px_scaled(&legend, width_px, &scale);
+        let title_px = scale.text_px(TITLE_PX as i32) as u32;
+        Ok(Self {
+            title,
+            by_box,
+            panels,
+            columns,
+            rows,
+            legend,
+            legend_px,
+            scale,
+            width_px,
+            panel_h_px,
+            title_px,
+        })
     }
 }
 
 impl canvas::Picture for SuccessMap<'_> {
     fn size_px(&self) -> (u32, u32) {
-        (
-            (PANEL_PX.0 * self.columns as u32).max(MIN_WIDTH_PX),
-            TITLE_PX + PANEL_PX.1 * self.rows as u32 + self.legend_px,
-        )
+        (self.width_px, self.title_px + self.panel_h_px * self.rows as u32 + self.legend_px)
     }
 
     fn draw<DB: DrawingBackend>(
@@ -139,8 +195,9 @@ impl canvas::Picture for SuccessMap<'_> {
         root: &DrawingArea<DB, Shift>,
         _format: ImageFormat,
     ) -> Result<()> {
-        let (title_area, rest) = root.split_vertically(TITLE_PX);
-        let (panels, legend_area) = rest.split_vertically(PANEL_PX.1 * self.rows as u32);
+        let scale = &self.scale;
+        let (title_area, rest) = root.split_vertically(self.title_px);
+        let (panels, legend_area) = rest.split_vertically(self.panel_h_px * self.rows as u32);
         let total = self.by_box.values().flatten().count();
         let held = self.by_box.values().flatten().filter(|s| s.success).count();
         let title = format!(
@@ -148,8 +205,10 @@ impl canvas::Picture for SuccessMap<'_> {
             self.title,
             100.0 * held as f64 / total as f64
         );
+        let room = self.width_px.saturating_sub(2 * scale.px(10));
+        let title_font = crate::font::fit_px(&title, scale.font(20.0), FontStyle::Bold, room);
         title_area
-            .titled(&title, ("sans-serif", 20.0, FontStyle::Bold).into_font())
+            .titled(&title, ("sans-serif", title_font, FontStyle::Bold).into_font())
             .map_err(draw_error)?;
         for (area, &(box_id, round)) in
             panels.split_evenly((self.rows, self.columns)).iter().zip(&self.panels)
@@ -160,14 +219,14 @@ impl canvas::Picture for SuccessMap<'_> {
                 None => format!("box {box_id}"),
             };
             match samples {
-                Some(samples) => draw_box_panel(area, &name, samples)?,
+                Some(samples) => draw_box_panel(area, &name, samples, scale)?,
                 None => area
-                    .titled(&format!("{name}: no poses"), ("sans-serif", 17.0))
+                    .titled(&format!("{name}: no poses"), ("sans-serif", scale.font(17.0)))
                     .map(|_| ())
                     .map_err(draw_error)?,
             }
         }
-        legend::draw(&legend_area, &self.legend)
+        legend::draw_scaled(&legend_area, &self.legend, scale)
     }
 }
 
@@ -182,6 +241,7 @@ fn draw_box_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     name: &str,
     samples: &[SuccessSample],
+    scale: &Scale,
 ) -> Result<()> {
     let held = samples.iter().filter(|s| s.success).count();
     let title = format!(
@@ -200,12 +260,15 @@ fn draw_box_panel<DB: DrawingBackend>(
     let x = padded(x_lo, x_hi, 10.0);
     // The planner's alpha_t range is +-40 degrees: keep that frame unless the data leave it.
     let alpha = if a_lo >= -45.0 && a_hi <= 45.0 { -45.0..45.0 } else { padded(a_lo, a_hi, 10.0) };
-    let area = area.margin(4, 4, 4, 12);
+    let area = area.margin(scale.px(4), scale.px(4), scale.px(4), scale.px(12));
+    // The caption shrinks rather than run past a narrow panel's edges.
+    let (panel_w, _) = area.dim_in_pixel();
+    let caption_font = crate::font::fit_px(&title, scale.font(17.0), FontStyle::Normal, panel_w);
     let mut chart = ChartBuilder::on(&area)
-        .caption(title, ("sans-serif", 17.0))
-        .margin(6)
-        .x_label_area_size(44)
-        .y_label_area_size(60)
+        .caption(title, ("sans-serif", caption_font))
+        .margin(scale.px(6))
+        .x_label_area_size(scale.text_px(44))
+        .y_label_area_size(scale.text_px(60))
         .build_cartesian_2d(x.clone(), alpha.clone())
         .map_err(draw_error)?;
     let x_decimals = label_decimals(x.end - x.start, LABELS);
@@ -220,26 +283,23 @@ fn draw_box_panel<DB: DrawingBackend>(
         .y_labels(LABELS)
         .x_label_formatter(&x_label)
         .y_label_formatter(&a_label)
-        .label_style(("sans-serif", 14.0))
-        .axis_desc_style(("sans-serif", 15.0))
+        .label_style(("sans-serif", scale.font(14.0)))
+        .axis_desc_style(("sans-serif", scale.font(15.0)))
         .bold_line_style(style::GRID)
         .light_line_style(TRANSPARENT)
         .draw()
         .map_err(draw_error)?;
     chart
-        .draw_series(
-            points
-                .iter()
-                .filter(|p| !p.2)
-                .map(|p| Cross::new((p.0, p.1), 4, style::FAILURE.stroke_width(2))),
-        )
+        .draw_series(points.iter().filter(|p| !p.2).map(|p| {
+            Cross::new((p.0, p.1), scale.px_i(4), style::FAILURE.stroke_width(scale.px(2)))
+        }))
         .map_err(draw_error)?;
     chart
         .draw_series(
             points
                 .iter()
                 .filter(|p| p.2)
-                .map(|p| Circle::new((p.0, p.1), 4, style::SUCCESS.filled())),
+                .map(|p| Circle::new((p.0, p.1), scale.px_i(4), style::SUCCESS.filled())),
         )
         .map_err(draw_error)?;
     Ok(())

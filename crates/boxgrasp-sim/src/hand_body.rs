@@ -143,6 +143,9 @@ pub struct HandBodies {
     pub rolling_joints: Vec<Vec<MultibodyJointHandle>>,
     /// Every joint of the hand with its damping, N m s/rad.
     pub dampers: Vec<(MultibodyJointHandle, f64)>,
+    /// Every joint of each finger in chain order (the abduction joint, then both revolutes of
+    /// each rolling joint): what [`joint_angles_rad`] reads and `closed_hand` redraws.
+    pub finger_joints: Vec<Vec<MultibodyJointHandle>>,
 }
 
 fn v3(p: [f64; 3]) -> Vector {
@@ -173,6 +176,7 @@ pub fn build_hand(world: &mut PhysicsWorld, config: &SimulationConfig) -> HandBo
         actuators: Vec::new(),
         rolling_joints: Vec::new(),
         dampers: Vec::new(),
+        finger_joints: Vec::new(),
     };
     let mut couplings = Vec::new();
     for index in 0..config.fingers.len() {
@@ -295,6 +299,7 @@ fn add_finger(
     let axes: Vec<Vector> = finger.axes_mm.iter().map(|p| mm(*p)).collect();
     let flex_limit = (config.flexion.limit_deg as f32).to_radians();
     let mut rolling_joints = Vec::new();
+    let mut chain = Vec::new();
     // Each finger is its own multibody, rooted at a fixed body that coincides with the palm:
     // five small systems (6-7 DoF each) are much cheaper to solve than one of 32 DoF.
     let root = world.insert_body(RigidBodyBuilder::fixed());
@@ -350,6 +355,7 @@ fn add_finger(
             let joint =
                 revolute(axis, base - parent_pos, base - center, Some(limits), Some(actuator));
             let handle = world.insert_multibody_joint(parent, body, joint);
+            chain.extend(handle);
             if let Some(handle) = handle {
                 hand.dampers.push((handle, a.damping_n_m_s_rad));
                 hand.actuators.push(Actuator {
@@ -389,6 +395,7 @@ fn add_finger(
             let j2 = revolute(flex_axis, a2 - link_pos, a2 - center, limits, Some(motor));
             let h1 = world.insert_multibody_joint(parent, link, j1);
             let h2 = world.insert_multibody_joint(link, body, j2);
+            chain.extend(h1.into_iter().chain(h2));
             let actuated = if config.couple_twin_axes { vec![h2] } else { vec![h1, h2] };
             let free = if config.couple_twin_axes { h1 } else { None };
             hand.dampers.extend(free.map(|h| (h, 0.0)));
@@ -411,6 +418,7 @@ fn add_finger(
         parent_pos = center;
     }
     hand.rolling_joints.push(rolling_joints);
+    hand.finger_joints.push(chain);
 }
 
 /// The spring and damper of a joint's motor.
@@ -465,6 +473,21 @@ pub fn actuate(world: &mut PhysicsWorld, hand: &HandBodies, t_s: f64) {
 /// The angle per axis of each rolling joint (by finger, proximal first), radians.
 pub fn rolling_angles_rad(world: &PhysicsWorld, hand: &HandBodies) -> Vec<Vec<f64>> {
     hand.rolling_joints
+        .iter()
+        .map(|joints| {
+            joints
+                .iter()
+                .filter_map(|&h| world.multibody_joints.get(h))
+                .filter_map(|(mb, link)| mb.link(link))
+                .map(|link| f64::from(link.joint.coords()[3]))
+                .collect()
+        })
+        .collect()
+}
+
+/// Every finger joint's angle (by finger, in [`HandBodies::finger_joints`] order), radians.
+pub fn joint_angles_rad(world: &PhysicsWorld, hand: &HandBodies) -> Vec<Vec<f64>> {
+    hand.finger_joints
         .iter()
         .map(|joints| {
             joints

@@ -7,6 +7,7 @@
 
 #![warn(missing_docs)]
 
+mod closed_hand;
 mod config;
 pub mod dataset;
 pub mod evaluation;
@@ -21,6 +22,7 @@ mod trial;
 mod trials;
 mod wrist;
 
+pub use closed_hand::{closed_hand_links, closed_links};
 pub use config::{SOFTHAND_TOML, SimulationConfig, Wrist};
 pub use dataset::{BatchReport, BatchRun, label_object, run_batch};
 pub use evaluation::{Refinement, Simulation, evaluate_method, refine_method, simulate};

@@ -6,11 +6,14 @@
 use rapier3d::prelude::*;
 
 use boxgrasp::math::{Pose as PoseF64, Quat as QuatF64, Vec3 as Vec3F64};
-use boxgrasp::simulation::{ClosingState, CriterionResult, Outcome, SuccessCriterion, TrialResult};
+use boxgrasp::simulation::{
+    ClosedHand, ClosingState, CriterionResult, Outcome, SuccessCriterion, TrialResult,
+};
 
 use crate::config::SimulationConfig;
 use crate::hand_body::{
     HAND_GROUP, HandBodies, HandHandFriction, OBJECT_GROUP, TABLE_GROUP, actuate, build_hand,
+    joint_angles_rad,
 };
 use crate::scene::Scene;
 use crate::wrist::{PalmMount, mount_palm};
@@ -181,6 +184,31 @@ impl TrialWorld {
             None => object,
             Some(_) => self.world.bodies[self.hand.palm].position().inverse() * object,
         }
+    }
+
+    /// The hand as it is now, to redraw it: the palm's pose when it can move, the object's pose
+    /// (both rounded to 1e-7 m and 1e-7 of a quaternion) and every finger joint's angle
+    /// (rounded to 1e-7 rad, a tenth of a micrometre at a fingertip: what a figure needs, in a
+    /// short JSON number).
+    fn closed_hand(&self) -> ClosedHand {
+        let round = |v: f64| (v * 1e7).round() / 1e7;
+        let pose = |body: RigidBodyHandle| {
+            let p = self.world.bodies[body].position();
+            let (t, q) = (p.translation, p.rotation);
+            [t.x, t.y, t.z, q.x, q.y, q.z, q.w].map(|v| round(f64::from(v)))
+        };
+        let palm_pose = self.mount.as_ref().map(|_| pose(self.hand.palm));
+        // A kinematic palm carries the roots exactly; a compliant one through welds that give.
+        let finger_roots = match &self.mount {
+            Some(m) if m.compliant() => self.hand.roots.iter().map(|&r| pose(r)).collect(),
+            _ => Vec::new(),
+        };
+        let mut joint_angles_rad = joint_angles_rad(&self.world, &self.hand);
+        for angle in joint_angles_rad.iter_mut().flatten() {
+            *angle = round(*angle);
+        }
+        let object_pose = Some(pose(self.object));
+        ClosedHand { palm_pose, finger_roots, object_pose, joint_angles_rad }
     }
 
     /// How far the palm has moved, when it can.
@@ -365,6 +393,7 @@ fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialR
         time_step_s: dt,
         solver_iterations: solver.iterations,
         palm_motion: None,
+        closed_hand: None,
     };
     let all_invalid = |result: &mut TrialResult, reason: String, t_s: f64| {
         let nan = (f64::NAN, f64::NAN, f64::NAN);
@@ -406,6 +435,7 @@ fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialR
     };
     let closed_pose = w.object_in_palm();
     result.palm_motion = w.palm_motion();
+    result.closed_hand = Some(w.closed_hand());
     if let Some(c) = w.world.colliders.get_mut(w.table_collider) {
         c.set_enabled(false);
     }
@@ -595,6 +625,63 @@ mod tests {
         w.world.bodies[w.object].set_angvel(nan, false);
         let reason = w.invalid_reason(f32::INFINITY, f32::INFINITY).unwrap();
         assert!(reason.contains("not a number"), "{reason}");
+    }
+
+    /// The recorded closed hand, redrawn by forward kinematics, is where rapier left every
+    /// link after a real closing on a cylinder: with the palm fixed, and with the compliant
+    /// wrist (palm moved, fingers on roots welded to it).
+    #[test]
+    fn the_closed_hand_redraws_every_link_where_the_trial_left_it() {
+        use crate::fixtures::{lying_cylinder, pose_above_lying_cylinder};
+        use boxgrasp::simulation::{PhysicsEngine as _, TrialSettings, WristMode};
+        let hand = boxgrasp::hand::load_hand("softhand-paper").unwrap();
+        let object = lying_cylinder(0.03, 0.12, 24);
+        let pose = pose_above_lying_cylinder(0.03, 0.04, 0.005);
+        for wrist in [WristMode::Fixed, WristMode::Compliant] {
+            let settings = TrialSettings { wrist: Some(wrist), ..TrialSettings::default() };
+            let scene = crate::RapierEngine.prepare(&object, &hand, &settings).unwrap().scene;
+            let config = &scene.config;
+            let solver = Solver { dt: config.time_step_s, iterations: config.solver_iterations };
+            let mut w = TrialWorld::new(&scene, &pose, solver);
+            let steps = (config.closing_s / solver.dt).round() as usize;
+            for _ in 0..steps {
+                w.step();
+            }
+            let closed = w.closed_hand();
+            assert_eq!(closed.palm_pose.is_some(), wrist == WristMode::Compliant, "{wrist:?}");
+            let links = crate::closed_links(config, &closed).unwrap();
+            assert_eq!(links.len(), w.hand.link_colliders.len());
+            for ((handle, name), link) in w.hand.link_colliders.iter().zip(&links) {
+                assert_eq!(name, &link.name);
+                let p = w.world.colliders[*handle].position();
+                let t = p.translation;
+                let at = Vec3F64::new(t.x.into(), t.y.into(), t.z.into());
+                let error = (at - link.hand_from_box.translation).length();
+                assert!(error < 1e-5, "{wrist:?} {name}: {error} m off");
+                // The box axes from both (an angle between f32 quaternions is too coarse).
+                let turn = (0..3)
+                    .map(|axis| {
+                        let theirs = p.rotation * Vector::AXES[axis];
+                        let theirs =
+                            Vec3F64::new(theirs.x.into(), theirs.y.into(), theirs.z.into());
+                        let ours = link.hand_from_box.transform_vector(Vec3F64::AXES[axis]);
+                        (theirs - ours).length()
+                    })
+                    .fold(0.0, f64::max);
+                assert!(turn < 1e-4, "{wrist:?} {name}: axes {turn} off");
+            }
+            // A real closing: the fingers bent well away from the open hand.
+            let bent =
+                closed.joint_angles_rad.iter().flatten().fold(0.0_f64, |m, a| m.max(a.abs()));
+            assert!(bent > 0.3, "{wrist:?}: largest joint angle {bent} rad");
+            let open = crate::open_links(config);
+            let moved = links
+                .iter()
+                .zip(&open)
+                .map(|(c, o)| (c.hand_from_box.translation - o.hand_from_box.translation).length())
+                .fold(0.0, f64::max);
+            assert!(moved > 0.02, "{wrist:?}: a link moved {moved} m at most");
+        }
     }
 
     #[test]

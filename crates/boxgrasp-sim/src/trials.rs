@@ -88,6 +88,7 @@ mod tests {
                 time_step_s: 0.005,
                 solver_iterations: 0,
                 palm_motion: None,
+                closed_hand: None,
             }
         }
     }

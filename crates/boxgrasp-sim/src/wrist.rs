@@ -140,6 +140,11 @@ fn mm(p: [f64; 3]) -> Vector {
 }
 
 impl PalmMount {
+    /// Whether the palm is held by the compliant wrist (the fingers' roots welded to it).
+    pub fn compliant(&self) -> bool {
+        self.compliant
+    }
+
     /// The wrist's commanded pose at time `t_s`: on its way in, then at the pose.
     fn wrist_pose(&self, t_s: f64) -> Pose {
         let z = (self.start_z_m + self.speed_m_s * t_s).min(0.0);

@@ -269,6 +269,55 @@ impl PalmMotion {
     }
 }
 
+/// The hand as the trial left it at the end of closing (when the authors' rule is judged):
+/// enough to redraw every link by forward kinematics from the hand file's `[simulation]` table.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct ClosedHand {
+    /// The palm frame in the frame of the pose tried (x, y, z in m, then qx, qy, qz, qw), when
+    /// the palm can move (a compliant wrist, an approach); absent: the palm is at the pose.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub palm_pose: Option<[f64; 7]>,
+    /// Where each finger's chain is rooted, as `palm_pose`, when that is not exactly the palm:
+    /// a compliant wrist welds the fingers to the palm by joints that give a little (up to
+    /// about 2 mm). Empty: every chain starts at the palm.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub finger_roots: Vec<[f64; 7]>,
+    /// The object's pose at that moment, as `palm_pose` (it started at the inverse of the pose
+    /// tried; closing pushes it): a figure draws the hand around the object where it got to.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub object_pose: Option<[f64; 7]>,
+    /// Each finger's joint angles, rad, fingers in the hand file's order, each finger's joints
+    /// in its chain's order: the abduction joint when it has one, then both axes of each
+    /// rolling joint, proximal first.
+    pub joint_angles_rad: Vec<Vec<f64>>,
+}
+
+impl ClosedHand {
+    /// The palm's pose in the frame of the pose tried (the identity when absent).
+    pub fn hand_from_palm(&self) -> Pose {
+        self.palm_pose.as_ref().map_or(Pose::IDENTITY, pose_of)
+    }
+
+    /// The object's pose in the frame of the pose tried, when recorded.
+    pub fn hand_from_object(&self) -> Option<Pose> {
+        self.object_pose.as_ref().map(pose_of)
+    }
+
+    /// The root of finger `index`'s chain in the frame of the pose tried.
+    pub fn hand_from_finger_root(&self, index: usize) -> Pose {
+        self.finger_roots.get(index).map_or_else(|| self.hand_from_palm(), pose_of)
+    }
+}
+
+/// A pose written (x, y, z, qx, qy, qz, qw).
+fn pose_of(&[x, y, z, qx, qy, qz, qw]: &[f64; 7]) -> Pose {
+    Pose::new(
+        crate::math::Quat::from_xyzw(qx, qy, qz, qw).normalize(),
+        crate::math::Vec3::new(x, y, z),
+    )
+}
+
 /// The result of one trial: one entry per requested criterion.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
@@ -295,6 +344,10 @@ pub struct TrialResult {
     /// compliant wrist or an approach), absent for the fixed palm.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub palm_motion: Option<PalmMotion>,
+    /// The hand at the end of closing; absent when the trial ended before (early contact, an
+    /// invalid closing), or from an engine that does not report it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub closed_hand: Option<ClosedHand>,
 }
 
 impl TrialResult {
@@ -408,6 +461,7 @@ mod tests {
             }],
             simulated_s: 5.0,
             palm_motion: None,
+            closed_hand: None,
         }
     }
 
@@ -431,6 +485,31 @@ mod tests {
         let json = serde_json::to_string(&trial(Outcome::Invalid)).unwrap();
         assert!(json.contains("\"criterion\":\"lift\""), "{json}");
         assert!(json.contains("\"outcome\":\"invalid\""), "{json}");
+    }
+
+    /// Results written before the closed hand was recorded still read (without one); a
+    /// closed hand reads back as written, and a fixed palm writes no palm pose.
+    #[test]
+    fn the_closed_hand_is_optional_on_read_and_round_trips() {
+        let older = serde_json::to_string(&trial(Outcome::Success)).unwrap();
+        assert!(!older.contains("closed_hand"), "{older}");
+        let back: TrialResult = serde_json::from_str(&older).unwrap();
+        assert_eq!(back.closed_hand, None);
+        let mut closed = trial(Outcome::Success);
+        closed.closed_hand = Some(ClosedHand {
+            palm_pose: None,
+            finger_roots: Vec::new(),
+            object_pose: Some([0.0, 0.01, 0.1, 0.0, 0.0, 0.0, 1.0]),
+            joint_angles_rad: vec![vec![0.1, 0.5, 0.5], vec![0.25]],
+        });
+        let json = serde_json::to_string(&closed).unwrap();
+        assert!(!json.contains("palm_pose") && !json.contains("finger_roots"), "{json}");
+        let back: TrialResult = serde_json::from_str(&json).unwrap();
+        assert_eq!(back, closed);
+        let hand = back.closed_hand.unwrap();
+        assert_eq!(hand.hand_from_palm(), Pose::IDENTITY);
+        assert_eq!(hand.hand_from_finger_root(1), Pose::IDENTITY);
+        assert!((hand.hand_from_object().unwrap().translation.z - 0.1).abs() < 1e-12);
     }
 
     #[test]

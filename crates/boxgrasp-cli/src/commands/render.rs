@@ -12,6 +12,7 @@ use boxgrasp_render::{
 
 use super::decomposition_args::{BoxOrderArg, DecompositionArgs, parse_box_order};
 use super::object::ObjectArgs;
+mod closed_poses;
 mod figure_args;
 mod pose_outcomes;
 
@@ -124,6 +125,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let loaded = args.object.load()?;
     let object = &loaded.object;
     let mut plan_file = None;
+    // The hand drawn as its links (closed poses can be drawn then).
+    let mut links_of = None;
     let mut scene = match &args.grasps {
         Some(path) => {
             let plan: PlanFile = output::read_output_file(path)?;
@@ -131,7 +134,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 .with_context(|| format!("cannot draw the hand poses of {}", path.display()))?;
             let mut scene = Scene::from_plan_file(object, &plan, &hand)
                 .with_context(|| path.display().to_string())?;
-            scene.hand_boxes = args.figure.hand_boxes(&hand)?;
+            let (boxes, links) = args.figure.hand_boxes(&hand)?;
+            scene.hand_boxes = boxes;
+            links_of = links.then_some(hand);
             plan_file = Some(plan);
             scene
         }
@@ -143,8 +148,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     let mut outcomes = PoseOutcomes::new();
     if let Some(path) = &args.results {
-        outcomes = read_pose_outcomes(path, object, args.success_criterion.as_deref())?;
+        let results = read_pose_outcomes(path, object, args.success_criterion.as_deref())?;
+        outcomes = results.outcomes;
         scene.apply_outcomes(&outcomes).with_context(|| path.display().to_string())?;
+        if let Some(hand) = &links_of
+            && !args.success_map
+        {
+            closed_poses::apply(&mut scene, hand, &results.closed_hands, results.hand.as_deref())
+                .with_context(|| path.display().to_string())?;
+        }
     }
     if let (true, Some(plan)) = (args.success_map, &plan_file) {
         let samples: Vec<SuccessSample> = plan
@@ -166,7 +178,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             })
             .collect();
         let skipped = outcomes.len() - samples.len();
-        let bytes = boxgrasp_render::render_success_map(&object.source, &samples, image_format)?;
+        let options = args.figure.options();
+        let bytes = boxgrasp_render::render_success_map_with(
+            &object.source,
+            &samples,
+            image_format,
+            &options,
+        )?;
         output::write_file_or_stdout(&args.out, &bytes)?;
         super::report::set("simulated_poses", samples.len());
         super::report::say_on_stderr(&format!(

@@ -57,6 +57,7 @@ pub fn mug_scene(n_points: usize, poses: usize) -> Scene {
                     * Pose::from_translation(Vec3::new(x_t, 0.0, 0.0))
                     * Pose::from_rotation(Quat::from_rotation_x(alpha)),
                 outcome: None,
+                hand_boxes: None,
             }
         })
         .collect();

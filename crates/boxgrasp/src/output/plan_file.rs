@@ -448,6 +448,7 @@ mod tests {
             time_step_s: 0.005,
             solver_iterations: 4,
             palm_motion: None,
+            closed_hand: None,
         }
     }
 

@@ -10,27 +10,23 @@ use boxgrasp_render::{DPI_RANGE, FONT_SCALE_RANGE, FigureOptions, MAX_WIDTH_PX};
 #[derive(clap::Args)]
 pub struct FigureArgs {
     /// The figure's width, pixels; its height follows the layout. Default: 820 for one view,
-    /// 540 per view, times DPI / 96.
-    #[arg(long, value_name = "PX", value_parser = parse_width, conflicts_with = "success_map")]
+    /// 540 per view (a success map: 500 per column, at least 800), times DPI / 96.
+    #[arg(long, value_name = "PX", value_parser = parse_width)]
     pub width: Option<u32>,
     /// Resolution, dots per inch: written into the PNG (pHYs) and as the SVG's width and height
     /// in millimetres; lines and text grow by DPI / 96 so that they print as large as the
     /// default figure's. Default: 96, and the file says no resolution.
-    #[arg(long, value_name = "N", value_parser = parse_dpi, conflicts_with = "success_map")]
+    #[arg(long, value_name = "N", value_parser = parse_dpi)]
     pub dpi: Option<f64>,
     /// Text size relative to the layout's (1: 15 px legend text, 11.25 pt at 96 dpi).
-    #[arg(
-        long,
-        value_name = "F",
-        default_value_t = 1.0,
-        value_parser = parse_font_scale,
-        conflicts_with = "success_map"
-    )]
+    #[arg(long, value_name = "F", default_value_t = 1.0, value_parser = parse_font_scale)]
     pub font_scale: f64,
-    /// How each hand pose is drawn: `collision`, the planner's collision boxes; `links`, the
-    /// open hand's palm and phalanges from the hand file's [simulation] table.
-    #[arg(long, value_enum, default_value = "collision")]
-    pub hand_shape: HandShape,
+    /// How each hand pose is drawn: `links`, the hand's palm and phalanges from the hand
+    /// file's [simulation] table, open, or closed as the trial left it with --results;
+    /// `collision`, the planner's collision boxes of the open hand. Default: `links`, or
+    /// `collision` for a hand without a [simulation] table.
+    #[arg(long, value_enum)]
+    pub hand_shape: Option<HandShape>,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -50,11 +46,17 @@ impl FigureArgs {
         self.options() != FigureOptions::default()
     }
 
-    /// The boxes each pose of `hand` is drawn with.
-    pub fn hand_boxes(&self, hand: &HandModel) -> anyhow::Result<Vec<HandBox>> {
+    /// The boxes each pose of `hand` is drawn with, open, and whether they are its links.
+    pub fn hand_boxes(&self, hand: &HandModel) -> anyhow::Result<(Vec<HandBox>, bool)> {
         Ok(match self.hand_shape {
-            HandShape::Collision => hand.boxes.clone(),
-            HandShape::Links => boxgrasp_sim::open_hand_links(hand)?,
+            Some(HandShape::Collision) => (hand.boxes.clone(), false),
+            Some(HandShape::Links) => (boxgrasp_sim::open_hand_links(hand)?, true),
+            // The default: links when the hand has a model to draw them from.
+            None => match boxgrasp_sim::open_hand_links(hand) {
+                Ok(links) => (links, true),
+                Err(_) if hand.simulation.is_none() => (hand.boxes.clone(), false),
+                Err(e) => return Err(e.into()),
+            },
         })
     }
 }

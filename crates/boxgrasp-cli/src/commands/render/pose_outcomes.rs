@@ -1,15 +1,18 @@
-//! Reading trial results into the plain pose-id -> outcome map the figures colour poses with.
+//! Reading trial results into the plain pose-id -> outcome map the figures colour poses with,
+//! and the hand each trial left closed.
 //!
 //! Two forms are read: the results file of `boxgrasp simulate` ([`ResultsFile`], checked to
 //! belong to the object drawn), and a plain list of `{"grasp_id": N, "success": true|false}` for
-//! results from another simulator or a real robot.
+//! results from another simulator or a real robot (no closed hands).
+
+use std::collections::HashMap;
 
 use std::path::Path;
 
 use anyhow::{Context, bail};
 use boxgrasp::input::Object;
 use boxgrasp::output::{ResultsFile, parse_output_file};
-use boxgrasp::simulation::{Outcome, SuccessCriterion};
+use boxgrasp::simulation::{ClosedHand, Outcome, SuccessCriterion};
 use boxgrasp_render::PoseOutcomes;
 
 /// One result of another simulator or a robot.
@@ -20,17 +23,28 @@ struct PlainResult {
     success: bool,
 }
 
+/// What a results file says of each pose.
+pub struct PoseResults {
+    pub outcomes: PoseOutcomes,
+    /// The hand at the end of closing, by grasp id, for the trials that record it.
+    pub closed_hands: HashMap<usize, ClosedHand>,
+    /// The hand the trials were run with (`None` for a plain list).
+    pub hand: Option<String>,
+}
+
 /// Read `path`, taking the outcome of `criterion` (default: the first one the file lists),
 /// and check it belongs to `object`.
 pub fn read_pose_outcomes(
     path: &Path,
     object: &Object,
     criterion: Option<&str>,
-) -> anyhow::Result<PoseOutcomes> {
+) -> anyhow::Result<PoseResults> {
     let shown = path.display();
     let bytes = boxgrasp::input::read_file(path)?;
     let text = String::from_utf8(bytes)
         .with_context(|| format!("{shown}: cannot read the results file: not UTF-8 text"))?;
+    let mut closed_hands = HashMap::new();
+    let mut hand = None;
     let pairs: Vec<(usize, Outcome)> = if text.trim_start().starts_with('[') {
         let plain: Vec<PlainResult> = serde_json::from_str(&text).map_err(|e| {
             anyhow::anyhow!(
@@ -51,7 +65,14 @@ pub fn read_pose_outcomes(
             Some(name) => Some(SuccessCriterion::parse(name)?.0),
             None => None,
         };
-        file.outcomes(criterion).with_context(|| shown.to_string())?
+        let pairs = file.outcomes(criterion).with_context(|| shown.to_string())?;
+        hand = Some(file.hand);
+        for trial in file.trials {
+            if let Some(closed) = trial.result.closed_hand {
+                closed_hands.insert(trial.grasp_id, closed);
+            }
+        }
+        pairs
     };
     let mut outcomes = PoseOutcomes::new();
     for (id, outcome) in pairs {
@@ -59,5 +80,5 @@ pub fn read_pose_outcomes(
             bail!("{shown}: pose {id} has two results; give one result per pose");
         }
     }
-    Ok(outcomes)
+    Ok(PoseResults { outcomes, closed_hands, hand })
 }
