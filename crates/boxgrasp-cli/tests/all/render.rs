@@ -240,36 +240,151 @@ fn width_dpi_and_font_scale_size_the_figure_and_bad_values_are_usage_errors() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// `links` is the default: the palm and 19 phalanges; `collision` the planner's few boxes.
 #[test]
-fn the_hand_is_drawn_as_its_links_with_hand_shape_links() {
+fn the_hand_is_drawn_as_its_links_by_default_and_as_its_collision_boxes_on_request() {
     let dir = temp_dir("links");
     let grasps = dir.join("grasps.json");
     let g = grasps.to_str().unwrap();
     let (code, stderr) = boxgrasp(&["plan", "builtin:mug", "--per-box", "1", "--out", g]);
     assert_eq!(code, Some(0), "{stderr}");
     let mut sizes = Vec::new();
-    for shape in ["collision", "links"] {
+    let mut svgs = Vec::new();
+    for shape in ["collision", "links", "default"] {
         let out = dir.join(format!("{shape}.svg"));
-        let (code, stderr) = boxgrasp(&[
-            "render",
-            "builtin:mug",
-            "--grasps",
-            g,
-            "--max-poses",
-            "1",
-            "--view",
-            "front",
-            "--hand-shape",
-            shape,
-            "--out",
-            out.to_str().unwrap(),
-        ]);
+        let o = out.to_str().unwrap();
+        let mut args =
+            vec!["render", "builtin:mug", "--grasps", g, "--max-poses", "1", "--view", "front"];
+        if shape != "default" {
+            args.extend(["--hand-shape", shape]);
+        }
+        args.extend(["--out", o]);
+        let (code, stderr) = boxgrasp(&args);
         assert_eq!(code, Some(0), "{stderr}");
         let svg = std::fs::read_to_string(&out).unwrap();
         // Each box is 12 edges, drawn as one polyline each where inside the plot.
         sizes.push(svg.matches("<polyline").count());
+        svgs.push(svg);
     }
     // The collision boxes of softhand are a few; the links are the palm and 19 phalanges.
     assert!(sizes[1] >= sizes[0] + 12 * 10, "polylines {sizes:?}");
+    assert!(svgs[2] == svgs[1], "the default draws the links");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// With a results file of `simulate`, each simulated pose is drawn as the trial left the hand
+/// (closed, its own wireframe in the glTF); the same results without the closed hands (an older
+/// file) draw it open; closed hands that do not fit the hand are refused.
+#[test]
+fn simulated_poses_are_drawn_closed_from_the_results_file() {
+    let dir = temp_dir("closed");
+    let grasps = dir.join("grasps.json");
+    let g = grasps.to_str().unwrap();
+    let (code, stderr) =
+        boxgrasp(&["plan", "builtin:mug", "--boxes", "1", "--per-box", "2", "--out", g]);
+    assert_eq!(code, Some(0), "{stderr}");
+    let results = dir.join("results.json");
+    let r = results.to_str().unwrap();
+    let (code, stderr) = boxgrasp(&[
+        "simulate",
+        "builtin:mug",
+        "--grasps",
+        g,
+        "--success-criterion",
+        "authors",
+        "--out",
+        r,
+    ]);
+    assert_eq!(code, Some(0), "{stderr}");
+    let mut file: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&results).unwrap()).unwrap();
+    let trials = file["trials"].as_array().unwrap().clone();
+    assert!(trials.iter().all(|t| t["closed_hand"]["joint_angles_rad"].is_array()), "{trials:?}");
+    let render = |results: &str, name: &str, extra: &[&str]| {
+        let out = dir.join(name);
+        let mut args = vec!["render", "builtin:mug", "--grasps", g, "--results", results];
+        args.extend(extra);
+        args.extend(["--out", out.to_str().unwrap()]);
+        let (code, stderr) = boxgrasp(&args);
+        (code, stderr, std::fs::read(&out).unwrap_or_default())
+    };
+    let front = ["--view", "front"];
+    let (code, stderr, closed) = render(r, "closed.svg", &front);
+    assert_eq!(code, Some(0), "{stderr}");
+    let (_, _, glb) = render(r, "closed.glb", &[]);
+    let glb = String::from_utf8_lossy(&glb);
+    assert!(glb.contains("hand_closed_0") && glb.contains("hand_closed_1"), "closed meshes");
+
+    // The same file without closed hands: the same outcomes drawn open.
+    for trial in file["trials"].as_array_mut().unwrap() {
+        trial.as_object_mut().unwrap().remove("closed_hand");
+    }
+    let older = dir.join("older.json");
+    std::fs::write(&older, serde_json::to_string(&file).unwrap()).unwrap();
+    let (code, stderr, open) = render(older.to_str().unwrap(), "open.svg", &front);
+    assert_eq!(code, Some(0), "{stderr}");
+    assert!(open != closed, "the closed hands are drawn");
+    let (_, _, collision_closed) =
+        render(r, "c1.svg", &["--view", "front", "--hand-shape", "collision"]);
+    let (_, _, collision_open) = render(
+        older.to_str().unwrap(),
+        "c2.svg",
+        &["--view", "front", "--hand-shape", "collision"],
+    );
+    assert!(collision_closed == collision_open, "collision boxes are the open hand's");
+
+    // Joint angles of another hand: refused, naming the pose.
+    let mut foreign = file.clone();
+    foreign["trials"][0]["closed_hand"] = serde_json::json!({ "joint_angles_rad": [[0.1, 0.2]] });
+    let foreign_path = dir.join("foreign.json");
+    std::fs::write(&foreign_path, serde_json::to_string(&foreign).unwrap()).unwrap();
+    let (code, stderr, _) = render(foreign_path.to_str().unwrap(), "foreign.svg", &front);
+    let id = trials[0]["grasp_id"].as_u64().unwrap();
+    assert!(
+        code == Some(1)
+            && stderr.contains(&format!("pose {id}"))
+            && stderr.contains("another hand"),
+        "{stderr}"
+    );
+    assert!(!dir.join("foreign.svg").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `--success-map` takes the figures' size flags: the width in the IHDR, the resolution in
+/// pHYs, and too narrow a clear error.
+#[test]
+fn the_success_map_takes_width_and_dpi() {
+    let dir = temp_dir("map-size");
+    let grasps = dir.join("grasps.json");
+    let g = grasps.to_str().unwrap();
+    let (code, stderr) = boxgrasp(&["plan", "builtin:mug", "--per-box", "2", "--out", g]);
+    assert_eq!(code, Some(0), "{stderr}");
+    let plan: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&grasps).unwrap()).unwrap();
+    let plain: Vec<serde_json::Value> = plan["grasps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|g| serde_json::json!({ "grasp_id": g["id"], "success": g["id"].as_u64().unwrap() % 2 == 0 }))
+        .collect();
+    let results = dir.join("plain.json");
+    std::fs::write(&results, serde_json::to_string(&plain).unwrap()).unwrap();
+    let out = dir.join("map.png");
+    let o = out.to_str().unwrap();
+    let r = results.to_str().unwrap();
+    let map = ["render", "builtin:mug", "--grasps", g, "--results", r, "--success-map"];
+    let mut args = map.to_vec();
+    args.extend(["--width", "1300", "--dpi", "150", "--font-scale", "1.2", "--out", o]);
+    let (code, stderr) = boxgrasp(&args);
+    assert_eq!(code, Some(0), "{stderr}");
+    let png = std::fs::read(&out).unwrap();
+    assert_eq!(png_width(&png), 1300);
+    assert_eq!(phys(&png), Some((5906, 5906, 1)));
+    let mut args = map.to_vec();
+    let narrow = dir.join("narrow.png");
+    args.extend(["--width", "200", "--out", narrow.to_str().unwrap()]);
+    let (code, stderr) = boxgrasp(&args);
+    assert!(code == Some(1) && stderr.contains("at least"), "{stderr}");
+    assert!(!narrow.exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }

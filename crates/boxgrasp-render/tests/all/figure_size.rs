@@ -127,3 +127,68 @@ fn legend_and_title_stay_inside_a_narrow_or_large_text_figure() {
     assert_eq!(legend_x.len(), 8);
     assert!(legend_x.iter().all(|x| (10.0..330.0 - 40.0).contains(x)), "{legend_x:?}");
 }
+
+fn success_samples() -> Vec<boxgrasp_render::SuccessSample> {
+    (0..30)
+        .map(|i| {
+            let t = f64::from(i);
+            ((i % 2) as usize, (t - 15.0) * 1e-3, (t * 0.7).sin() * 0.6, i % 3 != 0).into()
+        })
+        .collect()
+}
+
+#[test]
+fn the_success_map_takes_width_dpi_and_font_scale_like_the_figures() {
+    use boxgrasp_render::{render_success_map, render_success_map_with};
+    let samples = success_samples();
+    let default = render_success_map("mug", &samples, ImageFormat::Png).unwrap();
+    let same = render_success_map_with("mug", &samples, ImageFormat::Png, &Default::default());
+    assert!(same.unwrap() == default, "default options: the default map, byte for byte");
+    assert_eq!(phys(&default), None);
+    let (default_w, default_h, _) = decode_png(&default);
+    assert_eq!(default_w, 1000, "two boxes, 500 px each");
+    // 300 dpi: pHYs, and the default width and height grow by 300 / 96.
+    let options = FigureOptions { dpi: Some(300.0), ..Default::default() };
+    let png = render_success_map_with("mug", &samples, ImageFormat::Png, &options).unwrap();
+    assert_eq!(phys(&png), Some((11811, 11811, 1)));
+    let (w, h, _) = decode_png(&png);
+    assert_eq!(w, 3125);
+    assert!((f64::from(h) / f64::from(default_h) - 300.0 / 96.0).abs() < 0.05, "{h}");
+    assert!(edges_are_white(&png, 4));
+    // --width: exact, the panels keep their shape; large text stays inside.
+    for options in [
+        FigureOptions { width_px: Some(1600), ..Default::default() },
+        FigureOptions { width_px: Some(700), font_scale: 2.0, ..Default::default() },
+    ] {
+        let png = render_success_map_with("mug", &samples, ImageFormat::Png, &options).unwrap();
+        assert_eq!(decode_png(&png).0, options.width_px.unwrap());
+        assert!(edges_are_white(&png, 4), "text runs past an edge with {options:?}");
+    }
+    let (_, h, _) = decode_png(
+        &render_success_map_with(
+            "mug",
+            &samples,
+            ImageFormat::Png,
+            &FigureOptions { width_px: Some(2000), ..Default::default() },
+        )
+        .unwrap(),
+    );
+    assert!(h > default_h + 300, "twice as wide, taller panels: {h} vs {default_h}");
+    // Every text of the SVG starts inside the map, at a large text scale too.
+    let options = FigureOptions { width_px: Some(800), font_scale: 2.5, ..Default::default() };
+    let svg = render_success_map_with("mug", &samples, ImageFormat::Svg, &options).unwrap();
+    let svg = String::from_utf8(svg).unwrap();
+    let document = roxmltree::Document::parse(&svg).unwrap();
+    let xs: Vec<f64> = document
+        .descendants()
+        .filter(|n| n.tag_name().name() == "text")
+        .filter_map(|n| n.attribute("x")?.parse().ok())
+        .collect();
+    assert!(xs.len() > 10 && xs.iter().all(|x| (0.0..800.0).contains(x)), "{xs:?}");
+    // Too narrow to plot two panels side by side: a clear error naming the width needed.
+    let narrow = FigureOptions { width_px: Some(300), ..Default::default() };
+    let e = render_success_map_with("mug", &samples, ImageFormat::Png, &narrow).unwrap_err();
+    assert!(e.to_string().contains("at least"), "{e}");
+    let bad = FigureOptions { dpi: Some(0.0), ..Default::default() };
+    assert!(render_success_map_with("mug", &samples, ImageFormat::Png, &bad).is_err());
+}

@@ -320,3 +320,46 @@ fn thinning_keeps_evenly_spread_poses_and_the_first() {
     scene.thin_poses(0);
     assert!(scene.poses.is_empty());
 }
+
+/// A pose with boxes of its own (a hand a trial left closed) is drawn with them: its own mesh
+/// in the glTF, its own wireframe in a figure; a non-finite one is refused.
+#[test]
+fn a_pose_with_its_own_boxes_is_drawn_with_them() {
+    let mut scene = mug_scene(300, 2);
+    let own: Vec<boxgrasp::hand::HandBox> = (0..3)
+        .map(|k| boxgrasp::hand::HandBox {
+            name: format!("link_{k}"),
+            hand_from_box: boxgrasp::math::Pose::from_translation(Vec3::X * 0.01 * f64::from(k)),
+            half_extents: Vec3::splat(0.005),
+        })
+        .collect();
+    let plain_svg = boxgrasp_render::render_figure(
+        &scene,
+        &[boxgrasp_render::View::Top],
+        boxgrasp_render::ImageFormat::Svg,
+    )
+    .unwrap();
+    scene.poses[1].hand_boxes = Some(own.clone());
+    assert_eq!(scene.pose_boxes(&scene.poses[1]).len(), 3);
+    assert_eq!(scene.pose_boxes(&scene.poses[0]).len(), scene.hand_boxes.len());
+    let (json, _) = parse_glb(&scene_glb_bytes(&scene).unwrap());
+    let meshes = json["meshes"].as_array().unwrap();
+    let closed = meshes.iter().position(|m| m["name"] == "hand_closed_1").expect("own mesh");
+    let names = node_names(&json);
+    let pose_1 = &json["nodes"][names.iter().position(|n| n == "pose_1").unwrap()];
+    assert_eq!(pose_1["mesh"].as_u64().unwrap() as usize, closed);
+    let accessor = meshes[closed]["primitives"][0]["attributes"]["POSITION"].as_u64().unwrap();
+    assert_eq!(json["accessors"][accessor as usize]["count"], 8 * 3);
+    let svg = boxgrasp_render::render_figure(
+        &scene,
+        &[boxgrasp_render::View::Top],
+        boxgrasp_render::ImageFormat::Svg,
+    )
+    .unwrap();
+    assert!(svg != plain_svg, "the pose's own boxes are drawn");
+    let mut spoiled = own;
+    spoiled[2].half_extents.y = f64::NAN;
+    scene.poses[1].hand_boxes = Some(spoiled);
+    let e = scene_glb_bytes(&scene).unwrap_err().to_string();
+    assert!(e.contains("`link_2` of pose 1"), "{e}");
+}

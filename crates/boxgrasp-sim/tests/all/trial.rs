@@ -69,6 +69,19 @@ fn the_hand_holds_a_cylinder_it_wraps_and_not_one_it_misses() {
     assert!(lift.displacement_m < 0.02 && lift.links_in_contact >= 2, "{held:#?}");
     assert_eq!(held.get(SuccessCriterion::Release).unwrap().outcome, Outcome::Success, "{held:#?}");
     assert_eq!(held.get(SuccessCriterion::Authors).unwrap().outcome, Outcome::Success, "{held:#?}");
+    // The hand is recorded as closing left it: a fixed palm (no palm pose), fingers flexed,
+    // and the links redrawn from it are the hand's, the fingertips closed in towards the palm
+    // normal (+z) around the cylinder.
+    let closed = held.closed_hand.as_ref().unwrap();
+    assert!(closed.palm_pose.is_none() && closed.finger_roots.is_empty(), "{closed:?}");
+    assert_eq!(closed.joint_angles_rad.len(), 5);
+    let links = boxgrasp_sim::closed_hand_links(&hand(None), closed).unwrap();
+    let open = boxgrasp_sim::open_hand_links(&hand(None)).unwrap();
+    assert_eq!(links.len(), open.len());
+    let tip_z = |links: &[boxgrasp::hand::HandBox]| {
+        links.iter().find(|l| l.name == "index_distal").unwrap().hand_from_box.translation.z
+    };
+    assert!(tip_z(&links) > tip_z(&open) + 0.02, "{} {}", tip_z(&links), tip_z(&open));
 
     let missed = engine.run(&prepared.scene, &pose_from_above(0.03, 0.30));
     let closing = missed.after_closing.as_ref().unwrap();
@@ -105,6 +118,7 @@ fn a_hand_inside_the_object_fails_by_early_contact() {
     let r = engine.run(&prepared.scene, &pose_along_fingers(0.0, -0.01));
     assert!(r.early_contact, "{r:#?}");
     assert!(r.criteria.iter().all(|c| c.outcome == Outcome::Failure));
+    assert!(r.closed_hand.is_none(), "no closing, no closed hand");
     assert!(r.simulated_s <= 0.011);
 }
 
@@ -371,6 +385,11 @@ mod wrist {
         // It yields and comes back: the spring holds the grasp at the pose.
         assert!(motion.final_translation_m < 0.5 * motion.max_translation_m, "{motion:?}");
         assert_eq!(held.criteria[0].outcome, Outcome::Success, "{held:#?}");
+        // The palm where the wrist let it go, the fingers on their welded roots.
+        let closed = held.closed_hand.unwrap();
+        let palm = closed.hand_from_palm();
+        assert!(palm.translation.length() > 0.0 && palm.translation.length() < 0.02, "{palm:?}");
+        assert_eq!(closed.finger_roots.len(), 5);
     }
 
     #[test]
@@ -403,6 +422,8 @@ mod wrist {
         assert!(!r.early_contact, "{r:#?}");
         // A fixed wrist carries the palm exactly.
         assert_eq!(r.palm_motion.unwrap().max_translation_m, 0.0, "{r:#?}");
+        let closed = r.closed_hand.unwrap();
+        assert!(closed.palm_pose.is_some() && closed.finger_roots.is_empty(), "{closed:?}");
         let e = engine.prepare(&cylinder(), &hand(None), &settings(WristMode::Fixed, -0.1));
         assert!(e.err().unwrap().to_string().contains("approach"));
     }
