@@ -49,6 +49,10 @@ pub fn apply(
                     link.hand_from_box = moved * link.hand_from_box;
                 }
             }
+            // Finite inputs can still overflow (a pose 1e308 m away): refuse, do not draw.
+            if links.iter().any(|l| !l.hand_from_box.translation.is_finite()) {
+                anyhow::bail!("pose {}: its closed hand lies beyond any finite place", pose.id);
+            }
             pose.hand_boxes = Some(links);
         }
     }
