@@ -1,7 +1,8 @@
 //! Each pose drawn with the hand its trial left closed (`render --results`, hand drawn as its
-//! links): the closed links come from the results file's joint angles by forward kinematics,
-//! placed around the object where closing left it (the figure keeps the object still, so a
-//! hand that pushed the object is drawn moved the other way).
+//! links): the closed links come from the results file's joint angles by forward kinematics.
+//! A hand still touching the object is placed around it where closing left it (the figure keeps
+//! the object still, so a hand that pushed the object is drawn moved the other way); one that
+//! lost it (knocked away, never touched) is drawn closed at its pose.
 
 use std::collections::HashMap;
 
@@ -18,7 +19,7 @@ use boxgrasp_render::Scene;
 pub fn apply(
     scene: &mut Scene,
     hand: &HandModel,
-    closed: &HashMap<usize, ClosedHand>,
+    closed: &HashMap<usize, (ClosedHand, bool)>,
     results_hand: Option<&str>,
 ) -> anyhow::Result<()> {
     if closed.is_empty() {
@@ -33,10 +34,10 @@ pub fn apply(
         return Ok(());
     }
     for pose in &mut scene.poses {
-        if let Some(c) = closed.get(&pose.id) {
+        if let Some((c, touching)) = closed.get(&pose.id) {
             let mut links = boxgrasp_sim::closed_hand_links(hand, c)
                 .map_err(|e| anyhow::anyhow!("pose {}: {e}", pose.id))?;
-            if let Some(hand_from_object) = c.hand_from_object() {
+            if let (true, Some(hand_from_object)) = (*touching, c.hand_from_object()) {
                 // The pose tried seen from the object where it got to, in the pose's frame.
                 let moved = pose.object_from_hand.inverse() * hand_from_object.inverse();
                 if !moved.translation.is_finite() || !moved.rotation.is_finite() {

@@ -26,8 +26,9 @@ struct PlainResult {
 /// What a results file says of each pose.
 pub struct PoseResults {
     pub outcomes: PoseOutcomes,
-    /// The hand at the end of closing, by grasp id, for the trials that record it.
-    pub closed_hands: HashMap<usize, ClosedHand>,
+    /// The hand at the end of closing, by grasp id, for the trials that record it, and whether
+    /// it touched the object then.
+    pub closed_hands: HashMap<usize, (ClosedHand, bool)>,
     /// The hand the trials were run with (`None` for a plain list).
     pub hand: Option<String>,
 }
@@ -68,8 +69,10 @@ pub fn read_pose_outcomes(
         let pairs = file.outcomes(criterion).with_context(|| shown.to_string())?;
         hand = Some(file.hand);
         for trial in file.trials {
+            let touching =
+                trial.result.after_closing.as_ref().is_some_and(|c| !c.links_touching.is_empty());
             if let Some(closed) = trial.result.closed_hand {
-                closed_hands.insert(trial.grasp_id, closed);
+                closed_hands.insert(trial.grasp_id, (closed, touching));
             }
         }
         pairs
