@@ -8,7 +8,9 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use super::best_cut::best_cut;
 use super::{DecomposeParams, Fit, SplitCriterion};
 use crate::error::{Error, Result};
-use crate::geometry::{OrientedBox, min_volume_box, min_volume_box_bound, pca_box};
+use crate::geometry::{
+    MinVolumeSearch, OrientedBox, min_volume_box_bound, min_volume_box_with, pca_box,
+};
 use crate::math::{Real, Vec3, lower_corner, upper_corner};
 
 /// One leaf box of a decomposition.
@@ -37,9 +39,14 @@ pub struct Decomposition {
 
 /// The box of `points` by `fit`; `None` for no points.
 pub fn fit_box(points: &[Vec3], fit: Fit) -> Option<OrientedBox> {
+    fit_box_with(points, fit, &MinVolumeSearch::default())
+}
+
+/// [`fit_box`] with the min-volume fit's search settings (unused by the PCA fit).
+fn fit_box_with(points: &[Vec3], fit: Fit, search: &MinVolumeSearch) -> Option<OrientedBox> {
     match fit {
         Fit::Pca => pca_box(points),
-        Fit::MinVolume => min_volume_box(points),
+        Fit::MinVolume => min_volume_box_with(points, search),
     }
 }
 
@@ -65,6 +72,21 @@ pub fn fit_box(points: &[Vec3], fit: Fit) -> Option<OrientedBox> {
 /// assert_eq!(d.leaves.iter().map(|l| l.point_indices.len()).sum::<usize>(), points.len());
 /// ```
 pub fn decompose(points: &[Vec3], params: &DecomposeParams) -> Result<Decomposition> {
+    decompose_with_search(points, params, &MinVolumeSearch::default())
+}
+
+/// [`decompose`] with the min-volume fit's search settings for every node: the scene pipeline
+/// fits its noisy, one-sided clusters with a coarser search
+/// ([`sensor_cluster_search`](crate::perception::sensor_cluster_search)). The default settings
+/// give exactly [`decompose`].
+///
+/// # Errors
+/// As [`decompose`].
+pub fn decompose_with_search(
+    points: &[Vec3],
+    params: &DecomposeParams,
+    search: &MinVolumeSearch,
+) -> Result<Decomposition> {
     params.validate()?;
     if let Some(i) = points.iter().position(|p| !p.is_finite()) {
         return Err(Error::Parameter {
@@ -75,7 +97,7 @@ pub fn decompose(points: &[Vec3], params: &DecomposeParams) -> Result<Decomposit
             ),
         });
     }
-    let root = fit_box(points, params.fit).ok_or_else(|| Error::Parameter {
+    let root = fit_box_with(points, params.fit, search).ok_or_else(|| Error::Parameter {
         name: "points",
         message: "no points to decompose: the object is empty".into(),
     })?;
@@ -87,7 +109,7 @@ pub fn decompose(points: &[Vec3], params: &DecomposeParams) -> Result<Decomposit
     let first =
         Pending { depth: 0, oriented_box: root, indices: (0..points.len() as u32).collect() };
     rayon::scope(|scope| {
-        grow(scope, Task { points, params, grown: &grown, next_task: &next_task }, 0, first)
+        grow(scope, Task { points, params, search, grown: &grown, next_task: &next_task }, 0, first)
     });
     let mut grown = grown.into_inner().unwrap_or_else(|e| e.into_inner());
     grown.sort_unstable_by_key(|(task, _)| *task);
@@ -140,6 +162,7 @@ enum Outcome {
 struct Task<'a> {
     points: &'a [Vec3],
     params: &'a DecomposeParams,
+    search: &'a MinVolumeSearch,
     /// The outcome of every task, by task number (in the order they finish).
     grown: &'a Mutex<Vec<(usize, Outcome)>>,
     next_task: &'a AtomicUsize,
@@ -147,7 +170,7 @@ struct Task<'a> {
 
 /// Split the node of task `task` and start a task for each child.
 fn grow<'s>(scope: &rayon::Scope<'s>, shared: Task<'s>, task: usize, node: Pending) {
-    let outcome = match split(shared.points, &node, shared.params) {
+    let outcome = match split(shared.points, &node, shared.params, shared.search) {
         Some(children) => {
             let ids = [0, 1].map(|_| shared.next_task.fetch_add(1, Ordering::Relaxed));
             for (&id, (oriented_box, indices)) in ids.iter().zip(children) {
@@ -166,6 +189,7 @@ fn split(
     points: &[Vec3],
     node: &Pending,
     params: &DecomposeParams,
+    search: &MinVolumeSearch,
 ) -> Option<[(OrientedBox, Vec<u32>); 2]> {
     if params.max_depth.is_some_and(|max| node.depth >= max) {
         return None;
@@ -213,8 +237,10 @@ fn split(
         }
     }
     // The two fits are independent: run them side by side (same result whatever the threads).
-    let (first_box, second_box) =
-        rayon::join(|| fit_box(&first_points, params.fit), || fit_box(&second_points, params.fit));
+    let (first_box, second_box) = rayon::join(
+        || fit_box_with(&first_points, params.fit, search),
+        || fit_box_with(&second_points, params.fit, search),
+    );
     drop((first_points, second_points));
     let (first_box, second_box) = (first_box?, second_box?);
     let (v1, v2): (Real, Real) = (first_box.volume(), second_box.volume());

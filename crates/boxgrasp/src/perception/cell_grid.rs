@@ -21,6 +21,13 @@ pub struct CellGrid {
     order: Vec<u32>,
 }
 
+/// The squared distance from `p` to the box `[lo, hi]` (0 inside). It never exceeds the
+/// squared distance `(q - p).length_squared()` to a point `q` of the box as computed in floating
+/// point (each step is monotonic), so a box farther than a limit holds no point within it.
+pub fn gap_sq(p: Vec3, (lo, hi): (Vec3, Vec3)) -> f64 {
+    (lo - p).max(p - hi).max(Vec3::ZERO).length_squared()
+}
+
 /// 21 bits per axis.
 const MAX: i64 = (1 << 21) - 1;
 
@@ -65,9 +72,32 @@ impl CellGrid {
 
     /// The indices of the points in cell `c`.
     pub fn points_in(&self, c: usize) -> &[u32] {
+        &self.order[self.range(c)]
+    }
+
+    /// Point indices sorted by cell: cell `c`'s are `order()[range(c)]`.
+    pub fn order(&self) -> &[u32] {
+        &self.order
+    }
+
+    /// Where cell `c`'s points lie in [`Self::order`].
+    pub fn range(&self, c: usize) -> std::ops::Range<usize> {
         let start = self.cells[c].1 as usize;
-        let end = self.cells.get(c + 1).map_or(self.order.len(), |(_, s)| *s as usize);
-        &self.order[start..end]
+        start..self.cells.get(c + 1).map_or(self.order.len(), |(_, s)| *s as usize)
+    }
+
+    /// The points in cell order (`order()` applied to `points`, the grid's own points), and
+    /// each cell's bounds: neighbour scans then read memory in order and skip whole cells
+    /// farther than their reach.
+    pub fn sorted_points_and_bounds(&self, points: &[Vec3]) -> (Vec<Vec3>, Vec<(Vec3, Vec3)>) {
+        let sorted: Vec<Vec3> = self.order.iter().map(|&i| points[i as usize]).collect();
+        let bounds = (0..self.cells.len())
+            .map(|c| {
+                let own = &sorted[self.range(c)];
+                own[1..].iter().fold((own[0], own[0]), |(lo, hi), p| (lo.min(*p), hi.max(*p)))
+            })
+            .collect();
+        (sorted, bounds)
     }
 
     /// For every point index below `n`, its cell.

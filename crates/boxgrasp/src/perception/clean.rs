@@ -4,7 +4,7 @@
 use rayon::prelude::*;
 
 use crate::math::Vec3;
-use crate::perception::cell_grid::CellGrid;
+use crate::perception::cell_grid::{CellGrid, gap_sq};
 
 /// The finite points inside the closed axis-aligned box `[lo, hi]` (when given) whose depth
 /// `depth_of(p)` lies in `depth_range_m` (when given).
@@ -40,18 +40,69 @@ pub fn voxel_downsample(points: &[Vec3], voxel_m: f64) -> Vec<Vec3> {
         let clamp = |v: f64| (v as u64).min(MAX);
         clamp(c.x) << 42 | clamp(c.y) << 21 | clamp(c.z)
     };
-    let mut keyed: Vec<(u64, u32)> =
-        points.par_iter().enumerate().map(|(i, p)| (key(p), i as u32)).collect();
-    keyed.par_sort_unstable();
+    let keys: Vec<u64> = points.par_iter().map(key).collect();
+    // Runs of consecutive points in one voxel (an organised cloud's neighbouring pixels mostly
+    // are) are sorted as one `(key, first, length)`. Sorted by key then first index, each
+    // voxel's points are summed in ascending index order, as if every point were sorted alone.
+    let mut runs: Vec<(u64, u32, u32)> = Vec::new();
+    for (i, &k) in keys.iter().enumerate() {
+        match runs.last_mut() {
+            Some((last, _, length)) if *last == k => *length += 1,
+            _ => runs.push((k, i as u32, 1)),
+        }
+    }
+    drop(keys);
+    radix_sort_by_key(&mut runs);
     let mut out = Vec::new();
     let mut start = 0;
-    while start < keyed.len() {
-        let end = start + keyed[start..].partition_point(|(k, _)| *k == keyed[start].0);
-        let sum = keyed[start..end].iter().fold(Vec3::ZERO, |s, (_, i)| s + points[*i as usize]);
-        out.push(sum / (end - start) as f64);
+    while start < runs.len() {
+        // A voxel's runs are few: walk to the next key.
+        let end = start + runs[start..].iter().take_while(|r| r.0 == runs[start].0).count();
+        let (mut sum, mut count) = (Vec3::ZERO, 0usize);
+        for &(_, first, length) in &runs[start..end] {
+            let (first, length) = (first as usize, length as usize);
+            sum = points[first..first + length].iter().fold(sum, |s, p| s + *p);
+            count += length;
+        }
+        out.push(sum / count as f64);
         start = end;
     }
     out
+}
+
+/// Sort `runs` by key, keeping the order of equal keys: least significant digit first, on the
+/// key with the bits no key uses squeezed out (an order-preserving concatenation of the three
+/// voxel coordinates), 11 bits a pass: three passes for a scene of a few hundred voxels a side,
+/// several times cheaper than a comparison sort of a frame's 100 000 runs.
+fn radix_sort_by_key(runs: &mut Vec<(u64, u32, u32)>) {
+    const AXIS: u64 = (1 << 21) - 1;
+    let used = runs.iter().fold(0, |used, r| used | r.0);
+    let bits = |v: u64| 64 - v.leading_zeros();
+    let (by, bz) = (bits((used >> 21) & AXIS), bits(used & AXIS));
+    let compact = |k: u64| (k >> 42) << (by + bz) | ((k >> 21) & AXIS) << bz | (k & AXIS);
+    let width = bits(compact(used));
+    const DIGIT: u32 = 11;
+    let mut keyed: Vec<(u64, u32, u32)> =
+        runs.iter().map(|&(k, first, length)| (compact(k), first, length)).collect();
+    let mut buffer = vec![(0, 0, 0); keyed.len()];
+    for shift in (0..width).step_by(DIGIT as usize) {
+        let digit = |k: u64| ((k >> shift) & ((1 << DIGIT) - 1)) as usize;
+        let mut start = vec![0usize; (1 << DIGIT) + 1];
+        for r in &keyed {
+            start[digit(r.0) + 1] += 1;
+        }
+        for d in 1..start.len() {
+            start[d] += start[d - 1];
+        }
+        for r in &keyed {
+            let at = &mut start[digit(r.0)];
+            buffer[*at] = *r;
+            *at += 1;
+        }
+        std::mem::swap(&mut keyed, &mut buffer);
+    }
+    // The compact keys are as distinct as the originals, and the caller only groups equal keys.
+    *runs = keyed;
 }
 
 /// The points whose mean distance to their `neighbours` nearest others is at most the mean of
@@ -69,24 +120,36 @@ pub fn remove_statistical_outliers(
         return points.to_vec();
     }
     let grid = CellGrid::new(points, radius_m, 1);
+    let (sorted, bounds) = grid.sorted_points_and_bounds(points);
+    let order = grid.order();
     let radius_sq = radius_m * radius_m;
     let per_cell: Vec<Vec<(u32, f64)>> = (0..grid.cell_count())
         .into_par_iter()
         .map(|c| {
-            let own = grid.points_in(c);
-            let around: Vec<&[u32]> = grid.neighbours(c).map(|d| grid.points_in(d)).collect();
-            let mut near = Vec::new();
-            own.iter()
-                .map(|&i| {
-                    let p = points[i as usize];
-                    near.clear();
-                    // Squared distances: the root only of the nearest.
-                    for &j in around.iter().flat_map(|cell| cell.iter()) {
-                        let d_sq = (points[j as usize] - p).length_squared();
-                        if j != i && d_sq <= radius_sq {
-                            near.push(d_sq);
+            let around: Vec<usize> = grid.neighbours(c).collect();
+            // Room for every candidate: each is written, and kept by moving the end past it
+            // (no branch to mispredict on the distance test).
+            let most: usize = around.iter().map(|&d| grid.range(d).len()).sum();
+            let mut buffer = vec![0.0; most];
+            order[grid.range(c)]
+                .iter()
+                .zip(&sorted[grid.range(c)])
+                .map(|(&i, &p)| {
+                    let mut len = 0;
+                    // Squared distances: the root only of the nearest. A cell whose bounds lie
+                    // beyond the radius holds no neighbour (exactly: see `gap_sq`).
+                    for &d in &around {
+                        if gap_sq(p, bounds[d]) > radius_sq {
+                            continue;
+                        }
+                        let range = grid.range(d);
+                        for (&j, q) in order[range.clone()].iter().zip(&sorted[range]) {
+                            let d_sq = (*q - p).length_squared();
+                            buffer[len] = d_sq;
+                            len += usize::from(j != i && d_sq <= radius_sq);
                         }
                     }
+                    let near = &mut buffer[..len];
                     let k = neighbours.min(near.len());
                     if k > 0 && k < near.len() {
                         near.select_nth_unstable_by(k - 1, f64::total_cmp);
@@ -124,6 +187,74 @@ mod tests {
         assert_eq!(a, voxel_downsample(&points, 0.01));
         assert_eq!(a.len(), 2);
         assert!((a[0] - Vec3::splat(0.002)).length() < 1e-12);
+    }
+
+    /// A noisy scan line by line, as an organised cloud comes: runs of pixels share voxels.
+    fn scan_lines(seed: u64) -> Vec<Vec3> {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let mut points = Vec::new();
+        for v in 0..60 {
+            for u in 0..80 {
+                let (x, y) = (u as f64 * 0.0017, v as f64 * 0.0017);
+                let z = 0.3 * x + 0.1 * (y * 40.0).sin() + rng.random_range(-0.002..0.002);
+                points.push(Vec3::new(x, y, z));
+            }
+            points.push(Vec3::new(rng.random_range(0.0..0.2), 0.05, rng.random_range(0.0..0.2)));
+        }
+        points
+    }
+
+    #[test]
+    fn voxels_match_a_map_summed_in_index_order() {
+        for seed in 0..4 {
+            let points = scan_lines(seed);
+            let voxel_m = 0.005;
+            let lo = points.iter().fold(Vec3::splat(f64::INFINITY), |lo, p| lo.min(*p));
+            let mut map = std::collections::BTreeMap::<[u64; 3], (Vec3, usize)>::new();
+            for p in &points {
+                let c = (*p - lo) / voxel_m;
+                let slot = map.entry([c.x as u64, c.y as u64, c.z as u64]).or_default();
+                *slot = (slot.0 + *p, slot.1 + 1);
+            }
+            let expected: Vec<Vec3> = map.values().map(|(s, n)| *s / *n as f64).collect();
+            // Bit for bit: each voxel's points summed in the order they came.
+            assert_eq!(voxel_downsample(&points, voxel_m), expected, "seed {seed}");
+        }
+    }
+
+    #[test]
+    fn outliers_match_a_brute_force_search() {
+        for seed in 0..3 {
+            let points = scan_lines(seed);
+            let (k, ratio, radius) = (8, 2.0, 0.006);
+            let mean_distance: Vec<f64> = points
+                .iter()
+                .enumerate()
+                .map(|(i, p)| {
+                    let mut near: Vec<f64> = (0..points.len())
+                        .filter(|&j| j != i)
+                        .map(|j| (points[j] - *p).length())
+                        .filter(|d| *d <= radius)
+                        .collect();
+                    near.sort_by(f64::total_cmp);
+                    let found = near.len().min(k);
+                    (near[..found].iter().sum::<f64>() + (k - found) as f64 * radius) / k as f64
+                })
+                .collect();
+            let n = points.len() as f64;
+            let mean = mean_distance.iter().sum::<f64>() / n;
+            let std = (mean_distance.iter().map(|d| (d - mean).powi(2)).sum::<f64>() / n).sqrt();
+            // Rounding may differ from the grid's sums: compare away from the limit.
+            let limit = mean + ratio * std;
+            let kept = remove_statistical_outliers(&points, k, ratio, radius);
+            for (p, d) in points.iter().zip(&mean_distance) {
+                if (d - limit).abs() > 1e-9 {
+                    assert_eq!(kept.contains(p), *d <= limit, "seed {seed}: {p:?}");
+                }
+            }
+            assert!(kept.len() < points.len() && kept.len() > points.len() / 2);
+        }
     }
 
     #[test]

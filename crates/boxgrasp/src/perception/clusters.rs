@@ -4,7 +4,7 @@
 //! where a k-d tree would add a log factor per query.
 
 use crate::math::Vec3;
-use crate::perception::cell_grid::CellGrid;
+use crate::perception::cell_grid::{CellGrid, gap_sq};
 
 /// The clusters of `points` (each a list of indices into `points`, ascending) with at least
 /// `min_points` points, largest first (ties: by first index).
@@ -26,16 +26,11 @@ pub fn euclidean_clusters(points: &[Vec3], tolerance_m: f64, min_points: usize) 
     }
     let tolerance_sq = tolerance_m * tolerance_m;
     // Each cell's points' bounds: two cells whose bounds lie farther apart than the tolerance
-    // have no pair to compare, which is most cells two apart.
-    let bounds: Vec<(Vec3, Vec3)> = (0..cells)
-        .map(|c| {
-            let mut own = grid.points_in(c).iter().map(|&i| points[i as usize]);
-            let first = own.next().expect("an occupied cell");
-            own.fold((first, first), |(lo, hi), p| (lo.min(p), hi.max(p)))
-        })
-        .collect();
+    // have no pair to compare, which is most cells two apart; nor has a point farther than it
+    // from the other cell's bounds.
+    let (sorted, bounds) = grid.sorted_points_and_bounds(points);
     for c in 0..cells {
-        let own = grid.points_in(c);
+        let own = &sorted[grid.range(c)];
         for d in grid.later_neighbours(c) {
             let (a, b) = (root(&mut parent, c as u32), root(&mut parent, d as u32));
             if a == b {
@@ -45,11 +40,10 @@ pub fn euclidean_clusters(points: &[Vec3], tolerance_m: f64, min_points: usize) 
             if (lo_d - hi_c).max(lo_c - hi_d).max(Vec3::ZERO).length_squared() > tolerance_sq {
                 continue;
             }
-            let others = grid.points_in(d);
-            let touch = own.iter().any(|&i| {
-                others.iter().any(|&j| {
-                    (points[i as usize] - points[j as usize]).length_squared() <= tolerance_sq
-                })
+            let others = &sorted[grid.range(d)];
+            let touch = own.iter().any(|p| {
+                gap_sq(*p, bounds[d]) <= tolerance_sq
+                    && others.iter().any(|q| (*p - *q).length_squared() <= tolerance_sq)
             });
             if touch {
                 parent[a.max(b) as usize] = a.min(b);

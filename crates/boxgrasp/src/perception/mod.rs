@@ -7,6 +7,7 @@
 
 mod cell_grid;
 pub mod clean;
+mod cluster_fit;
 mod clusters;
 mod one_sided;
 mod scene;
@@ -15,6 +16,7 @@ mod sensor_cloud;
 mod support_plane;
 pub mod synthetic;
 
+pub use cluster_fit::sensor_cluster_search;
 pub use clusters::euclidean_clusters;
 pub use one_sided::extend_away_from_camera;
 pub use scene::{

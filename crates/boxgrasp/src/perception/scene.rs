@@ -10,7 +10,7 @@ use crate::input::Object;
 use crate::math::{Pose, Vec3};
 use crate::perception::{
     DepthImage, Plane, PlaneSearch, SensorCloud, SupportPlane, clean, euclidean_clusters,
-    extend_away_from_camera, find_support_plane,
+    extend_away_from_camera, find_support_plane, sensor_cluster_search,
 };
 use crate::planning::{self, Plan, PlanParams, SeenSpace};
 
@@ -440,7 +440,8 @@ impl Scene {
         }
     }
 
-    /// Plan grasps of cluster `id`: decompose it, deepen its boxes as `one_sided` says, and keep
+    /// Plan grasps of cluster `id`: decompose it (the min-volume fit with
+    /// [`sensor_cluster_search`]), deepen its boxes as `one_sided` says, and keep
     /// only poses in seen space unless `allow_unseen`.
     ///
     /// # Errors
@@ -454,7 +455,11 @@ impl Scene {
         allow_unseen: bool,
     ) -> Result<(Object, Plan)> {
         let object = self.object(id);
-        let mut boxes = decomposition::decompose(&object.points, &params.decompose)?;
+        let mut boxes = decomposition::decompose_with_search(
+            &object.points,
+            &params.decompose,
+            &sensor_cluster_search(),
+        )?;
         if one_sided == OneSided::Extend {
             let eye = self.cloud_from_camera.translation;
             for leaf in &mut boxes.leaves {

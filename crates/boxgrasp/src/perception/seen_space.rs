@@ -179,10 +179,23 @@ impl DepthImage {
             });
             out
         };
-        let eroded = min_filter(&self.depth_m, 1);
-        let wide = min_filter(&self.depth_m, 2);
-        self.depth_m =
-            eroded.iter().zip(&wide).map(|(e, w)| if e.is_nan() { *w } else { *e }).collect();
+        let mut eroded = min_filter(&self.depth_m, 1);
+        // The wider window only where the narrow one found nothing (few pixels): the nearest
+        // of the 5 x 5 around, as the separable filter of radius 2 would give there.
+        let source = &self.depth_m;
+        eroded.par_chunks_mut(w).enumerate().for_each(|(v, line)| {
+            for (u, out) in line.iter_mut().enumerate().filter(|(_, o)| o.is_nan()) {
+                for y in v.saturating_sub(2)..(v + 3).min(h) {
+                    let row = &source[y * w..(y + 1) * w];
+                    for d in &row[u.saturating_sub(2)..(u + 3).min(w)] {
+                        if *d < *out || out.is_nan() {
+                            *out = *d;
+                        }
+                    }
+                }
+            }
+        });
+        self.depth_m = eroded;
     }
 
     /// Whether the point (cloud frame) lies in seen free space: in view, and no deeper than the
