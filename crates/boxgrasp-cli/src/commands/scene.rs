@@ -217,6 +217,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         && (args.scene.is_some() || args.figure.is_some())
     {
         let mut picture = boxgrasp_render::Scene::from_plan(object, plan, &hand);
+        // The hand as its palm and phalanges, as `render` draws it (collision boxes for a hand
+        // with no model of its links).
+        if let Ok(links) = boxgrasp_sim::open_hand_links(&hand) {
+            picture.hand_boxes = links;
+        }
         picture.context.push(("support_plane".to_string(), scene.support_points.clone()));
         for c in scene.clusters.iter().filter(|c| !planned.iter().any(|(id, _, _)| *id == c.id)) {
             picture.context.push((format!("cluster_{}_{:?}", c.id, c.kind), c.points.clone()));
