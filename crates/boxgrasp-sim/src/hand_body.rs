@@ -472,22 +472,17 @@ pub fn actuate(world: &mut PhysicsWorld, hand: &HandBodies, t_s: f64) {
 
 /// The angle per axis of each rolling joint (by finger, proximal first), radians.
 pub fn rolling_angles_rad(world: &PhysicsWorld, hand: &HandBodies) -> Vec<Vec<f64>> {
-    hand.rolling_joints
-        .iter()
-        .map(|joints| {
-            joints
-                .iter()
-                .filter_map(|&h| world.multibody_joints.get(h))
-                .filter_map(|(mb, link)| mb.link(link))
-                .map(|link| f64::from(link.joint.coords()[3]))
-                .collect()
-        })
-        .collect()
+    angles_rad(world, &hand.rolling_joints)
 }
 
 /// Every finger joint's angle (by finger, in [`HandBodies::finger_joints`] order), radians.
 pub fn joint_angles_rad(world: &PhysicsWorld, hand: &HandBodies) -> Vec<Vec<f64>> {
-    hand.finger_joints
+    angles_rad(world, &hand.finger_joints)
+}
+
+/// The angle of each joint of each finger's list, radians.
+fn angles_rad(world: &PhysicsWorld, fingers: &[Vec<MultibodyJointHandle>]) -> Vec<Vec<f64>> {
+    fingers
         .iter()
         .map(|joints| {
             joints

@@ -184,6 +184,12 @@ fn a_killed_simulate_leaves_no_temporary_file() {
     let planned = boxgrasp(&["plan", "builtin:mug", "--out", grasps.to_str().unwrap()]);
     assert!(planned.status.success(), "{}", stderr(&planned));
     for (signal, number) in [("TERM", 15), ("INT", 2)] {
+        // A signal this process ignores (a shell's background job ignores SIGINT) stays ignored
+        // in the child, as boxgrasp leaves an ignored signal alone: nothing to check then.
+        if ignored_here(number) {
+            eprintln!("SIG{signal} is ignored by this test process: its case is skipped");
+            continue;
+        }
         let mut child = Command::new(env!("CARGO_BIN_EXE_boxgrasp"))
             .args(["simulate", "builtin:mug", "--grasps", "grasps.json", "--threads", "1"])
             .args(["--out", "results.json", "--scene", "scene.glb"])
@@ -212,6 +218,17 @@ fn a_killed_simulate_leaves_no_temporary_file() {
         assert_eq!(names_in(&dir), ["grasps.json"], "SIG{signal}");
     }
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Whether this process ignores `signal` (inherited by every child it spawns).
+#[cfg(unix)]
+fn ignored_here(signal: i32) -> bool {
+    // SAFETY: sigaction with a null new action only reads the current one.
+    unsafe {
+        let mut old: libc::sigaction = std::mem::zeroed();
+        libc::sigaction(signal, std::ptr::null(), &mut old) == 0
+            && old.sa_sigaction == libc::SIG_IGN
+    }
 }
 
 #[test]

@@ -322,6 +322,17 @@ fn initial_simplex(points: &[Vec3]) -> Option<[u32; 4]> {
 mod tests {
     use super::*;
 
+    /// The volume a closed, outward triangulation encloses.
+    fn volume(vertices: &[Vec3], triangles: &[[u32; 3]]) -> f64 {
+        triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|i| vertices[i as usize]);
+                a.dot(b.cross(c)) / 6.0
+            })
+            .sum()
+    }
+
     /// A pot's points as CAD gives them: a base disk exactly on one plane, a wall, a solid
     /// handle. With the concavity allowed at 1e-8 the construction gave up on it (edges beside
     /// the base concave by 1e-8 to 5e-8) and parry's hull, the fallback, held 7x the cloud's
@@ -352,15 +363,6 @@ mod tests {
             points.iter().map(|p| (*p - Vec3::new(0.08, 0.0, 0.06)) / 0.36).collect();
         let (indices, triangles) = quickhull(&points).expect("a hull");
         let vertices: Vec<Vec3> = indices.iter().map(|&i| points[i as usize]).collect();
-        let volume = |vertices: &[Vec3], triangles: &[[u32; 3]]| -> f64 {
-            triangles
-                .iter()
-                .map(|t| {
-                    let [a, b, c] = t.map(|i| vertices[i as usize]);
-                    a.dot(b.cross(c)) / 6.0
-                })
-                .sum()
-        };
         let (parry_vertices, parry_triangles) =
             parry3d_f64::transformation::try_convex_hull(&points).unwrap();
         let expected = volume(&parry_vertices, &parry_triangles);
@@ -417,15 +419,6 @@ mod tests {
     fn same_volume_as_parry_on_random_and_gridded_clouds() {
         use rand::{RngExt, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
-        let volume = |vertices: &[Vec3], triangles: &[[u32; 3]]| -> f64 {
-            triangles
-                .iter()
-                .map(|t| {
-                    let [a, b, c] = t.map(|i| vertices[i as usize]);
-                    a.dot(b.cross(c)) / 6.0
-                })
-                .sum()
-        };
         for case in 0..60 {
             let n = 4 + case * 37;
             let points: Vec<Vec3> = (0..n)
