@@ -4,11 +4,12 @@
 
 use boxgrasp::error::{Error, Result};
 use boxgrasp::hand::{HandBox, HandModel};
-use boxgrasp::math::{Mat3, Pose, Quat, Vec3};
+use boxgrasp::math::{Pose, Quat, Vec3};
 use boxgrasp::simulation::ClosedHand;
 
 use crate::config::{Finger, SimulationConfig};
 use crate::hand_body::FingerLayout;
+use crate::open_hand::{f64s, mm, palm_box, phalanx_box, phalanx_frame};
 
 /// The palm and phalanges of `hand` where `closed` puts them (names as the trial's links),
 /// each a pose in the frame of the pose tried and half extents, metres.
@@ -47,11 +48,9 @@ pub fn closed_links(config: &SimulationConfig, closed: &ClosedHand) -> Result<Ve
         )));
     }
     let palm = closed.hand_from_palm();
-    let mut links = vec![HandBox {
-        name: "palm".into(),
-        hand_from_box: palm * Pose::from_translation(mm(config.palm.center_mm)),
-        half_extents: mm(config.palm.size_mm) * 0.5,
-    }];
+    let mut palm_link = palm_box(config);
+    palm_link.hand_from_box = palm * palm_link.hand_from_box;
+    let mut links = vec![palm_link];
     for (index, (finger, angles)) in config.fingers.iter().zip(&closed.joint_angles_rad).enumerate()
     {
         let needed = joint_count(finger);
@@ -83,14 +82,6 @@ fn joint_count(finger: &Finger) -> usize {
     usize::from(finger.abduction.is_some()) + 2 * (finger.phalanges.len() - 1)
 }
 
-fn mm(p: [f64; 3]) -> Vec3 {
-    Vec3::from_array(p) * 0.001
-}
-
-fn f64s(v: rapier3d::math::Vector) -> Vec3 {
-    Vec3::new(v.x.into(), v.y.into(), v.z.into())
-}
-
 /// A body's pose from its parent's across a revolute joint, as a rapier multibody places it:
 /// every body starts unrotated at its place with every joint at zero (`*_at`, hand frame), and
 /// the joint turns by `angle_rad` about `axis` through `anchor`.
@@ -120,13 +111,17 @@ fn finger_links(finger: &Finger, palm: &Pose, root: &Pose, angles: &[f64]) -> Ve
     // The body each joint hangs from: the finger's root, at the palm.
     let (mut parent, mut parent_at) = (*root, Vec3::ZERO);
     for (k, (segment, phalanx)) in layout.segments.iter().zip(&finger.phalanges).enumerate() {
-        let center = f64s(segment.start + segment.end) * 0.5;
+        let (rotation, center) = phalanx_frame(&layout, segment);
         let body = if k == 0 {
             match &finger.abduction {
                 // On the palm body itself: the root stays the parent.
                 None => {
                     let body = *palm * Pose::from_translation(center);
-                    links.push((body, segment, phalanx));
+                    links.push(phalanx_box(
+                        finger,
+                        phalanx,
+                        body * Pose::from_axes(rotation, Vec3::ZERO),
+                    ));
                     continue;
                 }
                 Some(a) => {
@@ -146,23 +141,11 @@ fn finger_links(finger: &Finger, palm: &Pose, root: &Pose, angles: &[f64]) -> Ve
             let link = across_joint(&parent, parent_at, a1, flex_axis, q1, link_at);
             across_joint(&link, link_at, a2, flex_axis, q2, center)
         };
-        links.push((body, segment, phalanx));
+        links.push(phalanx_box(finger, phalanx, body * Pose::from_axes(rotation, Vec3::ZERO)));
         parent = body;
         parent_at = center;
     }
     links
-        .into_iter()
-        .map(|(body, segment, phalanx)| {
-            let axes = layout.axes(segment);
-            let rotation = Mat3::from_cols(f64s(axes.x_axis), f64s(axes.y_axis), f64s(axes.z_axis));
-            HandBox {
-                name: format!("{}_{}", finger.name, phalanx.name),
-                hand_from_box: body * Pose::from_axes(rotation, Vec3::ZERO),
-                half_extents: Vec3::new(phalanx.width_mm, phalanx.length_mm, phalanx.thickness_mm)
-                    * 0.0005,
-            }
-        })
-        .collect()
 }
 
 #[cfg(test)]

@@ -7,8 +7,8 @@ use boxgrasp::error::Result;
 use boxgrasp::hand::{HandBox, HandModel};
 use boxgrasp::math::{Mat3, Pose, Vec3};
 
-use crate::config::{Finger, SimulationConfig};
-use crate::hand_body::FingerLayout;
+use crate::config::{Finger, Phalanx, SimulationConfig};
+use crate::hand_body::{FingerLayout, Segment};
 
 /// The open hand's palm and phalanges of `hand` (names as the trial's links, e.g.
 /// `index_distal`), each a pose in the hand frame and half extents, metres.
@@ -21,40 +21,49 @@ pub fn open_hand_links(hand: &HandModel) -> Result<Vec<HandBox>> {
 
 /// [`open_hand_links`] of a parsed table.
 pub fn open_links(config: &SimulationConfig) -> Vec<HandBox> {
-    let mut links = vec![HandBox {
-        name: "palm".into(),
-        hand_from_box: Pose::from_translation(mm(config.palm.center_mm)),
-        half_extents: mm(config.palm.size_mm) * 0.5,
-    }];
+    let mut links = vec![palm_box(config)];
     for finger in &config.fingers {
-        links.extend(finger_links(finger));
+        let layout = FingerLayout::of(finger);
+        links.extend(layout.segments.iter().zip(&finger.phalanges).map(|(segment, phalanx)| {
+            let (rotation, center) = phalanx_frame(&layout, segment);
+            phalanx_box(finger, phalanx, Pose::from_axes(rotation, center))
+        }));
     }
     links
 }
 
-fn mm(p: [f64; 3]) -> Vec3 {
+pub(crate) fn mm(p: [f64; 3]) -> Vec3 {
     Vec3::from_array(p) * 0.001
 }
 
-/// One finger's phalanges, proximal first, placed by [`FingerLayout`] as the trial places them.
-fn finger_links(finger: &Finger) -> Vec<HandBox> {
-    let layout = FingerLayout::of(finger);
-    let f64s = |v: rapier3d::math::Vector| Vec3::new(v.x.into(), v.y.into(), v.z.into());
-    layout
-        .segments
-        .iter()
-        .zip(&finger.phalanges)
-        .map(|(segment, phalanx)| {
-            let axes = layout.axes(segment);
-            let rotation = Mat3::from_cols(f64s(axes.x_axis), f64s(axes.y_axis), f64s(axes.z_axis));
-            HandBox {
-                name: format!("{}_{}", finger.name, phalanx.name),
-                hand_from_box: Pose::from_axes(rotation, f64s(segment.start + segment.end) * 0.5),
-                half_extents: Vec3::new(phalanx.width_mm, phalanx.length_mm, phalanx.thickness_mm)
-                    * 0.0005,
-            }
-        })
-        .collect()
+pub(crate) fn f64s(v: rapier3d::math::Vector) -> Vec3 {
+    Vec3::new(v.x.into(), v.y.into(), v.z.into())
+}
+
+/// The palm's box in the palm body's frame (the hand frame while the palm is at its pose).
+pub(crate) fn palm_box(config: &SimulationConfig) -> HandBox {
+    HandBox {
+        name: "palm".into(),
+        hand_from_box: Pose::from_translation(mm(config.palm.center_mm)),
+        half_extents: mm(config.palm.size_mm) * 0.5,
+    }
+}
+
+/// A phalanx's axes and centre in the open hand, placed by [`FingerLayout`] as the trial places
+/// it.
+pub(crate) fn phalanx_frame(layout: &FingerLayout, segment: &Segment) -> (Mat3, Vec3) {
+    let axes = layout.axes(segment);
+    let rotation = Mat3::from_cols(f64s(axes.x_axis), f64s(axes.y_axis), f64s(axes.z_axis));
+    (rotation, f64s(segment.start + segment.end) * 0.5)
+}
+
+/// A phalanx's box (named as the trial's link, e.g. `index_distal`) at `hand_from_box`.
+pub(crate) fn phalanx_box(finger: &Finger, phalanx: &Phalanx, hand_from_box: Pose) -> HandBox {
+    HandBox {
+        name: format!("{}_{}", finger.name, phalanx.name),
+        hand_from_box,
+        half_extents: Vec3::new(phalanx.width_mm, phalanx.length_mm, phalanx.thickness_mm) * 0.0005,
+    }
 }
 
 #[cfg(test)]
