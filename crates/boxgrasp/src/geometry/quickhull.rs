@@ -94,9 +94,12 @@ pub(crate) fn quickhull(points: &[Vec3]) -> Option<(Vec<u32>, Vec<[u32; 3]>)> {
         // the seen region: then the facets it is nearly level with are taken as seen too, the
         // dent that leaves bounded by `CONCAVE` at the end.
         let mut simple = false;
-        for sees in [OUTSIDE, -OUTSIDE, -1e-7, -1e-6] {
-            for &g in &visible {
-                facets[g as usize].seen_by = NONE;
+        for (attempt, sees) in [OUTSIDE, -OUTSIDE, -1e-7, -1e-6].into_iter().enumerate() {
+            // A retry walks again from the same eye: forget what the last walk marked.
+            if attempt > 0 {
+                for &g in &visible {
+                    facets[g as usize].seen_by = NONE;
+                }
             }
             find_horizon(&mut facets, f as u32, eye, eye_point, sees, &mut visible, &mut horizon)?;
             if is_simple_loop(&horizon, &mut loop_starts) {
