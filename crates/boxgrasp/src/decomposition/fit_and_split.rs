@@ -236,6 +236,10 @@ fn split(
             return None;
         }
     }
+    // The children are polished on the coarse grid: the fine one (for the root box's accuracy)
+    // hulls up to 24k candidates, and two children at once beside the split's copies took a
+    // 300k-point decomposition's peak heap from 1.6x to up to 3.6x its points.
+    let search = &MinVolumeSearch { fine_grid_points: usize::MAX, ..*search };
     // The two fits are independent: run them side by side (same result whatever the threads).
     let (first_box, second_box) = rayon::join(
         || fit_box_with(&first_points, params.fit, search),
