@@ -16,16 +16,76 @@ pub struct CellGrid {
     /// `(key, first)`: the points of cell `c` are `order[first of c..first of c + 1]`.
     cells: Vec<(u64, u32)>,
     /// Column `(x, y)` (the key without z) to its run of cells `start..end`, sorted by z.
-    columns: HashMap<u64, (u32, u32), BuildHasherDefault<KeyHasher>>,
+    columns: Columns,
     /// Point indices sorted by cell.
     order: Vec<u32>,
+}
+
+/// The runs of cells of each column: a dense table over the columns' bounding rectangle when
+/// that is not much larger than the cells (a scene: lookups are an index), else a hash map (a
+/// few points spread far apart).
+enum Columns {
+    Dense { rows: i64, runs: Vec<(u32, u32)> },
+    Sparse(HashMap<u64, (u32, u32), BuildHasherDefault<KeyHasher>>),
+}
+
+impl Columns {
+    fn build(cells: &[(u64, u32)], reach: i64) -> Columns {
+        let mut runs: Vec<(u64, u32, u32)> = Vec::new();
+        for (c, (k, _)) in cells.iter().enumerate() {
+            match runs.last_mut() {
+                Some((column, _, end)) if *column == k >> 21 => *end = c as u32 + 1,
+                _ => runs.push((k >> 21, c as u32, c as u32 + 1)),
+            }
+        }
+        let (x_max, y_max) = runs.iter().fold((0, 0), |(x, y), (column, _, _)| {
+            (x.max((column >> 21) as i64), y.max((column & MAX as u64) as i64))
+        });
+        // Neighbours reach `reach` beyond the largest coordinates (the smallest are `reach`,
+        // the grid's origin being `reach` cells below the points).
+        let (width, rows) = (x_max + reach + 1, y_max + reach + 1);
+        if width.saturating_mul(rows) <= (16 * cells.len() as i64).max(1 << 16) {
+            let mut table = vec![(0, 0); (width * rows) as usize];
+            for (column, start, end) in runs {
+                table[((column >> 21) as i64 * rows + (column & MAX as u64) as i64) as usize] =
+                    (start, end);
+            }
+            Columns::Dense { rows, runs: table }
+        } else {
+            Columns::Sparse(runs.into_iter().map(|(column, s, e)| (column, (s, e))).collect())
+        }
+    }
+
+    /// The run of column `(x, y)`, empty when it has no cell; `x, y >= 0`.
+    fn get(&self, x: i64, y: i64) -> (u32, u32) {
+        match self {
+            Columns::Dense { rows, runs } => {
+                if y < *rows {
+                    runs.get((x * rows + y) as usize).copied().unwrap_or((0, 0))
+                } else {
+                    (0, 0)
+                }
+            }
+            Columns::Sparse(map) => {
+                map.get(&((x as u64) << 21 | y as u64)).copied().unwrap_or((0, 0))
+            }
+        }
+    }
 }
 
 /// The squared distance from `p` to the box `[lo, hi]` (0 inside). It never exceeds the
 /// squared distance `(q - p).length_squared()` to a point `q` of the box as computed in floating
 /// point (each step is monotonic), so a box farther than a limit holds no point within it.
 pub fn gap_sq(p: Vec3, (lo, hi): (Vec3, Vec3)) -> f64 {
-    (lo - p).max(p - hi).max(Vec3::ZERO).length_squared()
+    // Plain comparisons, not `f64::max`: the points are finite, and this is a few instructions
+    // where the NaN-aware max is several each, on the hottest line of the neighbour searches.
+    let gap = |lo: f64, v: f64, hi: f64| {
+        let (below, above) = (lo - v, v - hi);
+        let g = if below > above { below } else { above };
+        if g > 0.0 { g } else { 0.0 }
+    };
+    let (x, y, z) = (gap(lo.x, p.x, hi.x), gap(lo.y, p.y, hi.y), gap(lo.z, p.z, hi.z));
+    x * x + y * y + z * z
 }
 
 /// 21 bits per axis.
@@ -41,20 +101,19 @@ impl CellGrid {
             reach,
             lo,
             cells: Vec::new(),
-            columns: HashMap::default(),
+            columns: Columns::Sparse(HashMap::default()),
             order: Vec::new(),
         };
         let mut keyed: Vec<(u64, u32)> =
             points.iter().enumerate().map(|(i, p)| (key(grid.cell(*p)), i as u32)).collect();
-        keyed.sort_unstable();
+        sort_by_cell_key(&mut keyed);
         grid.order = keyed.iter().map(|(_, i)| *i).collect();
         for (at, (k, _)) in keyed.iter().enumerate() {
             if grid.cells.last().is_none_or(|(last, _)| last != k) {
-                let c = grid.cells.len() as u32;
-                grid.columns.entry(k >> 21).and_modify(|run| run.1 = c + 1).or_insert((c, c + 1));
                 grid.cells.push((*k, at as u32));
             }
         }
+        grid.columns = Columns::build(&grid.cells, reach);
         grid
     }
 
@@ -111,34 +170,74 @@ impl CellGrid {
         cell_of
     }
 
-    /// The occupied cells within reach of cell `c`, `c` itself included.
-    pub fn neighbours(&self, c: usize) -> impl Iterator<Item = usize> + '_ {
-        self.around(c, false)
+    /// The occupied cells within reach of cell `c`, `c` itself included, into `out` (cleared
+    /// first).
+    pub fn neighbours_into(&self, c: usize, out: &mut Vec<usize>) {
+        self.around(c, false, out);
     }
 
-    /// The occupied cells within reach of cell `c` that come after it in key order: each pair
-    /// of cells once.
-    pub fn later_neighbours(&self, c: usize) -> impl Iterator<Item = usize> + '_ {
-        self.around(c, true)
+    /// The occupied cells within reach of cell `c` that come after it in key order (each pair
+    /// of cells once), into `out` (cleared first).
+    pub fn later_neighbours_into(&self, c: usize, out: &mut Vec<usize>) {
+        self.around(c, true, out);
     }
 
-    fn around(&self, c: usize, later_only: bool) -> impl Iterator<Item = usize> + '_ {
+    fn around(&self, c: usize, later_only: bool, out: &mut Vec<usize>) {
+        out.clear();
         let own = self.cells[c].0;
         let [x, y, z] = unkey(own);
         let r = self.reach;
-        (-r..=r)
-            .flat_map(move |dx| (-r..=r).map(move |dy| (x + dx, y + dy)))
-            .filter(|&(cx, cy)| (0..=MAX).contains(&cx) && (0..=MAX).contains(&cy))
-            .filter_map(|(cx, cy)| self.columns.get(&((cx as u64) << 21 | cy as u64)))
-            .flat_map(move |&(start, end)| {
+        let z_of = |k: u64| (k & MAX as u64) as i64;
+        for cx in (x - r).max(0)..=(x + r).min(MAX) {
+            for cy in (y - r).max(0)..=(y + r).min(MAX) {
+                let (start, end) = self.columns.get(cx, cy);
                 let run = &self.cells[start as usize..end as usize];
-                let first = run.partition_point(|(k, _)| ((k & MAX as u64) as i64) < z - r);
-                (first..run.len())
-                    .take_while(move |&i| ((run[i].0 & MAX as u64) as i64) <= z + r)
-                    .filter(move |&i| !later_only || run[i].0 > own)
-                    .map(move |i| start as usize + i)
-            })
+                let first = run.partition_point(|(k, _)| z_of(*k) < z - r);
+                for (i, (k, _)) in run.iter().enumerate().skip(first) {
+                    if z_of(*k) > z + r {
+                        break;
+                    }
+                    if !later_only || *k > own {
+                        out.push(start as usize + i);
+                    }
+                }
+            }
+        }
     }
+}
+
+/// Sort `(key, payload)` pairs by key, keeping the order of equal keys: least significant digit
+/// first, on the key with the bits no key uses squeezed out (an order-preserving concatenation
+/// of the three 21-bit coordinates), 11 bits a pass: three passes for a scene of a few hundred
+/// cells a side, several times cheaper than a comparison sort of a frame's 100 000 points.
+pub fn sort_by_cell_key<T: Copy + Default>(items: &mut Vec<(u64, T)>) {
+    const AXIS: u64 = MAX as u64;
+    let used = items.iter().fold(0, |used, r| used | r.0);
+    let bits = |v: u64| 64 - v.leading_zeros();
+    let (by, bz) = (bits((used >> 21) & AXIS), bits(used & AXIS));
+    let compact = |k: u64| (k >> 42) << (by + bz) | ((k >> 21) & AXIS) << bz | (k & AXIS);
+    let width = bits(compact(used));
+    const DIGIT: u32 = 11;
+    let mut keyed: Vec<(u64, usize)> =
+        items.iter().enumerate().map(|(i, &(k, _))| (compact(k), i)).collect();
+    let mut buffer = vec![(0, 0); keyed.len()];
+    for shift in (0..width).step_by(DIGIT as usize) {
+        let digit = |k: u64| ((k >> shift) & ((1 << DIGIT) - 1)) as usize;
+        let mut start = vec![0usize; (1 << DIGIT) + 1];
+        for r in &keyed {
+            start[digit(r.0) + 1] += 1;
+        }
+        for d in 1..start.len() {
+            start[d] += start[d - 1];
+        }
+        for r in &keyed {
+            let at = &mut start[digit(r.0)];
+            buffer[*at] = *r;
+            *at += 1;
+        }
+        std::mem::swap(&mut keyed, &mut buffer);
+    }
+    *items = keyed.iter().map(|&(_, i)| items[i]).collect();
 }
 
 fn key([x, y, z]: [i64; 3]) -> u64 {
@@ -170,5 +269,59 @@ impl Hasher for KeyHasher {
         // bits, so the high half is folded back down.
         let h = (key ^ (key >> 29)).wrapping_mul(0x9e37_79b9_7f4a_7c15);
         self.0 = h ^ (h >> 32);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every occupied cell within `reach` of each cell, by comparing all pairs of keys.
+    fn brute_neighbours(grid: &CellGrid, c: usize, later_only: bool) -> Vec<usize> {
+        let [x, y, z] = unkey(grid.cells[c].0);
+        (0..grid.cell_count())
+            .filter(|&d| {
+                let [a, b, e] = unkey(grid.cells[d].0);
+                let near = (a - x).abs().max((b - y).abs()).max((e - z).abs()) <= grid.reach;
+                near && (!later_only || grid.cells[d].0 > grid.cells[c].0)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn neighbours_match_all_pairs_on_dense_and_sparse_columns() {
+        let lattice: Vec<Vec3> = (0..400)
+            .map(|i| {
+                Vec3::new((i % 7) as f64 * 0.013, (i / 7 % 9) as f64 * 0.011, (i % 5) as f64 * 0.02)
+            })
+            .collect();
+        // A few points kilometres apart: far more columns than cells, so a hash map.
+        let scattered: Vec<Vec3> = (0..60)
+            .map(|i| {
+                Vec3::new((i * 37 % 60) as f64 * 50.0, (i % 3) as f64 * 0.01, i as f64 * 0.001)
+            })
+            .collect();
+        for (points, dense) in [(&lattice, true), (&scattered, false)] {
+            let grid = CellGrid::new(points, 0.01, 1);
+            assert_eq!(matches!(grid.columns, Columns::Dense { .. }), dense);
+            let mut out = Vec::new();
+            for c in 0..grid.cell_count() {
+                grid.neighbours_into(c, &mut out);
+                assert_eq!(out, brute_neighbours(&grid, c, false));
+                grid.later_neighbours_into(c, &mut out);
+                assert_eq!(out, brute_neighbours(&grid, c, true));
+            }
+        }
+    }
+
+    #[test]
+    fn the_radix_sort_is_a_stable_sort_by_key() {
+        let mut items: Vec<(u64, u32)> = (0..5000u32)
+            .map(|i| (key([(i * 7919 % 300) as i64, (i % 3) as i64, (i * 31 % 2000) as i64]), i))
+            .collect();
+        let mut expected = items.clone();
+        expected.sort_by_key(|(k, _)| *k);
+        sort_by_cell_key(&mut items);
+        assert_eq!(items, expected);
     }
 }

@@ -4,7 +4,7 @@
 use rayon::prelude::*;
 
 use crate::math::Vec3;
-use crate::perception::cell_grid::{CellGrid, gap_sq};
+use crate::perception::cell_grid::{CellGrid, gap_sq, sort_by_cell_key};
 
 /// The finite points inside the closed axis-aligned box `[lo, hi]` (when given) whose depth
 /// `depth_of(p)` lies in `depth_range_m` (when given).
@@ -44,22 +44,22 @@ pub fn voxel_downsample(points: &[Vec3], voxel_m: f64) -> Vec<Vec3> {
     // Runs of consecutive points in one voxel (an organised cloud's neighbouring pixels mostly
     // are) are sorted as one `(key, first, length)`. Sorted by key then first index, each
     // voxel's points are summed in ascending index order, as if every point were sorted alone.
-    let mut runs: Vec<(u64, u32, u32)> = Vec::new();
+    let mut runs: Vec<(u64, (u32, u32))> = Vec::new();
     for (i, &k) in keys.iter().enumerate() {
         match runs.last_mut() {
-            Some((last, _, length)) if *last == k => *length += 1,
-            _ => runs.push((k, i as u32, 1)),
+            Some((last, (_, length))) if *last == k => *length += 1,
+            _ => runs.push((k, (i as u32, 1))),
         }
     }
     drop(keys);
-    radix_sort_by_key(&mut runs);
+    sort_by_cell_key(&mut runs);
     let mut out = Vec::new();
     let mut start = 0;
     while start < runs.len() {
         // A voxel's runs are few: walk to the next key.
         let end = start + runs[start..].iter().take_while(|r| r.0 == runs[start].0).count();
         let (mut sum, mut count) = (Vec3::ZERO, 0usize);
-        for &(_, first, length) in &runs[start..end] {
+        for &(_, (first, length)) in &runs[start..end] {
             let (first, length) = (first as usize, length as usize);
             sum = points[first..first + length].iter().fold(sum, |s, p| s + *p);
             count += length;
@@ -68,41 +68,6 @@ pub fn voxel_downsample(points: &[Vec3], voxel_m: f64) -> Vec<Vec3> {
         start = end;
     }
     out
-}
-
-/// Sort `runs` by key, keeping the order of equal keys: least significant digit first, on the
-/// key with the bits no key uses squeezed out (an order-preserving concatenation of the three
-/// voxel coordinates), 11 bits a pass: three passes for a scene of a few hundred voxels a side,
-/// several times cheaper than a comparison sort of a frame's 100 000 runs.
-fn radix_sort_by_key(runs: &mut Vec<(u64, u32, u32)>) {
-    const AXIS: u64 = (1 << 21) - 1;
-    let used = runs.iter().fold(0, |used, r| used | r.0);
-    let bits = |v: u64| 64 - v.leading_zeros();
-    let (by, bz) = (bits((used >> 21) & AXIS), bits(used & AXIS));
-    let compact = |k: u64| (k >> 42) << (by + bz) | ((k >> 21) & AXIS) << bz | (k & AXIS);
-    let width = bits(compact(used));
-    const DIGIT: u32 = 11;
-    let mut keyed: Vec<(u64, u32, u32)> =
-        runs.iter().map(|&(k, first, length)| (compact(k), first, length)).collect();
-    let mut buffer = vec![(0, 0, 0); keyed.len()];
-    for shift in (0..width).step_by(DIGIT as usize) {
-        let digit = |k: u64| ((k >> shift) & ((1 << DIGIT) - 1)) as usize;
-        let mut start = vec![0usize; (1 << DIGIT) + 1];
-        for r in &keyed {
-            start[digit(r.0) + 1] += 1;
-        }
-        for d in 1..start.len() {
-            start[d] += start[d - 1];
-        }
-        for r in &keyed {
-            let at = &mut start[digit(r.0)];
-            buffer[*at] = *r;
-            *at += 1;
-        }
-        std::mem::swap(&mut keyed, &mut buffer);
-    }
-    // The compact keys are as distinct as the originals, and the caller only groups equal keys.
-    *runs = keyed;
 }
 
 /// The points whose mean distance to their `neighbours` nearest others is at most the mean of
@@ -123,45 +88,50 @@ pub fn remove_statistical_outliers(
     let (sorted, bounds) = grid.sorted_points_and_bounds(points);
     let order = grid.order();
     let radius_sq = radius_m * radius_m;
-    let per_cell: Vec<Vec<(u32, f64)>> = (0..grid.cell_count())
+    // Blocks of cells, each with its own buffers; their values come out in cell order.
+    const CELLS_PER_TASK: usize = 256;
+    let cells = grid.cell_count();
+    let blocks: Vec<Vec<f64>> = (0..cells.div_ceil(CELLS_PER_TASK))
         .into_par_iter()
-        .map(|c| {
-            let around: Vec<usize> = grid.neighbours(c).collect();
-            // Room for every candidate: each is written, and kept by moving the end past it
-            // (no branch to mispredict on the distance test).
-            let most: usize = around.iter().map(|&d| grid.range(d).len()).sum();
-            let mut buffer = vec![0.0; most];
-            order[grid.range(c)]
-                .iter()
-                .zip(&sorted[grid.range(c)])
-                .map(|(&i, &p)| {
-                    let mut len = 0;
-                    // Squared distances: the root only of the nearest. A cell whose bounds lie
-                    // beyond the radius holds no neighbour (exactly: see `gap_sq`).
-                    for &d in &around {
-                        if gap_sq(p, bounds[d]) > radius_sq {
+        .map(|block| {
+            let (mut ids, mut around) = (Vec::new(), Vec::new());
+            let mut nearest = vec![radius_sq; neighbours];
+            let mut out = Vec::new();
+            for c in block * CELLS_PER_TASK..((block + 1) * CELLS_PER_TASK).min(cells) {
+                // Nearest cells first: the k-th distance found falls fast, and every cell
+                // beyond it is skipped whole.
+                grid.neighbours_into(c, &mut ids);
+                around.clear();
+                around.extend(ids.iter().map(|&d| (box_gap_sq(bounds[c], bounds[d]).to_bits(), d)));
+                around.sort_unstable();
+                for (&i, &p) in order[grid.range(c)].iter().zip(&sorted[grid.range(c)]) {
+                    // The k smallest squared distances within the radius, ascending; the
+                    // radius stands in for those not found.
+                    nearest.fill(radius_sq);
+                    let mut worst = radius_sq;
+                    for &(_, d) in &around {
+                        // Exact: no point of a cell is nearer than its bounds (see `gap_sq`).
+                        if gap_sq(p, bounds[d]) >= worst {
                             continue;
                         }
                         let range = grid.range(d);
                         for (&j, q) in order[range.clone()].iter().zip(&sorted[range]) {
                             let d_sq = (*q - p).length_squared();
-                            buffer[len] = d_sq;
-                            len += usize::from(j != i && d_sq <= radius_sq);
+                            if d_sq < worst && j != i {
+                                worst = insert_sorted(&mut nearest, d_sq);
+                            }
                         }
                     }
-                    let near = &mut buffer[..len];
-                    let k = neighbours.min(near.len());
-                    if k > 0 && k < near.len() {
-                        near.select_nth_unstable_by(k - 1, f64::total_cmp);
-                    }
-                    let found: f64 = near[..k].iter().map(|d_sq| d_sq.sqrt()).sum();
-                    (i, (found + (neighbours - k) as f64 * radius_m) / neighbours as f64)
-                })
-                .collect()
+                    // Summed in ascending order: the same sum whatever order the cells came in.
+                    let sum: f64 = nearest.iter().map(|d_sq| d_sq.sqrt()).sum();
+                    out.push(sum / neighbours as f64);
+                }
+            }
+            out
         })
         .collect();
     let mut mean_distance = vec![0.0; points.len()];
-    for (i, d) in per_cell.into_iter().flatten() {
+    for (&i, d) in order.iter().zip(blocks.into_iter().flatten()) {
         mean_distance[i as usize] = d;
     }
     let n = mean_distance.len() as f64;
@@ -169,6 +139,23 @@ pub fn remove_statistical_outliers(
     let std = (mean_distance.iter().map(|d| (d - mean).powi(2)).sum::<f64>() / n).sqrt();
     let limit = mean + std_ratio * std;
     points.iter().zip(&mean_distance).filter(|(_, d)| **d <= limit).map(|(p, _)| *p).collect()
+}
+
+/// The squared gap between two boxes (0 when they touch or overlap).
+fn box_gap_sq((lo_a, hi_a): (Vec3, Vec3), (lo_b, hi_b): (Vec3, Vec3)) -> f64 {
+    (lo_b - hi_a).max(lo_a - hi_b).max(Vec3::ZERO).length_squared()
+}
+
+/// Put `value` into the ascending `sorted`, dropping its largest element (which `value` is
+/// below); the new largest.
+fn insert_sorted(sorted: &mut [f64], value: f64) -> f64 {
+    let mut at = sorted.len() - 1;
+    while at > 0 && sorted[at - 1] > value {
+        sorted[at] = sorted[at - 1];
+        at -= 1;
+    }
+    sorted[at] = value;
+    sorted[sorted.len() - 1]
 }
 
 #[cfg(test)]

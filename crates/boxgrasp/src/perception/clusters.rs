@@ -29,9 +29,11 @@ pub fn euclidean_clusters(points: &[Vec3], tolerance_m: f64, min_points: usize) 
     // have no pair to compare, which is most cells two apart; nor has a point farther than it
     // from the other cell's bounds.
     let (sorted, bounds) = grid.sorted_points_and_bounds(points);
+    let mut later = Vec::new();
     for c in 0..cells {
         let own = &sorted[grid.range(c)];
-        for d in grid.later_neighbours(c) {
+        grid.later_neighbours_into(c, &mut later);
+        for &d in &later {
             let (a, b) = (root(&mut parent, c as u32), root(&mut parent, d as u32));
             if a == b {
                 continue;
