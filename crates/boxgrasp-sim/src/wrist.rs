@@ -91,6 +91,7 @@ pub fn mount_palm(
             body.set_additional_mass_properties(tiny, true);
             body.set_gravity_scale(0.0, false);
             world.insert_impulse_joint(palm, root, FixedJointBuilder::new().build());
+            free_root_undamped(world, root);
         }
     } else {
         world.bodies[palm].set_body_type(RigidBodyType::KinematicPositionBased, true);
@@ -133,6 +134,32 @@ pub fn mount_palm(
         speed_m_s: w.approach_speed_m_s,
         motion: PalmMotion::default(),
     })
+}
+
+/// Take rapier's default damping off the free joint of the multibody rooted at `root`. rapier
+/// gives every free angular DoF 0.1 N m s/rad, and a multibody's root starts as a free joint
+/// (a fixed root drops it at the first step, so the fixed palm never has it); on the dynamic
+/// roots welded to the palm it was a damper from the palm to the world, 5 x 0.1 N m s/rad
+/// about every axis, more than the wrist's own damping, which soaked up the fingers' reaction
+/// torques (the hand's angular momentum was not conserved) and slowed the palm's yield. A body
+/// in free space has none: the palm's only damping is the wrist's.
+fn free_root_undamped(world: &mut PhysicsWorld, root: RigidBodyHandle) {
+    let joints = &mut world.multibody_joints;
+    let Some(id) = joints.rigid_body_link(root).copied() else {
+        return;
+    };
+    let Some(mb) = joints.get_multibody_mut(id.multibody) else {
+        return;
+    };
+    // The root's DoFs as the body is now (dynamic: the free joint's six).
+    mb.forward_kinematics(&world.bodies, true);
+    let Some(link) = mb.link(0) else {
+        return;
+    };
+    let (first, n) = (link.assembly_id(), link.joint().ndofs());
+    for dof in first..first + n {
+        mb.damping_mut()[dof] = 0.0;
+    }
 }
 
 fn mm(p: [f64; 3]) -> Vector {

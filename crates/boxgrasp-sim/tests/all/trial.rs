@@ -392,6 +392,22 @@ mod wrist {
         assert_eq!(closed.finger_roots.len(), 5);
     }
 
+    /// The fingers' reaction torques reach the palm: held by an all but free wrist, the palm
+    /// turns against the closing fingers (the hand's angular momentum stays zero). It stayed
+    /// within 0.004 rad while rapier's default damping of the fingers' free roots held it to the
+    /// world.
+    #[test]
+    fn a_free_palm_turns_against_the_closing_fingers() {
+        let mut config = SimulationConfig::softhand().unwrap();
+        config.wrist.mode = WristMode::Compliant;
+        config.wrist.stiffness_n_m = 1e-4;
+        config.wrist.rotational_stiffness_n_m_rad = 1e-6;
+        // Only the fingers' swing: no stop on the palm.
+        config.hand_self_contacts = false;
+        let free = boxgrasp_sim::free_closing_palm_motion(&config, 1.0).unwrap();
+        assert!(free.max_rotation_rad > 0.1, "{free:?}");
+    }
+
     #[test]
     fn the_fixed_wrist_is_the_default_and_reports_no_palm_motion() {
         let engine = RapierEngine;
