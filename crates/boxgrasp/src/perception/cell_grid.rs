@@ -216,28 +216,34 @@ pub fn sort_by_cell_key<T: Copy + Default>(items: &mut Vec<(u64, T)>) {
     let bits = |v: u64| 64 - v.leading_zeros();
     let (by, bz) = (bits((used >> 21) & AXIS), bits(used & AXIS));
     let compact = |k: u64| (k >> 42) << (by + bz) | ((k >> 21) & AXIS) << bz | (k & AXIS);
+    let expand = |k: u64| {
+        (k >> (by + bz)) << 42 | ((k >> bz) & ((1 << by) - 1)) << 21 | (k & ((1 << bz) - 1))
+    };
     let width = bits(compact(used));
     const DIGIT: u32 = 11;
-    let mut keyed: Vec<(u64, usize)> =
-        items.iter().enumerate().map(|(i, &(k, _))| (compact(k), i)).collect();
-    let mut buffer = vec![(0, 0); keyed.len()];
+    for item in items.iter_mut() {
+        item.0 = compact(item.0);
+    }
+    let mut buffer = vec![(0, T::default()); items.len()];
     for shift in (0..width).step_by(DIGIT as usize) {
         let digit = |k: u64| ((k >> shift) & ((1 << DIGIT) - 1)) as usize;
         let mut start = vec![0usize; (1 << DIGIT) + 1];
-        for r in &keyed {
+        for r in items.iter() {
             start[digit(r.0) + 1] += 1;
         }
         for d in 1..start.len() {
             start[d] += start[d - 1];
         }
-        for r in &keyed {
+        for r in items.iter() {
             let at = &mut start[digit(r.0)];
             buffer[*at] = *r;
             *at += 1;
         }
-        std::mem::swap(&mut keyed, &mut buffer);
+        std::mem::swap(items, &mut buffer);
     }
-    *items = keyed.iter().map(|&(_, i)| items[i]).collect();
+    for item in items.iter_mut() {
+        item.0 = expand(item.0);
+    }
 }
 
 fn key([x, y, z]: [i64; 3]) -> u64 {

@@ -53,21 +53,23 @@ pub fn voxel_downsample(points: &[Vec3], voxel_m: f64) -> Vec<Vec3> {
     }
     drop(keys);
     sort_by_cell_key(&mut runs);
-    let mut out = Vec::new();
-    let mut start = 0;
-    while start < runs.len() {
-        // A voxel's runs are few: walk to the next key.
-        let end = start + runs[start..].iter().take_while(|r| r.0 == runs[start].0).count();
-        let (mut sum, mut count) = (Vec3::ZERO, 0usize);
-        for &(_, (first, length)) in &runs[start..end] {
-            let (first, length) = (first as usize, length as usize);
-            sum = points[first..first + length].iter().fold(sum, |s, p| s + *p);
-            count += length;
-        }
-        out.push(sum / count as f64);
-        start = end;
-    }
-    out
+    // Each voxel's first run; the sums read the points out of order (cache misses), so the
+    // voxels are summed in parallel.
+    let firsts: Vec<usize> =
+        (0..runs.len()).filter(|&r| r == 0 || runs[r].0 != runs[r - 1].0).collect();
+    (0..firsts.len())
+        .into_par_iter()
+        .map(|v| {
+            let end = firsts.get(v + 1).copied().unwrap_or(runs.len());
+            let (mut sum, mut count) = (Vec3::ZERO, 0usize);
+            for &(_, (first, length)) in &runs[firsts[v]..end] {
+                let (first, length) = (first as usize, length as usize);
+                sum = points[first..first + length].iter().fold(sum, |s, p| s + *p);
+                count += length;
+            }
+            sum / count as f64
+        })
+        .collect()
 }
 
 /// The points whose mean distance to their `neighbours` nearest others is at most the mean of

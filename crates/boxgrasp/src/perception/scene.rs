@@ -205,7 +205,6 @@ pub fn analyse_scene(cloud: &SensorCloud, params: &SceneParams) -> Result<Scene>
         ..SceneCounts::default()
     };
     let camera_from_cloud = cloud.cloud_from_camera.inverse();
-    let eye = cloud.camera_center();
     let cropped = clean::crop(&cloud.points, params.crop, params.depth_range_m, |p| {
         camera_from_cloud.transform_point(p).z
     });
@@ -217,8 +216,31 @@ pub fn analyse_scene(cloud: &SensorCloud, params: &SceneParams) -> Result<Scene>
             counts.finite
         )));
     }
-    // The seen space from every point the camera returned, before any is dropped.
-    let (seen_space, seen_space_organised) = match cloud
+    // The seen space needs only the cloud as the camera returned it: it is built beside the
+    // cleaning and splitting, in parallel.
+    let (seen_space, split) = rayon::join(
+        || seen_space(cloud, params.unseen_margin_m),
+        || support_and_clusters(&cropped, cloud, params, counts),
+    );
+    let ((seen_space, seen_space_organised), (support, support_points, clusters, counts)) =
+        (seen_space?, split?);
+    Ok(Scene {
+        source: cloud.source.clone(),
+        counts,
+        support,
+        support_points,
+        clusters,
+        seen_space: Arc::new(seen_space),
+        seen_space_organised,
+        cloud_from_camera: cloud.cloud_from_camera,
+        cloud_from_world: cloud.cloud_from_world,
+    })
+}
+
+/// The space the camera saw free, from every point it returned (before any is dropped): the
+/// organised image when the cloud is one, else a projection of the points; and which it was.
+fn seen_space(cloud: &SensorCloud, margin_m: f64) -> Result<(DepthImage, bool)> {
+    let (mut image, organised) = match cloud
         .organised
         .and_then(|size| DepthImage::from_organised(&cloud.points, size, &cloud.cloud_from_camera))
     {
@@ -228,10 +250,21 @@ pub fn analyse_scene(cloud: &SensorCloud, params: &SceneParams) -> Result<Scene>
             false,
         ),
     };
-    let mut seen_space = seen_space;
-    seen_space.margin_m = params.unseen_margin_m;
+    image.margin_m = margin_m;
+    Ok((image, organised))
+}
 
-    let points = clean::voxel_downsample(&cropped, params.voxel_m);
+/// Downsample, find the support plane, and cluster what stands on it, counting what each step
+/// kept.
+fn support_and_clusters(
+    cropped: &[Vec3],
+    cloud: &SensorCloud,
+    params: &SceneParams,
+    mut counts: SceneCounts,
+) -> Result<(SupportPlane, Vec<Vec3>, Vec<Cluster>, SceneCounts)> {
+    let fail = |message: String| Error::Scene { scene: cloud.source.clone(), message };
+    let eye = cloud.camera_center();
+    let points = clean::voxel_downsample(cropped, params.voxel_m);
     counts.downsampled = points.len();
     let up_hint = params.up_hint.unwrap_or_else(|| match cloud.cloud_from_world {
         Some(cloud_from_world) => cloud_from_world.transform_vector(Vec3::Z),
@@ -302,17 +335,7 @@ pub fn analyse_scene(cloud: &SensorCloud, params: &SceneParams) -> Result<Scene>
     for (id, c) in clusters.iter_mut().enumerate() {
         c.id = id;
     }
-    Ok(Scene {
-        source: cloud.source.clone(),
-        counts,
-        support,
-        support_points,
-        clusters,
-        seen_space: Arc::new(seen_space),
-        seen_space_organised,
-        cloud_from_camera: cloud.cloud_from_camera,
-        cloud_from_world: cloud.cloud_from_world,
-    })
+    Ok((support, support_points, clusters, counts))
 }
 
 /// Neighbours for the outlier statistic are searched within two voxels (where a surface's
