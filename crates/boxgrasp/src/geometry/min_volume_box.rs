@@ -66,6 +66,17 @@ pub struct MinVolumeSearch {
     /// The pattern search starts from this many of the box's axes (1 to 3; the first is the
     /// direction the coarse search found).
     pub polish_starts: usize,
+    /// Hulls with fewer vertices than this are also searched along
+    /// `small_hull_directions` directions spread over the sphere and polished from the best
+    /// `small_hull_starts` of them too: a small hull's few facets can all miss the basin of the
+    /// best box. 0 turns this off.
+    pub small_hull_vertices: usize,
+    /// Directions spread over the sphere a small hull is searched along.
+    pub small_hull_directions: usize,
+    /// Of those, the best this-many are polished besides the coarse search's box. With 0 they
+    /// join the coarse search's directions instead, and only its best box is polished (a
+    /// quarter of the work on a small hull).
+    pub small_hull_starts: usize,
 }
 
 impl Default for MinVolumeSearch {
@@ -81,6 +92,9 @@ impl Default for MinVolumeSearch {
             initial_step_rad: 0.02,
             final_step_rad: 2e-4,
             polish_starts: 3,
+            small_hull_vertices: 64,
+            small_hull_directions: 128,
+            small_hull_starts: 3,
         }
     }
 }
@@ -179,24 +193,32 @@ fn search_axes(
     match convex_hull_fast(sample) {
         Some(hull) => {
             let shadow = HullShadow::new(&hull.vertices, &hull.triangles);
-            let coarse = shadow.search(search, pca_axes);
+            let small = hull.vertices.len() < search.small_hull_vertices;
+            // With no extra polish starts, a small hull's spread directions join the coarse
+            // search instead: one polish, from the best of them and the facet normals.
+            let joined: Vec<Vec3> = if polish && small && search.small_hull_starts == 0 {
+                fibonacci_hemisphere(search.small_hull_directions).collect()
+            } else {
+                Vec::new()
+            };
+            let coarse = shadow.search(search, pca_axes, &joined);
             // A reduced cloud is polished later, on a second reduction around the frame found.
             if !polish {
                 return Some(coarse);
             }
-            if hull.vertices.len() >= SMALL_HULL_VERTICES {
+            if !small || search.small_hull_starts == 0 || search.small_hull_directions == 0 {
                 return Some(shadow.polish(coarse, search));
             }
             // A small hull's facets are few and can all miss the basin of the best box (a
             // 5-point cloud came out 1.8% above the exhaustive search): polish also from the
             // best boxes along directions spread over the sphere, cheap on so few vertices.
             let mut scratch = Scratch::default();
-            let mut spread: Vec<(Real, Mat3)> = fibonacci_hemisphere(SMALL_HULL_DIRECTIONS)
+            let mut spread: Vec<(Real, Mat3)> = fibonacci_hemisphere(search.small_hull_directions)
                 .filter_map(|d| shadow.box_along(d, &mut scratch))
                 .collect();
             spread.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let starts =
-                std::iter::once(coarse).chain(spread.iter().take(SMALL_HULL_STARTS).map(|s| s.1));
+            let starts = std::iter::once(coarse)
+                .chain(spread.iter().take(search.small_hull_starts).map(|s| s.1));
             let mut best: Option<(Real, Mat3)> = None;
             for start in starts {
                 let axes = shadow.polish(start, search);
@@ -222,14 +244,8 @@ fn search_axes(
     }
 }
 
-/// Hulls with fewer vertices than this are also searched from [`SMALL_HULL_DIRECTIONS`]
-/// directions spread over the sphere, polished from the best [`SMALL_HULL_STARTS`] of them.
-const SMALL_HULL_VERTICES: usize = 64;
-
 /// The pattern search stops after this many boxes tried.
 const POLISH_EVALUATIONS: usize = 200;
-const SMALL_HULL_DIRECTIONS: usize = 128;
-const SMALL_HULL_STARTS: usize = 3;
 
 /// `n` unit directions spread evenly over the upper hemisphere (a Fibonacci lattice; a box
 /// axis and its opposite give the same box).
@@ -441,7 +457,7 @@ impl<'a> HullShadow<'a> {
     /// The coarse search: the largest facet of every direction bin (and the principal and world
     /// axes), then every facet normal in and around the best bins; each direction gets its exact
     /// best rectangle. [`Self::polish`] refines the result.
-    fn search(&self, search: &MinVolumeSearch, pca_axes: Mat3) -> Mat3 {
+    fn search(&self, search: &MinVolumeSearch, pca_axes: Mat3, extra: &[Vec3]) -> Mat3 {
         let bins = search.direction_bins.max(1);
         let mut representative: Vec<Option<(Real, usize)>> = vec![None; 3 * bins * bins];
         let canonical_normals: Vec<Vec3> = self.normals.iter().map(|n| canonical(*n)).collect();
@@ -461,6 +477,7 @@ impl<'a> HullShadow<'a> {
                 .map(canonical)
                 .collect();
         directions.extend(representative.iter().flatten().map(|&(_, f)| canonical_normals[f]));
+        directions.extend(extra.iter().copied().map(canonical));
         // Only the best direction is kept unless some are refined: skip the hopeless ones then.
         let mut tried = if search.refined_bins == 0 {
             self.smallest_boxes_along(&directions)

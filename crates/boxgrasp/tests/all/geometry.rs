@@ -5,9 +5,10 @@ use crate::support;
 
 use boxgrasp::geometry::{
     OrientedBox, check_convex_hull_2d, convex_hull_2d, min_area_rectangle,
-    min_area_rectangle_brute_force, min_volume_box, pca_box,
+    min_area_rectangle_brute_force, min_volume_box, min_volume_box_with, pca_box,
 };
 use boxgrasp::math::{Quat, Real, Vec2, Vec3};
+use boxgrasp::perception::sensor_cluster_search;
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
 use support::{exhaustive, pacman};
@@ -116,7 +117,52 @@ proptest! {
         assert_valid_box(&tight, &points);
         assert_valid_box(&pca, &points);
         prop_assert!(tight.volume() <= pca.volume() && tight.volume() <= aabb.volume());
+        // The scene clusters' search (spread directions joined to the coarse search) too.
+        let sensor = min_volume_box_with(&points, &sensor_cluster_search()).unwrap();
+        assert_valid_box(&sensor, &points);
+        prop_assert!(sensor.volume() <= pca.volume() && sensor.volume() <= aabb.volume());
     }
+}
+
+/// Small noisy one-sided patches, as the nodes of a scene cluster's decomposition are: the
+/// sensor search polishes once, from the best of the facet normals and the spread directions,
+/// where the default polishes from that box and the best three spread ones. On these 40 it came out 0.17% above
+/// the exhaustive search on average and 3.0% at worst (the default: within 0.02% on every one).
+#[test]
+fn sensor_search_on_small_noisy_patches_is_near_the_exhaustive_box() {
+    use rand::{RngExt, SeedableRng};
+    let (mut worst, mut sum, mut small_hulls) = (0.0f64, 0.0, 0);
+    for seed in 0..40u64 {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        // A quarter of a cylinder's wall (5-8 cm radius) seen from one side, 1.5 mm noise.
+        let (radius, height) = (rng.random_range(0.05..0.08), rng.random_range(0.03..0.12));
+        let turn = Quat::from_euler(
+            glam::EulerRot::XYZ,
+            rng.random_range(-3.0..3.0),
+            rng.random_range(-3.0..3.0),
+            rng.random_range(-3.0..3.0),
+        );
+        let n = rng.random_range(40..300);
+        let points: Vec<Vec3> = (0..n)
+            .map(|_| {
+                let a: f64 = rng.random_range(0.0..std::f64::consts::FRAC_PI_2);
+                let r = radius + rng.random_range(-0.0015..0.0015);
+                turn * Vec3::new(r * a.cos(), r * a.sin(), rng.random_range(0.0..height))
+            })
+            .collect();
+        if boxgrasp::geometry::convex_hull(&points).is_some_and(|h| h.vertices.len() < 64) {
+            small_hulls += 1;
+        }
+        let sensor = min_volume_box_with(&points, &sensor_cluster_search()).unwrap();
+        assert_valid_box(&sensor, &points);
+        let best = exhaustive::exhaustive_min_volume(&points, 400);
+        worst = worst.max(sensor.volume() / best - 1.0);
+        sum += sensor.volume() / best - 1.0;
+    }
+    assert!(worst < 0.035, "at worst {:.2}% above the exhaustive search", worst * 100.0);
+    assert!(sum / 40.0 < 0.003, "on average {:.3}% above the exhaustive search", sum / 0.4);
+    // Most patches take the small-hull path the test is about.
+    assert!(small_hulls >= 20, "{small_hulls} of 40 small hulls");
 }
 
 #[test]
