@@ -167,6 +167,49 @@ impl PointTree {
         false
     }
 
+    /// Whether any point lies within `distance_m` (Euclidean) of the closed oriented box: the
+    /// box grown by the distance along its axes holds every such point, and more at its edges
+    /// and corners, so the points it holds are measured.
+    pub fn any_within(&self, query: &BoxQuery, distance_m: f64) -> bool {
+        if self.nodes.is_empty() {
+            return false;
+        }
+        let grown = BoxQuery::new(
+            query.center,
+            query.axes,
+            query.half_extents + Vec3::splat(distance_m.max(0.0)),
+        );
+        let limit = distance_m * distance_m;
+        let near = |p: &Vec3| {
+            let d = *p - query.center;
+            let outside =
+                Vec3::new(d.dot(query.axes[0]), d.dot(query.axes[1]), d.dot(query.axes[2])).abs()
+                    - query.half_extents;
+            outside.max(Vec3::ZERO).length_squared() <= limit
+        };
+        let mut stack = [0u32; 64];
+        let mut depth = 1;
+        while depth > 0 {
+            depth -= 1;
+            let node = &self.nodes[stack[depth] as usize];
+            match overlap(node, &grown) {
+                Overlap::Disjoint => {}
+                Overlap::Partial if node.first_child != 0 => {
+                    stack[depth] = node.first_child;
+                    stack[depth + 1] = node.first_child + 1;
+                    depth += 2;
+                }
+                _ => {
+                    let points = &self.points[node.start as usize..node.end as usize];
+                    if points.iter().any(near) {
+                        return true;
+                    }
+                }
+            }
+        }
+        false
+    }
+
     /// The input indices of the `k` points nearest to `target` (fewer when the tree holds fewer),
     /// nearest first.
     pub fn k_nearest(&self, target: Vec3, k: usize) -> Vec<u32> {
@@ -320,6 +363,49 @@ mod tests {
             hits += usize::from(expected);
         }
         assert!(hits > 200 && hits < 1800, "{hits}");
+    }
+
+    #[test]
+    fn distance_queries_agree_with_a_loop_over_all_points() {
+        // Few points, so that many queries find their nearest point off an edge or a corner.
+        let points = random_points(60, 3);
+        let tree = PointTree::new(&points);
+        let mut rng = ChaCha8Rng::seed_from_u64(4);
+        let (mut hits, mut corner_misses) = (0, 0);
+        for _ in 0..3000 {
+            let m = crate::math::Mat3::from_quat(crate::math::Quat::from_scaled_axis(Vec3::new(
+                rng.random_range(-3.0..3.0),
+                rng.random_range(-3.0..3.0),
+                rng.random_range(-3.0..3.0),
+            )));
+            let q = BoxQuery::new(
+                Vec3::new(
+                    rng.random_range(-0.15..0.15),
+                    rng.random_range(-0.1..0.1),
+                    rng.random_range(-0.05..0.07),
+                ),
+                [m.x_axis, m.y_axis, m.z_axis],
+                Vec3::new(
+                    rng.random_range(0.0001..0.02),
+                    rng.random_range(0.0001..0.01),
+                    rng.random_range(0.0001..0.005),
+                ),
+            );
+            let reach = rng.random_range(0.0..0.03);
+            let distance = |p: &Vec3| {
+                let d = *p - q.center;
+                let local = Vec3::new(d.dot(q.axes[0]), d.dot(q.axes[1]), d.dot(q.axes[2]));
+                (local.abs() - q.half_extents).max(Vec3::ZERO).length()
+            };
+            let expected = points.iter().any(|p| distance(p) <= reach);
+            assert_eq!(tree.any_within(&q, reach), expected);
+            let grown = BoxQuery::new(q.center, q.axes, q.half_extents + Vec3::splat(reach));
+            corner_misses += usize::from(!expected && tree.any_inside(&grown));
+            hits += usize::from(expected);
+        }
+        assert!(hits > 300 && hits < 2700, "{hits}");
+        // Points the grown box holds but the distance does not: what the query is for.
+        assert!(corner_misses > 20, "{corner_misses}");
     }
 
     #[test]

@@ -94,12 +94,12 @@ impl CollisionChecker {
         if queries.iter().any(|q| self.tree.any_inside(q)) {
             return Some(Rejection::ObjectContact);
         }
-        if let Some(reach) = self.reach_m {
-            let grown =
-                |q: &BoxQuery| BoxQuery::new(q.center, q.axes, q.half_extents + Vec3::splat(reach));
-            if !queries.iter().any(|q| self.tree.any_inside(&grown(q))) {
-                return Some(Rejection::AwayFromPoints);
-            }
+        // The distance itself: a box grown by the reach also holds points up to sqrt(3) times
+        // as far at its corners, and let poses 19 mm from every point through.
+        if let Some(reach) = self.reach_m
+            && !queries.iter().any(|q| self.tree.any_within(q, reach))
+        {
+            return Some(Rejection::AwayFromPoints);
         }
         if let Some(seen) = &self.seen_space
             && !queries.iter().all(|q| seen.contains_box(q))
