@@ -201,17 +201,25 @@ impl DepthImage {
     /// Whether the point (cloud frame) lies in seen free space: in view, and no deeper than the
     /// measured depth of its pixel plus the margin.
     pub fn sees(&self, p_in_cloud: Vec3) -> bool {
-        let p = self.camera_from_cloud.transform_point(p_in_cloud);
+        self.sees_in_camera(self.camera_from_cloud.transform_point(p_in_cloud))
+    }
+
+    /// [`Self::sees`] for a point in the camera's optical frame. The pixel is the one whose
+    /// centre is nearest: `u + 0.5` truncated, once it is known not to be negative (a cast,
+    /// where `round` is a library call on baseline x86_64).
+    fn sees_in_camera(&self, p: Vec3) -> bool {
         if p.z.is_nan() || p.z <= 1e-6 {
             return false;
         }
-        let (u, v) =
-            ((self.fx * p.x / p.z + self.cx).round(), (self.fy * p.y / p.z + self.cy).round());
-        if !(u >= 0.0 && v >= 0.0 && (u as usize) < self.width && (v as usize) < self.height) {
+        let (u, v) = (self.fx * p.x / p.z + self.cx + 0.5, self.fy * p.y / p.z + self.cy + 0.5);
+        if !(u >= 0.0 && v >= 0.0) {
             return false;
         }
-        let depth = self.depth_m[v as usize * self.width + u as usize];
-        p.z <= f64::from(depth) + self.margin_m
+        let (u, v) = (u as usize, v as usize);
+        if u >= self.width || v >= self.height {
+            return false;
+        }
+        p.z <= f64::from(self.depth_m[v * self.width + u]) + self.margin_m
     }
 }
 
@@ -230,14 +238,16 @@ impl SeenSpace for DepthImage {
                 let (i, j) = ((axis + 1) % 3, (axis + 2) % 3);
                 let steps = |h: f64| ((2.0 * h / self.sample_spacing_m).ceil() as usize).max(1);
                 let (ni, nj) = (steps(q.half_extents[i]), steps(q.half_extents[j]));
+                // The face's grid in the camera's frame: one transform a face, not a point.
+                let center = self.camera_from_cloud.transform_point(face_center);
+                let half_i = self.camera_from_cloud.transform_vector(q.axes[i] * q.half_extents[i]);
+                let half_j = self.camera_from_cloud.transform_vector(q.axes[j] * q.half_extents[j]);
                 for a in 0..=ni {
+                    let s = -1.0 + 2.0 * a as f64 / ni as f64;
+                    let row = center + half_i * s;
                     for b in 0..=nj {
-                        let s = -1.0 + 2.0 * a as f64 / ni as f64;
                         let t = -1.0 + 2.0 * b as f64 / nj as f64;
-                        let p = face_center
-                            + q.axes[i] * (s * q.half_extents[i])
-                            + q.axes[j] * (t * q.half_extents[j]);
-                        if !self.sees(p) {
+                        if !self.sees_in_camera(row + half_j * t) {
                             return false;
                         }
                     }
