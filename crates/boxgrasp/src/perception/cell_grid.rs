@@ -190,6 +190,11 @@ impl CellGrid {
         let z_of = |k: u64| (k & MAX as u64) as i64;
         for cx in (x - r).max(0)..=(x + r).min(MAX) {
             for cy in (y - r).max(0)..=(y + r).min(MAX) {
+                // Keys order by x, then y, then z: a column before the cell's own holds no
+                // later cell.
+                if later_only && (cx, cy) < (x, y) {
+                    continue;
+                }
                 let (start, end) = self.columns.get(cx, cy);
                 let run = &self.cells[start as usize..end as usize];
                 let first = run.partition_point(|(k, _)| z_of(*k) < z - r);

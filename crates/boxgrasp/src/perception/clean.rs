@@ -96,22 +96,22 @@ pub fn remove_statistical_outliers(
     let blocks: Vec<Vec<f64>> = (0..cells.div_ceil(CELLS_PER_TASK))
         .into_par_iter()
         .map(|block| {
-            let (mut ids, mut around) = (Vec::new(), Vec::new());
+            let mut around = Vec::new();
             let mut nearest = vec![radius_sq; neighbours];
             let mut out = Vec::new();
             for c in block * CELLS_PER_TASK..((block + 1) * CELLS_PER_TASK).min(cells) {
-                // Nearest cells first: the k-th distance found falls fast, and every cell
-                // beyond it is skipped whole.
-                grid.neighbours_into(c, &mut ids);
-                around.clear();
-                around.extend(ids.iter().map(|&d| (box_gap_sq(bounds[c], bounds[d]).to_bits(), d)));
-                around.sort_unstable();
+                // Its own cell first: the k-th distance found falls fast, and every cell beyond
+                // it is skipped whole (sorting the others nearest first costs more than it
+                // saves).
+                grid.neighbours_into(c, &mut around);
+                let own = around.iter().position(|&d| d == c).unwrap_or(0);
+                around.swap(0, own);
                 for (&i, &p) in order[grid.range(c)].iter().zip(&sorted[grid.range(c)]) {
                     // The k smallest squared distances within the radius, ascending; the
                     // radius stands in for those not found.
                     nearest.fill(radius_sq);
                     let mut worst = radius_sq;
-                    for &(_, d) in &around {
+                    for &d in &around {
                         // Exact: no point of a cell is nearer than its bounds (see `gap_sq`).
                         if gap_sq(p, bounds[d]) >= worst {
                             continue;
@@ -141,11 +141,6 @@ pub fn remove_statistical_outliers(
     let std = (mean_distance.iter().map(|d| (d - mean).powi(2)).sum::<f64>() / n).sqrt();
     let limit = mean + std_ratio * std;
     points.iter().zip(&mean_distance).filter(|(_, d)| **d <= limit).map(|(p, _)| *p).collect()
-}
-
-/// The squared gap between two boxes (0 when they touch or overlap).
-fn box_gap_sq((lo_a, hi_a): (Vec3, Vec3), (lo_b, hi_b): (Vec3, Vec3)) -> f64 {
-    (lo_b - hi_a).max(lo_a - hi_b).max(Vec3::ZERO).length_squared()
 }
 
 /// Put `value` into the ascending `sorted`, dropping its largest element (which `value` is
