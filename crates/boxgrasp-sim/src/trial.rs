@@ -3,6 +3,8 @@
 //! each of the other criteria on its own copy of the world for 2 s. Runs in the hand frame (palm fixed at the identity), with a fixed time step
 //! and one thread, so the same pose always gives the same result.
 
+use std::collections::VecDeque;
+
 use rapier3d::prelude::*;
 
 use boxgrasp::math::{Pose as PoseF64, Quat as QuatF64, Vec3 as Vec3F64};
@@ -20,6 +22,12 @@ use crate::wrist::{PalmMount, mount_palm};
 
 /// Half extents of the table, m (its top face is the object's support plane).
 const TABLE_HALF_EXTENTS: [f32; 3] = [0.5, 0.5, 0.02];
+
+/// Over how long a moving palm's object speed is measured, s: from the object's poses in the
+/// palm frame, not from the palm body's velocity, which for the compliant palm is not its
+/// motion (its unconverged welds leave the palm 0.16-0.41 rad/s of angular velocity at 3 s on
+/// the kettle while its pose turns a few hundredths of that).
+const IN_PALM_WINDOW_S: f64 = 0.1;
 
 fn to_f32_pose(p: &PoseF64) -> Pose {
     let q = p.rotation;
@@ -68,6 +76,11 @@ struct TrialWorld {
     hooks: HandHandFriction,
     /// How the palm moves, when it does (a compliant wrist, an approach).
     mount: Option<PalmMount>,
+    /// The object's pose in the palm frame after each of the last steps, oldest first, over
+    /// [`IN_PALM_WINDOW_S`] (kept only when the palm moves).
+    recent_in_palm: VecDeque<Pose>,
+    /// How many poses `recent_in_palm` keeps (one more than the window's steps; 0: none).
+    in_palm_poses: usize,
     /// Simulated time, s.
     t_s: f64,
 }
@@ -120,6 +133,8 @@ impl TrialWorld {
         );
         let hooks = HandHandFriction { friction: config.hand_hand_friction as f32 };
         let origin = to_f32(scene.origin);
+        let in_palm_poses =
+            if mount.is_some() { (IN_PALM_WINDOW_S / solver.dt).round() as usize + 1 } else { 0 };
         Self {
             world,
             hand,
@@ -129,6 +144,8 @@ impl TrialWorld {
             origin,
             hooks,
             mount,
+            recent_in_palm: VecDeque::with_capacity(in_palm_poses),
+            in_palm_poses,
             t_s: 0.0,
         }
     }
@@ -160,6 +177,8 @@ impl TrialWorld {
             origin: self.origin,
             hooks: HandHandFriction { friction: self.hooks.friction },
             mount: self.mount.clone(),
+            recent_in_palm: self.recent_in_palm.clone(),
+            in_palm_poses: self.in_palm_poses,
             t_s: self.t_s,
         }
     }
@@ -175,6 +194,19 @@ impl TrialWorld {
             mount.after_step(&mut self.world, &self.hand);
         }
         self.t_s += dt;
+        self.record_in_palm();
+    }
+
+    /// Keep the object's pose in the palm frame for its speed in the palm (moving palm only).
+    fn record_in_palm(&mut self) {
+        if self.mount.is_none() {
+            return;
+        }
+        if self.recent_in_palm.len() == self.in_palm_poses {
+            self.recent_in_palm.pop_front();
+        }
+        let pose = self.object_in_palm();
+        self.recent_in_palm.push_back(pose);
     }
 
     /// The object's pose in the palm frame (the hand frame, where the palm is fixed).
@@ -315,15 +347,48 @@ impl TrialWorld {
         *self.world.bodies[self.object].position()
     }
 
+    /// The speed of the object's centre of mass in the world (what an ejection is judged by:
+    /// knocked away from where it was, whatever the palm does).
     fn object_speed(&self) -> f32 {
         self.world.bodies[self.object].linvel().length()
     }
 
-    /// The speed of the object frame's origin.
+    /// The speed of the object frame's origin in the world.
     fn origin_speed(&self) -> f32 {
         let body = &self.world.bodies[self.object];
         let origin = body.position() * self.origin;
         body.velocity_at_point(origin).length()
+    }
+
+    /// The speed of the object's centre of mass relative to the palm: what "at rest" means
+    /// for an object in the hand. The world speed while the palm is fixed.
+    fn object_speed_in_palm(&self) -> f32 {
+        match &self.mount {
+            None => self.object_speed(),
+            Some(_) => self.speed_in_palm(self.world.bodies[self.object].local_center_of_mass()),
+        }
+    }
+
+    /// The speed of the object frame's origin relative to the palm (the world speed while the
+    /// palm is fixed): what the authors' rule reads.
+    fn origin_speed_in_palm(&self) -> f32 {
+        match &self.mount {
+            None => self.origin_speed(),
+            Some(_) => self.speed_in_palm(self.origin),
+        }
+    }
+
+    /// The mean speed in the palm frame of the object's point `local` (object body frame)
+    /// over the recorded window: a held object carried along by a moving palm is at rest in
+    /// it. 0 before two steps are recorded.
+    fn speed_in_palm(&self, local: Vector) -> f32 {
+        let (Some(first), Some(last)) = (self.recent_in_palm.front(), self.recent_in_palm.back())
+        else {
+            return 0.0;
+        };
+        let steps = self.recent_in_palm.len().saturating_sub(1).max(1) as f32;
+        let dt = self.world.integration_parameters.dt;
+        (*last * local - *first * local).length() / (steps * dt)
     }
 }
 
@@ -412,7 +477,7 @@ fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialR
                 "the open hand touches the object within the first {:.0} ms",
                 config.early_contact_s * 1e3
             );
-            let motion = (0.0, 0.0, f64::from(w.object_speed()));
+            let motion = (0.0, 0.0, f64::from(w.object_speed_in_palm()));
             let links = w.contacts(touch).0;
             result.criteria = for_every_criterion(scene, Outcome::Failure, motion, links, &reason);
             result.palm_motion = w.palm_motion();
@@ -427,8 +492,11 @@ fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialR
     }
     let links = w.touching_links(touch);
     let com_speed = f64::from(w.object_speed());
+    // Exactly 0 in the world: the hand never touched the object (which a moving palm's
+    // relative speed cannot tell).
+    let never_moved = w.origin_speed() == 0.0;
     let closing = ClosingState {
-        origin_speed_m_s: f64::from(w.origin_speed()),
+        origin_speed_m_s: f64::from(w.origin_speed_in_palm()),
         com_speed_m_s: com_speed,
         ejected: is_ejected(config, links.len(), com_speed),
         links_touching: links,
@@ -443,7 +511,7 @@ fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialR
     let mut simulated = w.t_s;
     for &criterion in &scene.criteria {
         if criterion == SuccessCriterion::Authors {
-            let (outcome, reason) = judge_authors(config, closing.origin_speed_m_s);
+            let (outcome, reason) = judge_authors(config, never_moved, closing.origin_speed_m_s);
             result.criteria.push(CriterionResult {
                 criterion,
                 outcome,
@@ -484,7 +552,7 @@ fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialR
         let pose = run.object_in_palm();
         let displacement = f64::from((pose.translation - closed_pose.translation).length());
         let rotation = f64::from(closed_pose.rotation.angle_between(pose.rotation));
-        let speed = f64::from(run.object_speed());
+        let speed = f64::from(run.object_speed_in_palm());
         let links = run.contacts(touch).0;
         let (outcome, reason) = match invalid {
             Some(reason) => (Outcome::Invalid, Some(reason)),
@@ -510,10 +578,16 @@ fn is_ejected(config: &SimulationConfig, links: usize, com_speed_m_s: f64) -> bo
     links == 0 && com_speed_m_s > config.ejected_min_speed_m_s
 }
 
-/// The authors' rule: the origin's speed strictly between 0 and the limit (an object the hand
-/// never touched stays at exactly 0 without gravity, and fails).
-fn judge_authors(config: &SimulationConfig, origin_speed_m_s: f64) -> (Outcome, Option<String>) {
-    if origin_speed_m_s == 0.0 {
+/// The authors' rule: the origin's speed in the palm below the limit, and the object moved (one
+/// the hand never touched stays at exactly 0 in the world without gravity, and fails). Their
+/// palm was fixed, where the speed in the palm is the speed in the world; a moving palm carries
+/// a held object with it, still at rest in the hand.
+fn judge_authors(
+    config: &SimulationConfig,
+    never_moved: bool,
+    origin_speed_m_s: f64,
+) -> (Outcome, Option<String>) {
+    if never_moved {
         (Outcome::Failure, Some("the object never moved: the hand did not touch it".into()))
     } else if origin_speed_m_s >= config.authors_max_speed_m_s {
         let limit = config.authors_max_speed_m_s;
@@ -537,7 +611,7 @@ fn judge(
 ) -> (Outcome, Option<String>) {
     let fail = |m: String| (Outcome::Failure, Some(m));
     match criterion {
-        SuccessCriterion::Authors => judge_authors(config, speed_m_s),
+        SuccessCriterion::Authors => judge_authors(config, speed_m_s == 0.0, speed_m_s),
         SuccessCriterion::Release => {
             if links == 0 {
                 fail("no hand link touches the object".into())
@@ -682,6 +756,66 @@ mod tests {
                 .fold(0.0, f64::max);
             assert!(moved > 0.02, "{wrist:?}: a link moved {moved} m at most");
         }
+    }
+
+    /// Issue 17: an object carried along by a moving palm (here sliding and turning, as a
+    /// compliant wrist lets it) is at rest in the hand, and the authors' rule holds it; one
+    /// that slips out of the palm at 1.2 times the limit fails, as it would with a fixed palm.
+    #[test]
+    fn a_held_object_moving_with_a_moving_palm_is_at_rest_in_it() {
+        use crate::fixtures::{lying_cylinder, pose_above_lying_cylinder};
+        use boxgrasp::simulation::{PhysicsEngine as _, TrialSettings, WristMode};
+        let hand = boxgrasp::hand::load_hand("softhand-paper").unwrap();
+        let object = lying_cylinder(0.03, 0.12, 24);
+        let settings =
+            TrialSettings { wrist: Some(WristMode::Compliant), ..TrialSettings::default() };
+        let scene = crate::RapierEngine.prepare(&object, &hand, &settings).unwrap().scene;
+        let config = &scene.config;
+        let solver = Solver { dt: config.time_step_s, iterations: config.solver_iterations };
+        let mut w = TrialWorld::new(&scene, &pose_above_lying_cylinder(0.03, 0.04, 0.005), solver);
+        w.step();
+        let limit = config.authors_max_speed_m_s as f32;
+        let dt = solver.dt as f32;
+        let palm0 = *w.world.bodies[w.hand.palm].position();
+        let in_palm0 = palm0.inverse() * w.object_pose();
+        let origin_in_world = |w: &TrialWorld| w.object_pose() * w.origin;
+        // The palm slides at 0.3 m/s and turns at 0.9 rad/s; the object slips along the palm
+        // normal at `slip` m/s.
+        let run = |w: &mut TrialWorld, slip: f32| {
+            w.recent_in_palm.clear();
+            let mut world_path = Vec::new();
+            for i in 0..w.in_palm_poses {
+                let t = i as f32 * dt;
+                let palm = Pose::from_parts(
+                    palm0.translation + Vector::new(0.3 * t, 0.0, 0.0),
+                    Rotation::from_axis_angle(Vector::new(0.0, 0.6, 0.8), 0.9 * t) * palm0.rotation,
+                );
+                let in_palm = Pose::from_translation(Vector::new(0.0, 0.0, slip * t)) * in_palm0;
+                w.world.bodies[w.hand.palm].set_position(palm, false);
+                w.world.bodies[w.object].set_position(palm * in_palm, false);
+                w.record_in_palm();
+                world_path.push(origin_in_world(w));
+            }
+            let time = (w.in_palm_poses - 1) as f32 * dt;
+            (world_path[world_path.len() - 1] - world_path[0]).length() / time
+        };
+        let world = run(&mut w, 0.0);
+        assert!(world > 4.0 * limit, "{world} m/s in the world");
+        let (origin, com) = (w.origin_speed_in_palm(), w.object_speed_in_palm());
+        assert!(origin < 1e-4 && com < 1e-4, "{origin} {com} m/s in the palm");
+        let held = judge_authors(config, false, f64::from(origin));
+        assert_eq!(held.0, Outcome::Success, "{held:?}");
+        run(&mut w, 1.2 * limit);
+        let slip = w.origin_speed_in_palm();
+        assert!((slip - 1.2 * limit).abs() < 1e-4, "{slip}");
+        assert_eq!(judge_authors(config, false, f64::from(slip)).0, Outcome::Failure);
+        let com = f64::from(w.object_speed_in_palm());
+        let release = judge(SuccessCriterion::Release, config, 0.0, 0.0, com, 3).0;
+        assert_eq!(release, Outcome::Failure, "{com}");
+        // A fixed palm: the speed in the palm is the world speed, exactly.
+        w.mount = None;
+        assert_eq!(w.object_speed_in_palm().to_bits(), w.object_speed().to_bits());
+        assert_eq!(w.origin_speed_in_palm().to_bits(), w.origin_speed().to_bits());
     }
 
     #[test]

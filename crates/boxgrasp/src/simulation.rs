@@ -211,7 +211,7 @@ pub struct CriterionResult {
     /// Object rotation in the palm frame over the same interval, radians.
     #[serde(default = "measured::nan", skip_serializing_if = "measured::absent")]
     pub rotation_rad: f64,
-    /// Object speed at the end, m/s.
+    /// Object speed at the end, m/s, relative to the palm when the palm moves.
     #[serde(default = "measured::nan", skip_serializing_if = "measured::absent")]
     pub speed_m_s: f64,
     /// Hand links touching the object at the end.
@@ -232,10 +232,10 @@ impl CriterionResult {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ClosingState {
-    /// Speed of the object frame's origin (the centre of its support face), m/s: what the
-    /// authors' rule reads.
+    /// Speed of the object frame's origin (the centre of its support face) relative to the
+    /// palm, m/s: what the authors' rule reads (the world speed while the palm is fixed).
     pub origin_speed_m_s: f64,
-    /// Speed of the object's centre of mass, m/s.
+    /// Speed of the object's centre of mass in the world, m/s.
     pub com_speed_m_s: f64,
     /// The hand links touching the object, by name (e.g. `index_distal`).
     pub links_touching: Vec<String>,
