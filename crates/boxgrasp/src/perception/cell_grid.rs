@@ -1,7 +1,7 @@
 //! Points binned into cubic cells: every point within `reach` cells' width of a point lies in
 //! the (2 reach + 1)^3 cells around it. The cells come from a sort, so the order of everything
-//! that comes out is fixed; neighbouring cells are found through a hash map from cell key to
-//! its column of cells.
+//! that comes out is fixed; neighbouring cells are found through a table (or, for points
+//! spread far apart, a hash map) from a column `(x, y)` to its run of cells.
 
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
@@ -10,9 +10,7 @@ use crate::math::Vec3;
 
 /// The grid: cell keys sorted, each with the range of its points in `order`.
 pub struct CellGrid {
-    side_m: f64,
     reach: i64,
-    lo: Vec3,
     /// `(key, first)`: the points of cell `c` are `order[first of c..first of c + 1]`.
     cells: Vec<(u64, u32)>,
     /// Column `(x, y)` (the key without z) to its run of cells `start..end`, sorted by z.
@@ -77,15 +75,7 @@ impl Columns {
 /// squared distance `(q - p).length_squared()` to a point `q` of the box as computed in floating
 /// point (each step is monotonic), so a box farther than a limit holds no point within it.
 pub fn gap_sq(p: Vec3, (lo, hi): (Vec3, Vec3)) -> f64 {
-    // Plain comparisons, not `f64::max`: the points are finite, and this is a few instructions
-    // where the NaN-aware max is several each, on the hottest line of the neighbour searches.
-    let gap = |lo: f64, v: f64, hi: f64| {
-        let (below, above) = (lo - v, v - hi);
-        let g = if below > above { below } else { above };
-        if g > 0.0 { g } else { 0.0 }
-    };
-    let (x, y, z) = (gap(lo.x, p.x, hi.x), gap(lo.y, p.y, hi.y), gap(lo.z, p.z, hi.z));
-    x * x + y * y + z * z
+    (lo - p).max(p - hi).max(Vec3::ZERO).length_squared()
 }
 
 /// 21 bits per axis.
@@ -96,32 +86,18 @@ impl CellGrid {
     pub fn new(points: &[Vec3], side_m: f64, reach: i64) -> CellGrid {
         let lo = points.iter().fold(Vec3::splat(f64::INFINITY), |lo, p| lo.min(*p))
             - Vec3::splat(side_m * reach as f64);
-        let mut grid = CellGrid {
-            side_m,
-            reach,
-            lo,
-            cells: Vec::new(),
-            columns: Columns::Sparse(HashMap::default()),
-            order: Vec::new(),
-        };
         let mut keyed: Vec<(u64, u32)> =
-            points.iter().enumerate().map(|(i, p)| (key(grid.cell(*p)), i as u32)).collect();
+            points.iter().enumerate().map(|(i, p)| (cell_key(*p, lo, side_m), i as u32)).collect();
         sort_by_cell_key(&mut keyed);
-        grid.order = keyed.iter().map(|(_, i)| *i).collect();
+        let order = keyed.iter().map(|(_, i)| *i).collect();
+        let mut cells: Vec<(u64, u32)> = Vec::new();
         for (at, (k, _)) in keyed.iter().enumerate() {
-            if grid.cells.last().is_none_or(|(last, _)| last != k) {
-                grid.cells.push((*k, at as u32));
+            if cells.last().is_none_or(|(last, _)| last != k) {
+                cells.push((*k, at as u32));
             }
         }
-        grid.columns = Columns::build(&grid.cells, reach);
-        grid
-    }
-
-    fn cell(&self, p: Vec3) -> [i64; 3] {
-        // p >= lo for the points the grid was built on, where truncation is the floor (and much
-        // cheaper than libm's); a point below lo truncates towards 0 and is clamped there.
-        let c = (p - self.lo) / self.side_m;
-        [c.x as i64, c.y as i64, c.z as i64].map(|v| v.clamp(0, MAX))
+        let columns = Columns::build(&cells, reach);
+        CellGrid { reach, cells, columns, order }
     }
 
     /// How many occupied cells there are.
@@ -249,6 +225,15 @@ pub fn sort_by_cell_key<T: Copy + Default>(items: &mut Vec<(u64, T)>) {
     for item in items.iter_mut() {
         item.0 = expand(item.0);
     }
+}
+
+/// The key of the cell of side `side_m` holding `p`, counted from `lo`: x, y and z in 21 bits
+/// each, so that keys order by x, then y, then z. For `p >= lo` truncation is the floor (and
+/// much cheaper than libm's); a coordinate below `lo` is clamped to 0, one beyond 2^21 cells to
+/// the last.
+pub fn cell_key(p: Vec3, lo: Vec3, side_m: f64) -> u64 {
+    let c = (p - lo) / side_m;
+    key([c.x as i64, c.y as i64, c.z as i64].map(|v| v.clamp(0, MAX)))
 }
 
 fn key([x, y, z]: [i64; 3]) -> u64 {

@@ -4,7 +4,7 @@
 use rayon::prelude::*;
 
 use crate::math::Vec3;
-use crate::perception::cell_grid::{CellGrid, gap_sq, sort_by_cell_key};
+use crate::perception::cell_grid::{CellGrid, cell_key, gap_sq, sort_by_cell_key};
 
 /// The finite points inside the closed axis-aligned box `[lo, hi]` (when given) whose depth
 /// `depth_of(p)` lies in `depth_range_m` (when given).
@@ -31,18 +31,11 @@ pub fn voxel_downsample(points: &[Vec3], voxel_m: f64) -> Vec<Vec3> {
         return points.to_vec();
     }
     let lo = points.iter().fold(Vec3::splat(f64::INFINITY), |lo, p| lo.min(*p));
-    // 21 bits per axis: 2 million voxels along each, 10 km at 5 mm. Larger clouds share voxels
-    // at the far end, which only merges points there.
-    const MAX: u64 = (1 << 21) - 1;
-    let key = |p: &Vec3| {
-        // p >= lo, so truncation is the floor (and much cheaper than libm's).
-        let c = (*p - lo) / voxel_m;
-        let clamp = |v: f64| (v as u64).min(MAX);
-        clamp(c.x) << 42 | clamp(c.y) << 21 | clamp(c.z)
-    };
-    let keys: Vec<u64> = points.par_iter().map(key).collect();
+    // The cell grid's keys: 2 million voxels along each axis, 10 km at 5 mm. Larger clouds
+    // share voxels at the far end, which only merges points there.
+    let keys: Vec<u64> = points.par_iter().map(|p| cell_key(*p, lo, voxel_m)).collect();
     // Runs of consecutive points in one voxel (an organised cloud's neighbouring pixels mostly
-    // are) are sorted as one `(key, first, length)`. Sorted by key then first index, each
+    // are) are sorted as one `(key, (first, length))`. Sorted by key then first index, each
     // voxel's points are summed in ascending index order, as if every point were sorted alone.
     let mut runs: Vec<(u64, (u32, u32))> = Vec::new();
     for (i, &k) in keys.iter().enumerate() {

@@ -159,8 +159,8 @@ impl DepthImage {
     /// unseen; larger holes stay unknown.
     fn fill_holes(&mut self) {
         let (w, h) = (self.width, self.height);
+        let nearer = |a: f32, b: f32| if b < a || a.is_nan() { b } else { a };
         let min_filter = |source: &[f32], radius: usize| -> Vec<f32> {
-            let nearer = |a: f32, b: f32| if b < a || a.is_nan() { b } else { a };
             let mut rows = vec![f32::NAN; w * h];
             rows.par_chunks_mut(w).enumerate().for_each(|(v, row)| {
                 let line = &source[v * w..(v + 1) * w];
@@ -188,9 +188,7 @@ impl DepthImage {
                 for y in v.saturating_sub(2)..(v + 3).min(h) {
                     let row = &source[y * w..(y + 1) * w];
                     for d in &row[u.saturating_sub(2)..(u + 3).min(w)] {
-                        if *d < *out || out.is_nan() {
-                            *out = *d;
-                        }
+                        *out = nearer(*out, *d);
                     }
                 }
             }
