@@ -160,36 +160,32 @@ impl DepthImage {
     fn fill_holes(&mut self) {
         let (w, h) = (self.width, self.height);
         let nearer = |a: f32, b: f32| if b < a || a.is_nan() { b } else { a };
-        let min_filter = |source: &[f32], radius: usize| -> Vec<f32> {
-            let mut rows = vec![f32::NAN; w * h];
-            rows.par_chunks_mut(w).enumerate().for_each(|(v, row)| {
-                let line = &source[v * w..(v + 1) * w];
-                for (u, out) in row.iter_mut().enumerate() {
-                    let window = &line[u.saturating_sub(radius)..(u + radius + 1).min(w)];
-                    *out = window.iter().copied().fold(f32::NAN, nearer);
+        // Each row's nearest within one pixel and within two, in one sweep.
+        let mut rows = vec![f32::NAN; w * h];
+        let mut rows_wide = vec![f32::NAN; w * h];
+        rows.par_chunks_mut(w).zip(rows_wide.par_chunks_mut(w)).enumerate().for_each(
+            |(v, (row, row_wide))| {
+                let line = &self.depth_m[v * w..(v + 1) * w];
+                let at = |u: usize| line.get(u).copied().unwrap_or(f32::NAN);
+                for u in 0..w {
+                    let narrow = nearer(nearer(at(u.wrapping_sub(1)), line[u]), at(u + 1));
+                    row[u] = narrow;
+                    row_wide[u] = nearer(nearer(narrow, at(u.wrapping_sub(2))), at(u + 2));
                 }
-            });
-            let mut out = vec![f32::NAN; w * h];
-            out.par_chunks_mut(w).enumerate().for_each(|(v, line)| {
-                for y in v.saturating_sub(radius)..(v + radius + 1).min(h) {
-                    for (o, r) in line.iter_mut().zip(&rows[y * w..(y + 1) * w]) {
-                        *o = nearer(*o, *r);
-                    }
-                }
-            });
-            out
-        };
-        let mut eroded = min_filter(&self.depth_m, 1);
-        // The wider window only where the narrow one found nothing (few pixels): the nearest
-        // of the 5 x 5 around, as the separable filter of radius 2 would give there.
-        let source = &self.depth_m;
+            },
+        );
+        // Then down the columns: the nearest of the 3 x 3 around, and where that found nothing
+        // (few pixels) the nearest of the 5 x 5.
+        let mut eroded = vec![f32::NAN; w * h];
         eroded.par_chunks_mut(w).enumerate().for_each(|(v, line)| {
+            for y in v.saturating_sub(1)..(v + 2).min(h) {
+                for (o, r) in line.iter_mut().zip(&rows[y * w..(y + 1) * w]) {
+                    *o = nearer(*o, *r);
+                }
+            }
             for (u, out) in line.iter_mut().enumerate().filter(|(_, o)| o.is_nan()) {
                 for y in v.saturating_sub(2)..(v + 3).min(h) {
-                    let row = &source[y * w..(y + 1) * w];
-                    for d in &row[u.saturating_sub(2)..(u + 3).min(w)] {
-                        *out = nearer(*out, *d);
-                    }
+                    *out = nearer(*out, rows_wide[y * w + u]);
                 }
             }
         });
@@ -341,6 +337,50 @@ mod tests {
         assert!(image.contains_box(&query(Vec3::new(0.0, 0.0, 0.4))));
         assert!(!image.contains_box(&query(Vec3::new(0.0, 0.0, 0.7))));
         assert!(image.contains_box(&query(Vec3::new(0.2, 0.0, 0.7))));
+    }
+
+    #[test]
+    fn holes_take_the_nearest_depth_of_the_3x3_else_the_5x5() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let (w, h) = (23, 17);
+        // Depths with dropouts, single and in blocks.
+        let source: Vec<f32> = (0..w * h)
+            .map(|i| {
+                let (u, v) = (i % w, i / w);
+                let block = (5..12).contains(&u) && (4..11).contains(&v);
+                if block || rng.random_range(0.0..1.0) < 0.3 {
+                    f32::NAN
+                } else {
+                    rng.random_range(0.5f32..2.0)
+                }
+            })
+            .collect();
+        let image = DepthImage::new(w, h, [1.0, 1.0, 0.0, 0.0], source.clone(), Pose::IDENTITY);
+        let nearest = |u: usize, v: usize, r: usize| {
+            let mut best = f32::NAN;
+            for y in v.saturating_sub(r)..(v + r + 1).min(h) {
+                for x in u.saturating_sub(r)..(u + r + 1).min(w) {
+                    let d = source[y * w + x];
+                    if d < best || best.is_nan() {
+                        best = d;
+                    }
+                }
+            }
+            best
+        };
+        let mut holes_left = 0;
+        for v in 0..h {
+            for u in 0..w {
+                let narrow = nearest(u, v, 1);
+                let expected = if narrow.is_nan() { nearest(u, v, 2) } else { narrow };
+                let got = image.depth_m[v * w + u];
+                assert!(got == expected || (got.is_nan() && expected.is_nan()), "({u}, {v})");
+                holes_left += usize::from(got.is_nan());
+            }
+        }
+        // The block's middle stays unknown: holes wider than the window are not filled.
+        assert!(holes_left > 0 && holes_left < 10, "{holes_left}");
     }
 
     #[test]
