@@ -33,18 +33,17 @@ pub fn voxel_downsample(points: &[Vec3], voxel_m: f64) -> Vec<Vec3> {
     let lo = points.iter().fold(Vec3::splat(f64::INFINITY), |lo, p| lo.min(*p));
     // The cell grid's keys: 2 million voxels along each axis, 10 km at 5 mm. Larger clouds
     // share voxels at the far end, which only merges points there.
-    let keys: Vec<u64> = points.par_iter().map(|p| cell_key(*p, lo, voxel_m)).collect();
     // Runs of consecutive points in one voxel (an organised cloud's neighbouring pixels mostly
     // are) are sorted as one `(key, (first, length))`. Sorted by key then first index, each
     // voxel's points are summed in ascending index order, as if every point were sorted alone.
     let mut runs: Vec<(u64, (u32, u32))> = Vec::new();
-    for (i, &k) in keys.iter().enumerate() {
+    for (i, p) in points.iter().enumerate() {
+        let k = cell_key(*p, lo, voxel_m);
         match runs.last_mut() {
             Some((last, (_, length))) if *last == k => *length += 1,
             _ => runs.push((k, (i as u32, 1))),
         }
     }
-    drop(keys);
     sort_by_cell_key(&mut runs);
     // Each voxel's first run; the sums read the points out of order (cache misses), so the
     // voxels are summed in parallel.
