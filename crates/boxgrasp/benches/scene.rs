@@ -38,9 +38,10 @@ fn bench(c: &mut Criterion) {
     let hand = load_hand("softhand-paper").expect("a built-in hand");
     let mut group = c.benchmark_group("scene");
     group.sample_size(20);
-    for ((width, height), clutter) in [(640, 480), (320, 240)].into_iter().flat_map(|size| {
-        [false, true].map(|clutter| (size, clutter))
-    }) {
+    for ((width, height), clutter) in [(640, 480), (320, 240)]
+        .into_iter()
+        .flat_map(|size| [false, true].map(|clutter| (size, clutter)))
+    {
         let rendered = frame(width, height, clutter);
         // What is timed must be right: the pot's poses, in seen space, near the pot. Alone, the
         // camera sees nothing behind the pot (no return), so fewer poses stay in seen space.

@@ -204,26 +204,18 @@ pub fn analyse_scene(cloud: &SensorCloud, params: &SceneParams) -> Result<Scene>
         finite: cloud.finite_count(),
         ..SceneCounts::default()
     };
-    let camera_from_cloud = cloud.cloud_from_camera.inverse();
-    let cropped = clean::crop(&cloud.points, params.crop, params.depth_range_m, |p| {
-        camera_from_cloud.transform_point(p).z
-    });
-    counts.cropped = cropped.len();
-    if cropped.is_empty() {
-        return Err(fail(format!(
-            "the crop leaves no point of the {} finite ones: check --crop (cloud frame, metres) \
-             and --depth-range (camera z, metres)",
-            counts.finite
-        )));
-    }
     // The seen space needs only the cloud as the camera returned it: it is built beside the
-    // cleaning and splitting, in parallel.
+    // cleaning and splitting, in parallel. A crop that leaves nothing is reported first.
     let (seen_space, split) = rayon::join(
         || seen_space(cloud, params.unseen_margin_m),
-        || support_and_clusters(&cropped, cloud, params, counts),
+        || {
+            let cropped = crop(cloud, params, &mut counts).map_err(fail)?;
+            Ok(support_and_clusters(&cropped, cloud, params, counts))
+        },
     );
-    let ((seen_space, seen_space_organised), (support, support_points, clusters, counts)) =
-        (seen_space?, split?);
+    let split = split?;
+    let (seen_space, seen_space_organised) = seen_space?;
+    let (support, support_points, clusters, counts) = split?;
     Ok(Scene {
         source: cloud.source.clone(),
         counts,
@@ -235,6 +227,27 @@ pub fn analyse_scene(cloud: &SensorCloud, params: &SceneParams) -> Result<Scene>
         cloud_from_camera: cloud.cloud_from_camera,
         cloud_from_world: cloud.cloud_from_world,
     })
+}
+
+/// The finite points in the crop box and depth range, or why none is left.
+fn crop(
+    cloud: &SensorCloud,
+    params: &SceneParams,
+    counts: &mut SceneCounts,
+) -> std::result::Result<Vec<Vec3>, String> {
+    let camera_from_cloud = cloud.cloud_from_camera.inverse();
+    let cropped = clean::crop(&cloud.points, params.crop, params.depth_range_m, |p| {
+        camera_from_cloud.transform_point(p).z
+    });
+    counts.cropped = cropped.len();
+    if cropped.is_empty() {
+        return Err(format!(
+            "the crop leaves no point of the {} finite ones: check --crop (cloud frame, metres) \
+             and --depth-range (camera z, metres)",
+            counts.finite
+        ));
+    }
+    Ok(cropped)
 }
 
 /// The space the camera saw free, from every point it returned (before any is dropped): the
