@@ -160,17 +160,21 @@ impl DepthImage {
     fn fill_holes(&mut self) {
         let (w, h) = (self.width, self.height);
         let nearer = |a: f32, b: f32| if b < a || a.is_nan() { b } else { a };
-        // Each row's nearest within one pixel and within two, in one sweep.
+        // Each row's nearest within one pixel and within two, in one sweep over the row padded
+        // with no depth (shifted slices: no index checks, so the loop runs on vectors).
         let mut rows = vec![f32::NAN; w * h];
         let mut rows_wide = vec![f32::NAN; w * h];
         rows.par_chunks_mut(w).zip(rows_wide.par_chunks_mut(w)).enumerate().for_each(
             |(v, (row, row_wide))| {
-                let line = &self.depth_m[v * w..(v + 1) * w];
-                let at = |u: usize| line.get(u).copied().unwrap_or(f32::NAN);
+                let mut padded = vec![f32::NAN; w + 4];
+                padded[2..w + 2].copy_from_slice(&self.depth_m[v * w..(v + 1) * w]);
+                let at = |shift: usize| &padded[shift..shift + w];
+                let (far_left, left, centre, right, far_right) =
+                    (at(0), at(1), at(2), at(3), at(4));
                 for u in 0..w {
-                    let narrow = nearer(nearer(at(u.wrapping_sub(1)), line[u]), at(u + 1));
+                    let narrow = nearer(nearer(left[u], centre[u]), right[u]);
                     row[u] = narrow;
-                    row_wide[u] = nearer(nearer(narrow, at(u.wrapping_sub(2))), at(u + 2));
+                    row_wide[u] = nearer(nearer(narrow, far_left[u]), far_right[u]);
                 }
             },
         );
