@@ -78,8 +78,17 @@ pub fn find_support_plane(
             continue;
         }
         let plane = Plane { normal, offset_m: normal.dot(a) };
-        let count = scored.iter().filter(|p| plane.height(**p).abs() <= search.threshold_m).count();
-        if best.is_none_or(|(n, _)| count > n) {
+        // Counted a block at a time, and given up once even every point left could not beat
+        // the best (which it must exceed): the same planes are kept, at a fraction of the cost.
+        let beat = best.map_or(0, |(n, _)| n + 1);
+        let mut count = 0;
+        for (b, block) in scored.chunks(256).enumerate() {
+            count += block.iter().filter(|p| plane.height(**p).abs() <= search.threshold_m).count();
+            if count + scored.len().saturating_sub((b + 1) * 256) < beat {
+                break;
+            }
+        }
+        if count >= beat {
             best = Some((count, plane));
         }
     }
