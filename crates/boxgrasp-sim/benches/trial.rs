@@ -1,7 +1,8 @@
 //! CPU time of one trial of the full hand: 3 s closing, + 2 s of one criterion but `authors`,
-//! on a closed cylinder the hand wraps and holds (every contact active to the end).
+//! on a closed cylinder the hand wraps and holds (every contact active to the end); and the 3 s
+//! closing with the compliant wrist (`--wrist compliant`, issue 17).
 
-use boxgrasp::simulation::{PhysicsEngine, SuccessCriterion, TrialSettings};
+use boxgrasp::simulation::{PhysicsEngine, SuccessCriterion, TrialSettings, WristMode};
 use boxgrasp_sim::RapierEngine;
 use boxgrasp_sim::fixtures::{lying_cylinder, pose_above_lying_cylinder};
 use criterion::{Criterion as Bench, criterion_group, criterion_main};
@@ -27,6 +28,20 @@ fn trial(c: &mut Bench) {
             b.iter(|| RapierEngine.run(&prepared.scene, &pose))
         });
     }
+    // The compliant wrist (`--wrist compliant`): the palm on its spring-damper, the authors'
+    // rule, which judges the 3 s closing (the same case as `5s_authors`).
+    let settings = TrialSettings {
+        criteria: vec![SuccessCriterion::Authors],
+        wrist: Some(WristMode::Compliant),
+        ..TrialSettings::default()
+    };
+    let prepared = RapierEngine.prepare(&object, &hand, &settings).expect("scene");
+    let result = RapierEngine.run(&prepared.scene, &pose);
+    assert!(result.criteria[0].success(), "compliant: the hand must hold: {result:?}");
+    assert!(result.palm_motion.is_some(), "compliant: the palm must be free: {result:?}");
+    group.bench_function("5s_authors_compliant", |b| {
+        b.iter(|| RapierEngine.run(&prepared.scene, &pose))
+    });
     group.finish();
 }
 

@@ -146,6 +146,9 @@ pub struct HandBodies {
     /// Every joint of each finger in chain order (the abduction joint, then both revolutes of
     /// each rolling joint): what [`joint_angles_rad`] reads and `closed_hand` redraws.
     pub finger_joints: Vec<Vec<MultibodyJointHandle>>,
+    /// Every limited joint with its limits, rad (about its axis, `AngX` of the joint frame):
+    /// what [`crate::limit_guard::guard_limits`] gives the solver when a joint nears them.
+    pub limits: Vec<(MultibodyJointHandle, [f32; 2])>,
 }
 
 fn v3(p: [f64; 3]) -> Vector {
@@ -177,6 +180,7 @@ pub fn build_hand(world: &mut PhysicsWorld, config: &SimulationConfig) -> HandBo
         rolling_joints: Vec::new(),
         dampers: Vec::new(),
         finger_joints: Vec::new(),
+        limits: Vec::new(),
     };
     let mut couplings = Vec::new();
     for index in 0..config.fingers.len() {
@@ -357,6 +361,7 @@ fn add_finger(
             let handle = world.insert_multibody_joint(parent, body, joint);
             chain.extend(handle);
             if let Some(handle) = handle {
+                hand.limits.push((handle, limits));
                 hand.dampers.push((handle, a.damping_n_m_s_rad));
                 hand.actuators.push(Actuator {
                     joint: handle,
@@ -390,12 +395,13 @@ fn add_finger(
                 damping_n_m_s_rad: finger.flexion_damping_n_m_s_rad[k - 1],
             };
             let first_motor = (!config.couple_twin_axes).then_some(motor);
-            let limits = Some([-flex_limit, flex_limit]);
-            let j1 = revolute(flex_axis, a1 - parent_pos, a1 - link_pos, limits, first_motor);
-            let j2 = revolute(flex_axis, a2 - link_pos, a2 - center, limits, Some(motor));
+            let limits = [-flex_limit, flex_limit];
+            let j1 = revolute(flex_axis, a1 - parent_pos, a1 - link_pos, Some(limits), first_motor);
+            let j2 = revolute(flex_axis, a2 - link_pos, a2 - center, Some(limits), Some(motor));
             let h1 = world.insert_multibody_joint(parent, link, j1);
             let h2 = world.insert_multibody_joint(link, body, j2);
             chain.extend(h1.into_iter().chain(h2));
+            hand.limits.extend(h1.into_iter().chain(h2).map(|h| (h, limits)));
             let actuated = if config.couple_twin_axes { vec![h2] } else { vec![h1, h2] };
             let free = if config.couple_twin_axes { h1 } else { None };
             hand.dampers.extend(free.map(|h| (h, 0.0)));

@@ -15,6 +15,7 @@ pub mod evaluation;
 pub mod fixtures;
 mod free_closing;
 mod hand_body;
+mod limit_guard;
 mod object_body;
 mod open_hand;
 mod scene;

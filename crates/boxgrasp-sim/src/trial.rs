@@ -17,6 +17,7 @@ use crate::hand_body::{
     HAND_GROUP, HandBodies, HandHandFriction, OBJECT_GROUP, TABLE_GROUP, actuate, build_hand,
     joint_angles_rad,
 };
+use crate::limit_guard::guard_limits;
 use crate::scene::Scene;
 use crate::wrist::{PalmMount, mount_palm};
 
@@ -186,6 +187,7 @@ impl TrialWorld {
     fn step(&mut self) {
         let dt = f64::from(self.world.integration_parameters.dt);
         actuate(&mut self.world, &self.hand, self.t_s);
+        guard_limits(&mut self.world, &self.hand, dt as f32);
         if let Some(mount) = &self.mount {
             mount.before_step(&mut self.world, &self.hand, self.t_s, dt);
         }

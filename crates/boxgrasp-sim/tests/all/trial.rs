@@ -266,6 +266,33 @@ fn without_self_contacts_the_fingers_fold_through_the_palm_to_the_guard() {
     assert!(mean.to_degrees() > 60.0, "{:.1} degrees", mean.to_degrees());
 }
 
+/// The joint limits reach the solver only in the steps where a joint nears them
+/// (`limit_guard.rs`): in a trial without self-contacts, far from the object, the fingers fold
+/// to the 80-degree guard and stop there (unlimited, the torque would take them to 170).
+#[test]
+fn in_a_trial_the_fingers_folding_without_self_contacts_stop_at_the_guard() {
+    let doc: toml::Table = toml::from_str(boxgrasp_sim::SOFTHAND_TOML).unwrap();
+    let mut table = doc["simulation"].as_table().unwrap().clone();
+    table.insert("hand_self_contacts".into(), toml::Value::Boolean(false));
+    let config = SimulationConfig::from_table("t", table.clone()).unwrap();
+    let settings =
+        TrialSettings { criteria: vec![SuccessCriterion::Authors], ..TrialSettings::default() };
+    let engine = RapierEngine;
+    let prepared = engine.prepare(&cylinder(), &hand(Some(table)), &settings).unwrap();
+    let r = engine.run(&prepared.scene, &pose_along_fingers(-0.02, 0.5));
+    let closed = r.closed_hand.expect("a closing");
+    let limit = config.flexion.limit_deg;
+    let mut deepest = f64::NEG_INFINITY;
+    for (finger, joints) in config.fingers.iter().zip(&closed.joint_angles_rad) {
+        // The abduction joint first, when the finger has one.
+        let flexion = &joints[usize::from(finger.abduction.is_some())..];
+        for q in flexion {
+            deepest = deepest.max(q.abs().to_degrees());
+        }
+    }
+    assert!(deepest > limit - 5.0 && deepest < limit + 1.0, "{deepest:.2} degrees, limit {limit}");
+}
+
 #[test]
 fn a_point_cloud_is_simulated_as_the_hulls_of_its_leaf_boxes() {
     use boxgrasp::simulation::BodyKind;
