@@ -33,15 +33,16 @@ pub fn guard_limits(world: &mut PhysicsWorld, hand: &HandBodies, dt_s: f32) {
         let angle = link.joint().coords()[3];
         let speed = mb.generalized_velocity()[dof];
         let reach = MARGIN_RAD + SPEED_FACTOR * speed.abs() * dt_s;
-        let near = angle - lo < reach || hi - angle < reach;
+        // Written so that a NaN (an exploding trial) keeps the limit.
+        let far = angle - lo >= reach && hi - angle >= reach;
         let Some(link) = mb.link_mut(link_id) else {
             continue;
         };
         let data = &mut link.joint.data;
-        if near {
-            data.set_limits(JointAxis::AngX, [lo, hi]);
-        } else {
+        if far {
             data.limit_axes.remove(JointAxesMask::ANG_X);
+        } else {
+            data.set_limits(JointAxis::AngX, [lo, hi]);
         }
     }
 }
