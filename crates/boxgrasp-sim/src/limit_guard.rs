@@ -4,7 +4,7 @@
 //! the joint is far inside: the constraint's impulse bounds are then [0, 0] and it changes
 //! nothing, and a motor's target velocity (0) is clamped to the limits' range only outside it.
 //! So dropping a limit for a step in which the joint stays inside changes no result; the 32
-//! limits of the SoftHand were about 5% of a trial's instructions.
+//! limits of the SoftHand were 5-7% of a trial's instructions (BENCHMARKS.md, "Compliant wrist").
 
 use rapier3d::prelude::*;
 
@@ -16,7 +16,7 @@ use crate::hand_body::HandBodies;
 /// sees them only in the rare trial that nears one.
 const MARGIN_RAD: f32 = 0.2;
 /// How many steps ahead a joint's current speed is projected: to miss its limit a joint would
-/// have to gain four times its speed within one step and cover the margin too.
+/// have to average, over one 5 ms step, 40 rad/s more than four times its speed at the start.
 const SPEED_FACTOR: f32 = 4.0;
 
 /// Give the solver, for the step of `dt_s` seconds about to be taken, the limits of the joints
