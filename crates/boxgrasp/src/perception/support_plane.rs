@@ -79,7 +79,7 @@ pub fn find_support_plane(
         }
         let plane = Plane { normal, offset_m: normal.dot(a) };
         // Counted a block at a time, and given up once even every point left could not beat
-        // the best (which it must exceed): the same planes are kept, at a fraction of the cost.
+        // the best (which it must exceed): the same planes are kept, with fewer point tests.
         let beat = best.map_or(0, |(n, _)| n + 1);
         let mut count = 0;
         for (b, block) in scored.chunks(256).enumerate() {
