@@ -31,11 +31,11 @@ pub fn voxel_downsample(points: &[Vec3], voxel_m: f64) -> Vec<Vec3> {
         return points.to_vec();
     }
     let lo = points.iter().fold(Vec3::splat(f64::INFINITY), |lo, p| lo.min(*p));
-    // The cell grid's keys: 2 million voxels along each axis, 10 km at 5 mm. Larger clouds
-    // share voxels at the far end, which only merges points there.
-    // Runs of consecutive points in one voxel (an organised cloud's neighbouring pixels mostly
-    // are) are sorted as one `(key, (first, length))`. Sorted by key then first index, each
-    // voxel's points are summed in ascending index order, as if every point were sorted alone.
+    // Keyed as the cell grid is: 2 million voxels along each axis, 10 km at 5 mm (larger clouds
+    // share voxels at the far end, which only merges points there). Runs of consecutive points
+    // in one voxel (an organised cloud's neighbouring pixels mostly are) are sorted as one
+    // `(key, (first, length))`. Sorted by key then first index, each voxel's points are summed
+    // in ascending index order, as if every point were sorted alone.
     let mut runs: Vec<(u64, (u32, u32))> = Vec::new();
     for (i, p) in points.iter().enumerate() {
         let k = cell_key(*p, lo, voxel_m);

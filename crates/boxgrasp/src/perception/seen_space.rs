@@ -164,9 +164,9 @@ impl DepthImage {
         // with no depth (shifted slices: no index checks, so the loop runs on vectors).
         let mut rows = vec![f32::NAN; w * h];
         let mut rows_wide = vec![f32::NAN; w * h];
-        rows.par_chunks_mut(w).zip(rows_wide.par_chunks_mut(w)).enumerate().for_each(
-            |(v, (row, row_wide))| {
-                let mut padded = vec![f32::NAN; w + 4];
+        rows.par_chunks_mut(w).zip(rows_wide.par_chunks_mut(w)).enumerate().for_each_init(
+            || vec![f32::NAN; w + 4],
+            |padded, (v, (row, row_wide))| {
                 padded[2..w + 2].copy_from_slice(&self.depth_m[v * w..(v + 1) * w]);
                 let at = |shift: usize| &padded[shift..shift + w];
                 let (far_left, left, centre, right, far_right) =
