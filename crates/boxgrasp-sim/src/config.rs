@@ -104,6 +104,8 @@ pub struct SimulationConfig {
 pub struct Wrist {
     /// `fixed` (default) or `compliant`.
     pub mode: boxgrasp::simulation::WristMode,
+    /// How the compliant wrist is simulated: `coupled` (default) or `admittance`.
+    pub model: WristModel,
     /// Translational stiffness, N/m (impedance-controlled arms: 300-1000).
     pub stiffness_n_m: f64,
     /// Rotational stiffness, N m/rad (impedance-controlled arms: 10-30).
@@ -122,10 +124,25 @@ pub struct Wrist {
     pub approach_speed_m_s: f64,
 }
 
+/// How a compliant wrist's spring-damper is simulated (the same impedance either way).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum WristModel {
+    /// In rapier's solver: the palm a dynamic body on a 6-DoF impulse joint to the wrist, each
+    /// finger rooted at a free body welded to it ([`crate::wrist`]).
+    #[default]
+    Coupled,
+    /// By us, as an arm under admittance control does it: the palm kinematic, moved after each
+    /// step by the hand's rigid-body dynamics under the measured contact wrench
+    /// ([`crate::admittance`]); the fingers keep the fixed palm's cheap fixed roots.
+    Admittance,
+}
+
 impl Default for Wrist {
     fn default() -> Self {
         Self {
             mode: boxgrasp::simulation::WristMode::Fixed,
+            model: WristModel::Coupled,
             stiffness_n_m: 500.0,
             rotational_stiffness_n_m_rad: 20.0,
             damping_ratio: 1.0,

@@ -39,7 +39,7 @@ pub fn free_closing_palm_motion(
         actuate(&mut world, &hand, t_s);
         mount.before_step(&mut world, &hand, t_s, config.time_step_s);
         world.step_with_events(&hooks, &());
-        mount.after_step(&mut world, &hand);
+        mount.after_step(&mut world, &hand, None);
         t_s += config.time_step_s;
     }
     Some(mount.motion)

@@ -7,8 +7,10 @@
 
 #![warn(missing_docs)]
 
+mod admittance;
 mod closed_hand;
 mod config;
+mod contact_wrench;
 pub mod dataset;
 pub mod evaluation;
 #[doc(hidden)]
@@ -24,7 +26,7 @@ mod trials;
 mod wrist;
 
 pub use closed_hand::{closed_hand_links, closed_links};
-pub use config::{SOFTHAND_TOML, SimulationConfig, Wrist};
+pub use config::{SOFTHAND_TOML, SimulationConfig, Wrist, WristModel};
 pub use dataset::{BatchReport, BatchRun, label_object, run_batch};
 pub use evaluation::{Refinement, Simulation, evaluate_method, refine_method, simulate};
 pub use free_closing::{free_closing, free_closing_palm_motion};

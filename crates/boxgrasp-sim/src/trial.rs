@@ -193,7 +193,7 @@ impl TrialWorld {
         }
         self.world.step_with_events(&self.hooks, &());
         if let Some(mount) = &mut self.mount {
-            mount.after_step(&mut self.world, &self.hand);
+            mount.after_step(&mut self.world, &self.hand, Some(self.object_collider));
         }
         self.t_s += dt;
         self.record_in_palm();
@@ -232,9 +232,10 @@ impl TrialWorld {
             [t.x, t.y, t.z, q.x, q.y, q.z, q.w].map(|v| round(f64::from(v)))
         };
         let palm_pose = self.mount.as_ref().map(|_| pose(self.hand.palm));
-        // A kinematic palm carries the roots exactly; a compliant one through welds that give.
+        // A kinematic palm carries the roots exactly; a compliant one through welds that give, or
+        // (admittance) one step behind.
         let finger_roots = match &self.mount {
-            Some(m) if m.compliant() => self.hand.roots.iter().map(|&r| pose(r)).collect(),
+            Some(m) if m.roots_off_palm() => self.hand.roots.iter().map(|&r| pose(r)).collect(),
             _ => Vec::new(),
         };
         let mut joint_angles_rad = joint_angles_rad(&self.world, &self.hand);

@@ -1,21 +1,37 @@
 //! The palm held by a compliant wrist, or moved in by an approach (issue 17); the fixed palm of
 //! the ADAMS model (method.md section 8) never comes here.
 //!
-//! Compliant: the palm body becomes dynamic, with its share of the hand's mass and inertia (the
-//! phalanges keep their own), joined to the wrist (fixed, or kinematic when the hand approaches)
-//! by a 6-DoF impulse joint whose six force-based position motors are the impedance's springs
-//! and dampers. The fingers stay five small multibodies (one 38-DoF multibody costs ten times
-//! as much, BENCHMARKS.md), each rooted at a free body welded to the palm by a fixed impulse
-//! joint, so that the contact forces on the phalanges reach the palm through the solver. The
-//! arm carries the hand's weight: gravity does not act on the hand. A fixed wrist that
+//! Compliant, `coupled` model: the palm body becomes dynamic, with its share of the hand's mass
+//! and inertia (the phalanges keep their own), joined to the wrist (fixed, or kinematic when the
+//! hand approaches) by a 6-DoF impulse joint whose six force-based position motors are the
+//! impedance's springs and dampers. The fingers stay five small multibodies (one 38-DoF
+//! multibody costs ten times as much, BENCHMARKS.md), each rooted at a free body welded to the
+//! palm by a fixed impulse joint, so that the contact forces on the phalanges reach the palm
+//! through the solver. Compliant, `admittance` model: the palm stays kinematic as for an
+//! approach, and [`crate::admittance`] moves it under the measured contact wrench. Either way
+//! the arm carries the hand's weight: gravity does not act on the hand. A fixed wrist that
 //! approaches makes the palm kinematic, and the fingers' fixed roots follow it after each step.
 
 use rapier3d::prelude::*;
 
+use boxgrasp::math::{Quat as QuatF64, Vec3 as Vec3F64};
 use boxgrasp::simulation::{PalmMotion, WristMode};
 
-use crate::config::SimulationConfig;
+use crate::admittance::Admittance;
+use crate::config::{SimulationConfig, WristModel};
+use crate::contact_wrench::contact_wrench;
 use crate::hand_body::HandBodies;
+
+/// How the palm is held.
+#[derive(Clone, Debug)]
+enum Hold {
+    /// Kinematic, carried exactly by the wrist (an approach with a fixed wrist).
+    Kinematic,
+    /// Dynamic, on the coupled model's spring-damper joint, the fingers on welded roots.
+    Coupled,
+    /// Kinematic, moved by the admittance wrist; the wrist-from-palm pose of the next step.
+    Admittance(Box<Admittance>, Pose),
+}
 
 /// The bodies that hold and move the palm, and what it did.
 #[derive(Clone, Debug)]
@@ -23,7 +39,7 @@ pub struct PalmMount {
     wrist: RigidBodyHandle,
     /// The fixed bodies that must be moved with a kinematic palm: the fingers' roots.
     followers: Vec<RigidBodyHandle>,
-    compliant: bool,
+    hold: Hold,
     /// The wrist's start along the hand's z (m, negative: behind the pose) and its speed in.
     start_z_m: f64,
     speed_m_s: f64,
@@ -43,6 +59,7 @@ pub fn mount_palm(
         return None;
     }
     let compliant = w.mode == WristMode::Compliant;
+    let coupled = compliant && w.model == WristModel::Coupled;
     let start = Pose::from_translation(Vector::new(0.0, 0.0, -w.approach_m as f32));
     let com = mm(config.palm.center_mm);
     let palm = hand.palm;
@@ -54,7 +71,7 @@ pub fn mount_palm(
         world.bodies[b].set_position(pose, false);
     }
     let mut followers = Vec::new();
-    if compliant {
+    if coupled {
         // The palm's share of the hand's mass: the rest is the phalanges' own.
         let fingers: f64 = config
             .fingers
@@ -96,6 +113,12 @@ pub fn mount_palm(
     } else {
         world.bodies[palm].set_body_type(RigidBodyType::KinematicPositionBased, true);
         followers = hand.roots.clone();
+        if compliant {
+            // The arm carries the hand's weight (gravity compensation), as in the coupled model.
+            for &b in &hand.bodies {
+                world.bodies[b].set_gravity_scale(0.0, false);
+            }
+        }
     }
     let wrist = if w.approach_m > 0.0 {
         RigidBodyBuilder::kinematic_position_based()
@@ -103,7 +126,7 @@ pub fn mount_palm(
         RigidBodyBuilder::fixed()
     };
     let wrist = world.insert_body(wrist.pose(start));
-    if compliant {
+    if coupled {
         let (k, k_rot) = (w.stiffness_n_m as f32, w.rotational_stiffness_n_m_rad as f32);
         let (c, c_rot) = (w.damping_n_s_m() as f32, w.rotational_damping_n_m_s_rad());
         let axes = [
@@ -126,10 +149,18 @@ pub fn mount_palm(
         }
         world.insert_impulse_joint(wrist, palm, joint.build());
     }
+    let hold = if coupled {
+        Hold::Coupled
+    } else if compliant {
+        let c = config.palm.center_mm.map(|v| v * 0.001);
+        Hold::Admittance(Box::new(Admittance::new(w, Vec3F64::from_array(c))), Pose::IDENTITY)
+    } else {
+        Hold::Kinematic
+    };
     Some(PalmMount {
         wrist,
         followers,
-        compliant,
+        hold,
         start_z_m: -w.approach_m,
         speed_m_s: w.approach_speed_m_s,
         motion: PalmMotion::default(),
@@ -167,9 +198,10 @@ fn mm(p: [f64; 3]) -> Vector {
 }
 
 impl PalmMount {
-    /// Whether the palm is held by the compliant wrist (the fingers' roots welded to it).
-    pub fn compliant(&self) -> bool {
-        self.compliant
+    /// Whether the fingers' chains may be rooted off the palm: on the coupled model's welds,
+    /// which give, or on the admittance model's roots, which follow the palm one step behind.
+    pub fn roots_off_palm(&self) -> bool {
+        !matches!(self.hold, Hold::Kinematic)
     }
 
     /// The wrist's commanded pose at time `t_s`: on its way in, then at the pose.
@@ -180,28 +212,76 @@ impl PalmMount {
 
     /// Before the step from `t_s` to `t_s + dt_s`: move the wrist (and a kinematic palm) on.
     pub fn before_step(&self, world: &mut PhysicsWorld, hand: &HandBodies, t_s: f64, dt_s: f64) {
+        if let Hold::Admittance(_, wrist_from_palm) = &self.hold {
+            // The roots where the palm starts the step (what the fingers' chains are computed
+            // from in it), the palm on to where the admittance put it.
+            let palm_pose = *world.bodies[hand.palm].position();
+            for &f in &self.followers {
+                world.bodies[f].set_position(palm_pose, false);
+            }
+            let next = self.wrist_pose(t_s + dt_s);
+            if self.start_z_m != 0.0 {
+                world.bodies[self.wrist].set_next_kinematic_position(next);
+            }
+            world.bodies[hand.palm].set_next_kinematic_position(next * *wrist_from_palm);
+            return;
+        }
         if self.start_z_m == 0.0 {
             return;
         }
         let next = self.wrist_pose(t_s + dt_s);
         world.bodies[self.wrist].set_next_kinematic_position(next);
-        if !self.compliant {
+        if matches!(self.hold, Hold::Kinematic) {
             world.bodies[hand.palm].set_next_kinematic_position(next);
         }
     }
 
-    /// After a step: move the fingers' roots with a kinematic palm, and sample how far the palm
+    /// After a step: move the fingers' roots with a kinematic palm (the admittance wrist also
+    /// takes in the wrench `object`'s contacts applied to the hand), and sample how far the palm
     /// is from the wrist.
-    pub fn after_step(&mut self, world: &mut PhysicsWorld, hand: &HandBodies) {
+    pub fn after_step(
+        &mut self,
+        world: &mut PhysicsWorld,
+        hand: &HandBodies,
+        object: Option<ColliderHandle>,
+    ) {
         let palm_pose = *world.bodies[hand.palm].position();
-        for &f in &self.followers {
-            world.bodies[f].set_position(palm_pose, false);
-        }
         let wrist = *world.bodies[self.wrist].position();
+        if let Hold::Admittance(admittance, wrist_from_palm) = &mut self.hold {
+            let dt = f64::from(world.integration_parameters.dt);
+            let wrench = match object {
+                Some(object) => {
+                    let c = admittance.center_of_mass_m();
+                    let com = palm_pose * Vector::new(c.x as f32, c.y as f32, c.z as f32);
+                    let colliders = hand.link_colliders.iter().map(|(c, _)| *c);
+                    contact_wrench(world, colliders, object, com)
+                }
+                None => Default::default(),
+            };
+            let to_wrist = |v: Vector| f64v(wrist.rotation.inverse() * v);
+            admittance.step(to_wrist(wrench.force), to_wrist(wrench.torque), dt);
+            let (t, q) = admittance.wrist_from_palm();
+            *wrist_from_palm = to_f32_pose(t, q);
+        } else {
+            for &f in &self.followers {
+                world.bodies[f].set_position(palm_pose, false);
+            }
+        }
         let offset = wrist.inverse() * palm_pose;
         self.motion.record(
             f64::from(offset.translation.length()),
             f64::from(Rotation::IDENTITY.angle_between(offset.rotation)),
         );
     }
+}
+
+fn f64v(v: Vector) -> Vec3F64 {
+    Vec3F64::new(v.x.into(), v.y.into(), v.z.into())
+}
+
+fn to_f32_pose(t: Vec3F64, q: QuatF64) -> Pose {
+    Pose::from_parts(
+        Vector::new(t.x as f32, t.y as f32, t.z as f32),
+        Rotation::from_xyzw(q.x as f32, q.y as f32, q.z as f32, q.w as f32),
+    )
 }
