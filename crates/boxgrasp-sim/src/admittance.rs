@@ -17,10 +17,24 @@
 //! 5e-4 kg m^2 the rotation's natural frequency is about 190 rad/s, which explicit Euler at a
 //! 5 ms step would not hold; a steady wrench settles at exactly `F / k`. The rotations are
 //! hundredths of a radian, so the hand's principal axes are taken along the wrist's.
+//!
+//! The measured wrench goes through a first-order low-pass of [`WRENCH_TIME_CONSTANT_S`], as an
+//! admittance controller filters its force-torque sensor. Without it the loop is unstable once
+//! the hand holds an object of more inertia than its own: the wrench of a step carries the held
+//! object's reaction to the palm's last acceleration, `-m_o a`, fed back a step late, so an
+//! alternating mode grows by `m_o / m_hand` a step; the PaCMan cup (364 g, about 1e-3 kg m^2
+//! about the hand's centre of mass against the hand's 5.4e-4) made the palm swing by up to
+//! 78 mm. In continuous time the filtered loop is stable for any load (the Routh condition of
+//! `I_h tau s^3 + (I_h + I_o + c tau) s^2 + (c + k tau) s + k`), and the filter leaves the
+//! steady deflection `F / k` as it is.
 
 use boxgrasp::math::{Quat, Vec3};
 
 use crate::config::Wrist;
+
+/// The time constant of the measured wrench's low-pass, s: 20 ms, 4 steps of 5 ms (a cut-off
+/// of 8 Hz), below the period-2 mode of a 5 ms step and above the wrist's own 5 Hz.
+pub const WRENCH_TIME_CONSTANT_S: f64 = 0.02;
 
 /// The hand's offset from the wrist and its velocity, in the wrist frame.
 #[derive(Clone, Debug)]
@@ -39,6 +53,9 @@ pub struct Admittance {
     /// The palm's rotation from the wrist's orientation.
     rotation: Quat,
     angular_velocity_rad_s: Vec3,
+    /// The measured wrench after the low-pass, wrist frame.
+    force_n: Vec3,
+    torque_n_m: Vec3,
 }
 
 impl Admittance {
@@ -57,13 +74,24 @@ impl Admittance {
             velocity_m_s: Vec3::ZERO,
             rotation: Quat::IDENTITY,
             angular_velocity_rad_s: Vec3::ZERO,
+            force_n: Vec3::ZERO,
+            torque_n_m: Vec3::ZERO,
         }
     }
 
-    /// One step of `dt_s` under a force (N) and a torque about the centre of mass (N m), both
-    /// in the wrist frame. Backward Euler on `m a = F - k x - c v` per axis:
-    /// `v' = (m v + dt (F - k x)) / (m + dt c + dt^2 k)`, `x' = x + dt v'`.
+    /// One step of `dt_s` under a measured force (N) and torque about the centre of mass (N m),
+    /// both in the wrist frame: the low-pass (backward Euler, `f' = f + dt / (tau + dt) (F - f)`),
+    /// then backward Euler on `m a = f - k x - c v` per axis:
+    /// `v' = (m v + dt (f - k x)) / (m + dt c + dt^2 k)`, `x' = x + dt v'`.
     pub fn step(&mut self, force_n: Vec3, torque_n_m: Vec3, dt_s: f64) {
+        let alpha = dt_s / (WRENCH_TIME_CONSTANT_S + dt_s);
+        self.force_n += alpha * (force_n - self.force_n);
+        self.torque_n_m += alpha * (torque_n_m - self.torque_n_m);
+        self.integrate(self.force_n, self.torque_n_m, dt_s);
+    }
+
+    /// The hand's dynamics over `dt_s` under the filtered wrench.
+    fn integrate(&mut self, force_n: Vec3, torque_n_m: Vec3, dt_s: f64) {
         let (m, k, c) = (self.mass_kg, self.stiffness_n_m, self.damping_n_s_m);
         let v = (m * self.velocity_m_s + dt_s * (force_n - k * self.displacement_m))
             / (m + dt_s * c + dt_s * dt_s * k);
@@ -103,7 +131,7 @@ mod tests {
     }
 
     /// A steady force and torque: the hand settles at F / k and tau / k_rot, critically damped
-    /// (no overshoot on the way).
+    /// (the filter's lag overshoots by under 2%).
     #[test]
     fn a_steady_wrench_settles_at_its_spring_deflection() {
         let w = wrist();
@@ -117,7 +145,7 @@ mod tests {
         }
         let x = force / w.stiffness_n_m;
         assert!((a.displacement_m - x).length() < 1e-9, "{:?} vs {x:?}", a.displacement_m);
-        assert!(peak <= x.z * (1.0 + 1e-9), "overshoot {peak} past {}", x.z);
+        assert!(peak <= x.z * (1.0 + 0.02), "overshoot {peak} past {}", x.z);
         let angle = a.rotation.to_scaled_axis();
         let theta = torque / w.rotational_stiffness_n_m_rad;
         assert!((angle - theta).length() < 1e-6, "{angle:?} vs {theta:?}");
@@ -149,5 +177,46 @@ mod tests {
             let (t, q) = a.wrist_from_palm();
             assert!(t.length() < 1e-6 && q.to_scaled_axis().length() < 1e-6, "{dt}: {t:?} {q:?}");
         }
+    }
+
+    /// A held object of `ratio` times the hand's mass and inertia, rigid with the palm: the
+    /// measured wrench is a steady push plus the object's reaction to the palm's acceleration
+    /// of the step before. With the filter the hand settles at the push's deflection for loads
+    /// up to 10 times its own; on the raw wrench it swings off.
+    fn held_object(ratio: f64, filtered: bool) -> (Vec3, f64) {
+        let w = wrist();
+        let mut a = Admittance::new(&w, Vec3::ZERO);
+        let i_hand = Vec3::from_array(w.hand_inertia_kg_m2);
+        let (push, twist) = (Vec3::new(0.0, 0.0, 3.0), Vec3::new(0.0, 0.05, 0.0));
+        let dt = 0.005;
+        let (mut v, mut w_prev) = (Vec3::ZERO, Vec3::ZERO);
+        let (mut force, mut torque) = (push, twist);
+        let mut largest: f64 = 0.0;
+        for _ in 0..(3.0 / dt) as usize {
+            if filtered {
+                a.step(force, torque, dt);
+            } else {
+                a.integrate(force, torque, dt);
+            }
+            let accel = (a.velocity_m_s - v) / dt;
+            let alpha = (a.angular_velocity_rad_s - w_prev) / dt;
+            (v, w_prev) = (a.velocity_m_s, a.angular_velocity_rad_s);
+            force = push - ratio * w.hand_mass_kg * accel;
+            torque = twist - ratio * i_hand * alpha;
+            largest = largest.max(a.displacement_m.length());
+        }
+        (a.displacement_m - push / w.stiffness_n_m, largest)
+    }
+
+    #[test]
+    fn a_held_object_heavier_than_the_hand_leaves_it_stable() {
+        let settle = 3.0 / Wrist::default().stiffness_n_m;
+        for ratio in [0.5, 2.0, 10.0] {
+            let (off, largest) = held_object(ratio, true);
+            assert!(off.length() < 1e-3 * settle, "{ratio}: {off:?} off");
+            assert!(largest < 1.5 * settle, "{ratio}: swung to {largest} m");
+        }
+        let (_, largest) = held_object(2.0, false);
+        assert!(largest > 10.0 * settle, "unfiltered: {largest} m");
     }
 }

@@ -285,3 +285,67 @@ fn to_f32_pose(t: Vec3F64, q: QuatF64) -> Pose {
         Rotation::from_xyzw(q.x as f32, q.y as f32, q.z as f32, q.w as f32),
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hand_body::{HandHandFriction, OBJECT_GROUP, build_hand};
+
+    /// The admittance wrist under a known steady force: a 0.2 kg box resting on the open hand
+    /// with gravity along the palm's normal, about 20 mm off the hand's centre of mass. The
+    /// palm settles at F / k along the force and turns by the box weight's torque over k_rot.
+    #[test]
+    fn an_admittance_palm_pushed_by_a_steady_force_settles_at_its_spring_deflection() {
+        let mut config = SimulationConfig::softhand().unwrap();
+        config.wrist.mode = WristMode::Compliant;
+        config.wrist.model = WristModel::Admittance;
+        let dt = config.time_step_s;
+        let mut world = crate::trial::hand_world(&config, dt, config.solver_iterations);
+        let g = 9.81_f32;
+        world.gravity = Vector::new(0.0, 0.0, -g);
+        let hand = build_hand(&mut world, &config);
+        let mut mount = mount_palm(&mut world, &hand, &config).unwrap();
+        let (mass, half) = (0.2_f32, 0.02_f32);
+        let com = mm(config.palm.center_mm);
+        let top = com.z + 0.0005 * config.palm.size_mm[2] as f32;
+        let body = world.insert_body(
+            RigidBodyBuilder::dynamic()
+                .translation(Vector::new(com.x + 0.02, com.y, top + half + 0.001))
+                .can_sleep(false),
+        );
+        let object = world.insert_collider(
+            ColliderBuilder::cuboid(half, half, half)
+                .density(0.0)
+                .mass(mass)
+                .collision_groups(InteractionGroups::new(
+                    OBJECT_GROUP,
+                    crate::hand_body::HAND_GROUP,
+                    InteractionTestMode::And,
+                )),
+            Some(body),
+        );
+        let hooks = HandHandFriction { friction: config.hand_hand_friction as f32 };
+        let steps = (3.0 / dt).round() as usize;
+        for i in 0..steps {
+            mount.before_step(&mut world, &hand, i as f64 * dt, dt);
+            world.step_with_events(&hooks, &());
+            mount.after_step(&mut world, &hand, Some(object));
+        }
+        let palm = *world.bodies[hand.palm].position();
+        let weight = f64::from(mass * g);
+        let sink = weight / config.wrist.stiffness_n_m;
+        // The centre of mass moved by F / k straight down.
+        let moved = palm * com - com;
+        let expected = Vector::new(0.0, 0.0, -sink as f32);
+        assert!((moved - expected).length() < 0.02 * sink as f32, "{moved:?} vs {expected:?}");
+        // Turned by the weight's torque about the hand's centre of mass, where the box came to
+        // rest (it slides 3 mm towards the thumb it partly rests on).
+        let lever = world.bodies[body].center_of_mass() - palm * com;
+        let torque = lever.cross(Vector::new(0.0, 0.0, -weight as f32));
+        assert!(torque.y > 0.03, "{torque:?}");
+        let expected = torque / config.wrist.rotational_stiffness_n_m_rad as f32;
+        let angle = palm.rotation.to_scaled_axis();
+        assert!((angle - expected).length() < 0.02 * expected.length(), "{angle:?} vs {expected:?}");
+        assert!(mount.motion.final_translation_m > 0.5 * sink, "{:?}", mount.motion);
+    }
+}

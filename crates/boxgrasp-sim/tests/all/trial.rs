@@ -471,6 +471,68 @@ mod wrist {
         assert!(e.err().unwrap().to_string().contains("approach"));
     }
 
+    /// The `softhand-paper` hand with its compliant wrist simulated by `model`.
+    fn hand_with_model(model: &str) -> HandModel {
+        let doc: toml::Table = toml::from_str(boxgrasp_sim::SOFTHAND_TOML).unwrap();
+        let mut table = doc["simulation"].as_table().unwrap().clone();
+        let wrist = table.get_mut("wrist").and_then(|w| w.as_table_mut()).unwrap();
+        wrist.insert("model".into(), toml::Value::String(model.into()));
+        hand(Some(table))
+    }
+
+    /// The admittance wrist: with nothing to touch the palm stays exactly at the wrist (the
+    /// fingers' stops on the palm are the hand's own forces, which it does not measure); on the
+    /// cylinder it yields to the contacts and comes back, holds, and does so the same way every
+    /// time.
+    #[test]
+    fn an_admittance_wrist_yields_only_to_contact_and_is_deterministic() {
+        let mut config = SimulationConfig::softhand().unwrap();
+        config.wrist.mode = WristMode::Compliant;
+        config.wrist.model = boxgrasp_sim::WristModel::Admittance;
+        let free = boxgrasp_sim::free_closing_palm_motion(&config, 3.0).unwrap();
+        assert_eq!(free, boxgrasp::simulation::PalmMotion::default(), "free closing");
+        let engine = RapierEngine;
+        let hand = hand_with_model("admittance");
+        let settings = settings(WristMode::Compliant, 0.0);
+        let prepared = engine.prepare(&lying_cylinder(), &hand, &settings).unwrap();
+        let pose = pose_from_above(0.03, 0.005);
+        let held = engine.run(&prepared.scene, &pose);
+        assert_eq!(held, engine.run(&prepared.scene, &pose), "deterministic");
+        assert_eq!(held.criteria[0].outcome, Outcome::Success, "{held:#?}");
+        let motion = held.palm_motion.unwrap();
+        assert!(motion.max_translation_m > 0.001, "{motion:?}");
+        assert!(motion.final_translation_m < motion.max_translation_m, "{motion:?}");
+        // The palm where the wrist let it go; the roots where it was a step before.
+        let closed = held.closed_hand.unwrap();
+        let palm = closed.hand_from_palm();
+        assert!(palm.translation.length() > 0.0 && palm.translation.length() < 0.02, "{palm:?}");
+        assert_eq!(closed.finger_roots.len(), 5);
+        // Not the coupled model's run.
+        let coupled = hand_with_model("coupled");
+        let prepared = engine.prepare(&lying_cylinder(), &coupled, &settings).unwrap();
+        assert_ne!(engine.run(&prepared.scene, &pose).palm_motion, Some(motion));
+    }
+
+    /// The admittance wrist composes with the approach: the hand starts behind the pose 1 cm
+    /// inside the cylinder, moves in while it closes, and the palm yields from the moving wrist.
+    #[test]
+    fn an_admittance_wrist_approaches() {
+        let engine = RapierEngine;
+        let pose = pose_along_fingers(0.0, -0.01);
+        let hand = hand_with_model("admittance");
+        let prepared = engine.prepare(&cylinder(), &hand, &settings(WristMode::Compliant, 0.03));
+        let r = engine.run(&prepared.unwrap().scene, &pose);
+        assert!(!r.early_contact, "{r:#?}");
+        let motion = r.palm_motion.unwrap();
+        assert!(motion.max_translation_m > 0.0 && motion.max_translation_m < 0.03, "{motion:?}");
+        let bad = toml::Value::String("solver".into());
+        let doc: toml::Table = toml::from_str(boxgrasp_sim::SOFTHAND_TOML).unwrap();
+        let mut table = doc["simulation"].as_table().unwrap().clone();
+        table.get_mut("wrist").and_then(|w| w.as_table_mut()).unwrap().insert("model".into(), bad);
+        let e = SimulationConfig::from_table("h", table).unwrap_err().to_string();
+        assert!(e.contains("model") || e.contains("solver"), "{e}");
+    }
+
     #[test]
     fn the_wrist_table_has_defaults_and_refuses_bad_values() {
         let doc: toml::Table = toml::from_str(boxgrasp_sim::SOFTHAND_TOML).unwrap();
