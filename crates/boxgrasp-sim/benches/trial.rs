@@ -36,7 +36,8 @@ fn trial(c: &mut Bench) {
         wrist: Some(WristMode::Compliant),
         ..TrialSettings::default()
     };
-    for (model, name) in [("coupled", "5s_authors_compliant"), ("admittance", "5s_authors_admittance")]
+    for (model, name) in
+        [("coupled", "5s_authors_compliant"), ("admittance", "5s_authors_admittance")]
     {
         let hand = with_wrist_model(&hand, model);
         let prepared = RapierEngine.prepare(&object, &hand, &settings).expect("scene");

@@ -88,8 +88,7 @@ pub fn contact_wrench(
             if per_point_friction || contacts.is_empty() || normal_last <= 0.0 {
                 continue;
             }
-            let Some(first) = manifold.points.get(contacts[0].contact_indices()[0] as usize)
-            else {
+            let Some(first) = manifold.points.get(contacts[0].contact_indices()[0] as usize) else {
                 continue;
             };
             let scale = normal_total / normal_last;
@@ -131,8 +130,8 @@ mod tests {
         } else {
             world.insert_body(RigidBodyBuilder::kinematic_position_based().pose(plate_pose))
         };
-        let plate_collider =
-            world.insert_collider(ColliderBuilder::cuboid(0.05, 0.05, 0.005).mass(0.1), Some(plate));
+        let plate_collider = world
+            .insert_collider(ColliderBuilder::cuboid(0.05, 0.05, 0.005).mass(0.1), Some(plate));
         // Off the plate's centre, so that its weight has a torque about it.
         let box_pose = plate_pose * Pose::from_translation(Vector::new(0.02, 0.01, 0.025));
         let body = world.insert_body(RigidBodyBuilder::dynamic().pose(box_pose).can_sleep(false));
@@ -164,7 +163,10 @@ mod tests {
                 assert!((wrench.force - weight).length() < 0.01 * MASS_KG * G, "{what}");
                 let torque = lever.cross(weight);
                 assert!(torque.length() > 0.05, "{torque:?}");
-                assert!((wrench.torque - torque).length() < 0.01 * torque.length(), "{what} vs {torque:?}");
+                assert!(
+                    (wrench.torque - torque).length() < 0.01 * torque.length(),
+                    "{what} vs {torque:?}"
+                );
             }
         }
     }

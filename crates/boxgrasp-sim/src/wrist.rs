@@ -314,14 +314,13 @@ mod tests {
                 .can_sleep(false),
         );
         let object = world.insert_collider(
-            ColliderBuilder::cuboid(half, half, half)
-                .density(0.0)
-                .mass(mass)
-                .collision_groups(InteractionGroups::new(
+            ColliderBuilder::cuboid(half, half, half).density(0.0).mass(mass).collision_groups(
+                InteractionGroups::new(
                     OBJECT_GROUP,
                     crate::hand_body::HAND_GROUP,
                     InteractionTestMode::And,
-                )),
+                ),
+            ),
             Some(body),
         );
         let hooks = HandHandFriction { friction: config.hand_hand_friction as f32 };
@@ -345,7 +344,10 @@ mod tests {
         assert!(torque.y > 0.03, "{torque:?}");
         let expected = torque / config.wrist.rotational_stiffness_n_m_rad as f32;
         let angle = palm.rotation.to_scaled_axis();
-        assert!((angle - expected).length() < 0.02 * expected.length(), "{angle:?} vs {expected:?}");
+        assert!(
+            (angle - expected).length() < 0.02 * expected.length(),
+            "{angle:?} vs {expected:?}"
+        );
         assert!(mount.motion.final_translation_m > 0.5 * sink, "{:?}", mount.motion);
     }
 }
