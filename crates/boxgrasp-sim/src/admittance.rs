@@ -32,9 +32,12 @@ use boxgrasp::math::{Quat, Vec3};
 
 use crate::config::Wrist;
 
-/// The time constant of the measured wrench's low-pass, s: 20 ms, 4 steps of 5 ms (a cut-off
-/// of 8 Hz), below the period-2 mode of a 5 ms step and above the wrist's own 5 Hz.
-pub const WRENCH_TIME_CONSTANT_S: f64 = 0.02;
+/// The time constant of the measured wrench's low-pass, s: 50 ms, 10 steps of 5 ms (a cut-off
+/// of 3.2 Hz, below the wrist's own 5 Hz: the loop stays stable, the hand answers slower).
+/// Chosen on the PaCMan kettle (2.4 kg, pressed into the table by the fingers): 20 / 50 /
+/// 100 ms held 47 (4 invalid) / 50 / 46 of its 80 poses, the palm's largest excursion 146 /
+/// 115 / 86 mm (BENCHMARKS.md, "Compliant wrist").
+pub const WRENCH_TIME_CONSTANT_S: f64 = 0.05;
 
 /// The hand's offset from the wrist and its velocity, in the wrist frame.
 #[derive(Clone, Debug)]
@@ -131,7 +134,7 @@ mod tests {
     }
 
     /// A steady force and torque: the hand settles at F / k and tau / k_rot, critically damped
-    /// (the filter's lag overshoots by under 2%).
+    /// (the filter's lag overshoots by under 5%).
     #[test]
     fn a_steady_wrench_settles_at_its_spring_deflection() {
         let w = wrist();
@@ -145,7 +148,7 @@ mod tests {
         }
         let x = force / w.stiffness_n_m;
         assert!((a.displacement_m - x).length() < 1e-9, "{:?} vs {x:?}", a.displacement_m);
-        assert!(peak <= x.z * (1.0 + 0.02), "overshoot {peak} past {}", x.z);
+        assert!(peak <= x.z * (1.0 + 0.05), "overshoot {peak} past {}", x.z);
         let angle = a.rotation.to_scaled_axis();
         let theta = torque / w.rotational_stiffness_n_m_rad;
         assert!((angle - theta).length() < 1e-6, "{angle:?} vs {theta:?}");
