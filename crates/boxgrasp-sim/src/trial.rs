@@ -705,8 +705,9 @@ mod tests {
     }
 
     /// The recorded closed hand, redrawn by forward kinematics, is where rapier left every
-    /// link after a real closing on a cylinder: with the palm fixed, and with the compliant
-    /// wrist (palm moved, fingers on roots welded to it).
+    /// link after a real closing on a cylinder: with the palm fixed, with the coupled compliant
+    /// wrist (palm moved, fingers on roots welded to it) and with the admittance one (fingers on
+    /// roots a step behind the palm).
     #[test]
     fn the_closed_hand_redraws_every_link_where_the_trial_left_it() {
         use crate::fixtures::{lying_cylinder, pose_above_lying_cylinder};
@@ -714,9 +715,14 @@ mod tests {
         let hand = boxgrasp::hand::load_hand("softhand-paper").unwrap();
         let object = lying_cylinder(0.03, 0.12, 24);
         let pose = pose_above_lying_cylinder(0.03, 0.04, 0.005);
-        for wrist in [WristMode::Fixed, WristMode::Compliant] {
+        for (wrist, admittance) in
+            [(WristMode::Fixed, false), (WristMode::Compliant, false), (WristMode::Compliant, true)]
+        {
             let settings = TrialSettings { wrist: Some(wrist), ..TrialSettings::default() };
-            let scene = crate::RapierEngine.prepare(&object, &hand, &settings).unwrap().scene;
+            let mut scene = crate::RapierEngine.prepare(&object, &hand, &settings).unwrap().scene;
+            if admittance {
+                scene.config.wrist.model = crate::config::WristModel::Admittance;
+            }
             let config = &scene.config;
             let solver = Solver { dt: config.time_step_s, iterations: config.solver_iterations };
             let mut w = TrialWorld::new(&scene, &pose, solver);
