@@ -129,12 +129,12 @@ pub struct Wrist {
 #[serde(rename_all = "lowercase")]
 pub enum WristModel {
     /// In rapier's solver: the palm a dynamic body on a 6-DoF impulse joint to the wrist, each
-    /// finger rooted at a free body welded to it ([`crate::wrist`]).
+    /// finger rooted at a free body welded to it (`wrist.rs`).
     #[default]
     Coupled,
     /// By us, as an arm under admittance control does it: the palm kinematic, moved after each
     /// step by the hand's rigid-body dynamics under the measured contact wrench
-    /// ([`crate::admittance`]); the fingers keep the fixed palm's cheap fixed roots.
+    /// (`admittance.rs`); the fingers keep the fixed palm's cheap fixed roots.
     Admittance,
 }
 
