@@ -25,6 +25,12 @@ pub struct SimulationConfig {
     pub solver_iterations: usize,
     /// Closing time with the object on the table, s (the authors': 3 s).
     pub closing_s: f64,
+    /// The object's weight on the table while the hand closes, as gravity along `-up` on the
+    /// object alone (the arm carries the hand), m/s^2. 0 is the ADAMS model (method.md
+    /// section 8: no gravity in closing, so nothing but the fingers moves the object); 9.81 is
+    /// an object resting on a real table (issue 17). Absent from a hand file: 0.
+    #[serde(default)]
+    pub closing_gravity_m_s2: f64,
     /// Time each post-closing criterion (`release`, `lift`) runs without the table, s.
     pub hold_s: f64,
     /// A hand-object contact starting before this time fails the pose, s (the authors': 10 ms).
@@ -364,6 +370,7 @@ impl SimulationConfig {
             ("vhacd_concavity", self.vhacd_concavity, 0.0, 1.0),
             ("contact_distance_m", self.contact_distance_m, 0.0, 0.05),
             ("lift_gravity_m_s2", self.lift_gravity_m_s2, 0.0, 100.0),
+            ("closing_gravity_m_s2", self.closing_gravity_m_s2, 0.0, 100.0),
             ("lift_min_links", self.lift_min_links as f64, 0.0, 100.0),
         ];
         for (name, v, lo, hi) in bounded {
@@ -506,6 +513,7 @@ mod tests {
             ("time_step_s", toml::Value::Float(1e-9)),
             ("closing_s", toml::Value::Float(f64::INFINITY)),
             ("hold_s", toml::Value::Float(1e6)),
+            ("closing_gravity_m_s2", toml::Value::Float(-9.81)),
             ("hand_object_friction", toml::Value::Float(f64::NAN)),
             ("object_table_friction", toml::Value::Float(f64::INFINITY)),
         ] {

@@ -66,6 +66,15 @@ impl PhysicsEngine for RapierEngine {
             }
             config.wrist.approach_m = d;
         }
+        if let Some(g) = settings.closing_gravity_m_s2 {
+            if !(g.is_finite() && (0.0..=100.0).contains(&g)) {
+                return Err(Error::Parameter {
+                    name: "closing_gravity_m_s2",
+                    message: format!("closing gravity {g} m/s^2: give 0 to 100 (9.81: Earth)"),
+                });
+            }
+            config.closing_gravity_m_s2 = g;
+        }
         if settings.criteria.is_empty() {
             return Err(Error::Parameter {
                 name: "criteria",

@@ -82,6 +82,9 @@ struct TrialWorld {
     recent_in_palm: VecDeque<Pose>,
     /// How many poses `recent_in_palm` keeps (one more than the window's steps; 0: none).
     in_palm_poses: usize,
+    /// Whether a hand link has pushed on the object yet (a contact impulse), to tell an object
+    /// the hand never touched.
+    touched: bool,
     /// Simulated time, s.
     t_s: f64,
 }
@@ -99,6 +102,11 @@ impl TrialWorld {
                 .additional_mass_properties(scene.object.mass_properties)
                 .can_sleep(false),
         );
+        // The object's weight on the table while the hand closes, when asked (not in ADAMS).
+        let down = hand_from_object.transform_vector(-scene.up);
+        let weight = to_f32(down * scene.object.mass_properties.mass() as f64)
+            * config.closing_gravity_m_s2 as f32;
+        world.bodies[object].add_force(weight, true);
         let object_collider = world.insert_collider(
             ColliderBuilder::new(scene.object.shape.clone())
                 .density(0.0)
@@ -147,6 +155,7 @@ impl TrialWorld {
             mount,
             recent_in_palm: VecDeque::with_capacity(in_palm_poses),
             in_palm_poses,
+            touched: false,
             t_s: 0.0,
         }
     }
@@ -180,6 +189,7 @@ impl TrialWorld {
             mount: self.mount.clone(),
             recent_in_palm: self.recent_in_palm.clone(),
             in_palm_poses: self.in_palm_poses,
+            touched: self.touched,
             t_s: self.t_s,
         }
     }
@@ -197,6 +207,17 @@ impl TrialWorld {
         }
         self.t_s += dt;
         self.record_in_palm();
+        self.touched = self.touched || self.hand_pushes();
+    }
+
+    /// Whether a hand link pushes on the object in the last step.
+    fn hand_pushes(&self) -> bool {
+        self.hand.link_colliders.iter().any(|(collider, _)| {
+            self.world
+                .narrow_phase
+                .contact_pair(*collider, self.object_collider)
+                .is_some_and(|pair| pair.total_impulse_magnitude() > 0.0)
+        })
     }
 
     /// Keep the object's pose in the palm frame for its speed in the palm (moving palm only).
@@ -494,9 +515,9 @@ fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialR
     }
     let links = w.touching_links(touch);
     let com_speed = f64::from(w.object_speed());
-    // Exactly 0 in the world: the hand never touched the object (which a moving palm's
-    // relative speed cannot tell).
-    let never_moved = w.origin_speed() == 0.0;
+    // The hand never pushed on the object (which a moving palm's relative speed cannot tell;
+    // without its weight the object is then exactly still).
+    let never_touched = !w.touched;
     let closing = ClosingState {
         origin_speed_m_s: f64::from(w.origin_speed_in_palm()),
         com_speed_m_s: com_speed,
@@ -509,11 +530,13 @@ fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialR
     if let Some(c) = w.world.colliders.get_mut(w.table_collider) {
         c.set_enabled(false);
     }
+    // The criteria after closing weigh the object themselves (`lift`) or not at all.
+    w.world.bodies[w.object].reset_forces(true);
     let hold_steps = (config.hold_s / dt).round() as usize;
     let mut simulated = w.t_s;
     for &criterion in &scene.criteria {
         if criterion == SuccessCriterion::Authors {
-            let (outcome, reason) = judge_authors(config, never_moved, closing.origin_speed_m_s);
+            let (outcome, reason) = judge_authors(config, never_touched, closing.origin_speed_m_s);
             result.criteria.push(CriterionResult {
                 criterion,
                 outcome,
@@ -580,17 +603,17 @@ fn is_ejected(config: &SimulationConfig, links: usize, com_speed_m_s: f64) -> bo
     links == 0 && com_speed_m_s > config.ejected_min_speed_m_s
 }
 
-/// The authors' rule: the origin's speed in the palm below the limit, and the object moved (one
-/// the hand never touched stays at exactly 0 in the world without gravity, and fails). Their
-/// palm was fixed, where the speed in the palm is the speed in the world; a moving palm carries
-/// a held object with it, still at rest in the hand.
+/// The authors' rule: the origin's speed in the palm below the limit, and the object touched
+/// (one the hand never touched stays at exactly 0 in the world without gravity, and fails; their
+/// rule reads 0 as a failure). Their palm was fixed, where the speed in the palm is the speed in
+/// the world; a moving palm carries a held object with it, still at rest in the hand.
 fn judge_authors(
     config: &SimulationConfig,
-    never_moved: bool,
+    never_touched: bool,
     origin_speed_m_s: f64,
 ) -> (Outcome, Option<String>) {
-    if never_moved {
-        (Outcome::Failure, Some("the object never moved: the hand did not touch it".into()))
+    if never_touched {
+        (Outcome::Failure, Some("the hand never touched the object".into()))
     } else if origin_speed_m_s >= config.authors_max_speed_m_s {
         let limit = config.authors_max_speed_m_s;
         let message = format!(

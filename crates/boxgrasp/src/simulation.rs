@@ -152,6 +152,10 @@ pub struct TrialSettings {
     /// (m) and moves in at the hand file's speed while the fingers close; `None`: the hand
     /// file's distance (0: the hand starts at the pose).
     pub approach_m: Option<f64>,
+    /// The object's weight on the table while the hand closes, as gravity on the object alone
+    /// (m/s^2): 0 is the ADAMS model (no gravity in closing), 9.81 a real table; `None`: the
+    /// hand file's (0).
+    pub closing_gravity_m_s2: Option<f64>,
 }
 
 impl Default for TrialSettings {
@@ -163,6 +167,7 @@ impl Default for TrialSettings {
             decompose: DecomposeParams::default(),
             wrist: None,
             approach_m: None,
+            closing_gravity_m_s2: None,
         }
     }
 }

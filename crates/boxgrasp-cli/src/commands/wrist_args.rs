@@ -1,11 +1,12 @@
-//! `--wrist` and `--approach-m`, shared by `simulate` and `evaluate`: how the palm is held during
-//! the trial (issue 17).
+//! `--wrist`, `--approach-m` and `--closing-gravity`, shared by `simulate` and `evaluate`: how
+//! the palm is held while the hand closes, and what holds the object (issue 17).
 
 use boxgrasp::planning::Method;
 use boxgrasp::simulation::{TrialSettings, WristMode};
 use boxgrasp_sim::Scene;
 
-/// How the palm is held, and whether the hand approaches before it closes.
+/// How the palm is held, whether the hand approaches before it closes, and whether the object
+/// weighs on the table meanwhile.
 #[derive(clap::Args, Clone, Debug, Default)]
 pub struct WristArgs {
     /// `fixed` (the authors' model: the palm fixed at the pose) or `compliant` (a 6-DoF
@@ -16,8 +17,13 @@ pub struct WristArgs {
     pub wrist: Option<WristArg>,
     /// Approach, then close: the hand starts this far behind its pose along its approach axis
     /// (m) and moves in at the hand file's speed (0.05 m/s) while the fingers close.
-    #[arg(long = "approach-m", value_name = "M")]
+    #[arg(long = "approach-m", value_name = "M", allow_negative_numbers = true)]
     pub approach_m: Option<f64>,
+    /// The object's weight on the table while the hand closes, as gravity on the object alone
+    /// (m/s^2; 9.81: a real table, the arm carrying the hand). Default: the hand file's, 0, as
+    /// in the authors' ADAMS model, where nothing but the fingers moves the object.
+    #[arg(long = "closing-gravity", value_name = "M_S2", allow_negative_numbers = true)]
+    pub closing_gravity_m_s2: Option<f64>,
 }
 
 /// `--wrist`.
@@ -38,12 +44,18 @@ impl WristArgs {
         {
             anyhow::bail!("--approach-m {d}: give a distance from 0 to 0.5 m");
         }
+        if let Some(g) = self.closing_gravity_m_s2
+            && !(g.is_finite() && (0.0..=100.0).contains(&g))
+        {
+            anyhow::bail!("--closing-gravity {g}: give 0 to 100 m/s^2 (9.81: Earth's)");
+        }
         Ok(TrialSettings {
             wrist: self.wrist.map(|w| match w {
                 WristArg::Fixed => WristMode::Fixed,
                 WristArg::Compliant => WristMode::Compliant,
             }),
             approach_m: self.approach_m,
+            closing_gravity_m_s2: self.closing_gravity_m_s2,
             ..settings
         })
     }

@@ -173,6 +173,10 @@ fn bad_criteria_and_masses_are_clear_errors() {
     assert_eq!(o.status.code(), Some(1));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("mass must be positive"), "{err}");
+    let o = boxgrasp(&["simulate", "builtin:mug", "--grasps", g, "--closing-gravity", "-9.81"]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("--closing-gravity -9.81") && err.contains("9.81"), "{err}");
     // The old name of `release` still runs, with a warning.
     let o = boxgrasp(&["simulate", "builtin:mug", "--grasps", g, "--criterion", "paper"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

@@ -494,3 +494,60 @@ mod wrist {
         }
     }
 }
+
+/// Issue 17: the object's weight on the table while the hand closes (`--closing-gravity`).
+mod closing_weight {
+    use super::*;
+
+    fn settings(closing_gravity_m_s2: f64) -> TrialSettings {
+        TrialSettings {
+            criteria: vec![SuccessCriterion::Authors],
+            closing_gravity_m_s2: Some(closing_gravity_m_s2),
+            ..TrialSettings::default()
+        }
+    }
+
+    #[test]
+    fn an_object_the_hand_never_reaches_fails_and_with_its_weight_settles_on_the_table() {
+        let engine = RapierEngine;
+        // The hand 30 cm above the cylinder: no finger reaches it.
+        let pose = pose_from_above(0.03, 0.3);
+        for g in [0.0, 9.81] {
+            let prepared = engine.prepare(&lying_cylinder(), &hand(None), &settings(g)).unwrap();
+            let r = engine.run(&prepared.scene, &pose);
+            let authors = &r.criteria[0];
+            assert_eq!(authors.outcome, Outcome::Failure, "{r:#?}");
+            assert_eq!(authors.reason.as_deref(), Some("the hand never touched the object"));
+            let closing = r.after_closing.as_ref().unwrap();
+            assert!(!closing.ejected && closing.links_touching.is_empty(), "{r:#?}");
+            // Where the object ended, in its own starting frame (z up).
+            let moved = pose * r.closed_hand.unwrap().hand_from_object().unwrap();
+            if g == 0.0 {
+                assert!(moved.translation.length() < 1e-6, "weightless, it stays: {moved:?}");
+            } else {
+                // It falls through the 2 mm gap onto the table and rests there.
+                let drop_m = -moved.translation.z;
+                assert!((drop_m - 0.002).abs() < 3e-4, "dropped {drop_m} m");
+                assert!(moved.translation.truncate().length() < 1e-4, "{moved:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_weighted_cylinder_the_fingers_wrap_is_still_held() {
+        let engine = RapierEngine;
+        let prepared = engine.prepare(&lying_cylinder(), &hand(None), &settings(9.81)).unwrap();
+        let r = engine.run(&prepared.scene, &pose_from_above(0.03, 0.005));
+        assert_eq!(r.criteria[0].outcome, Outcome::Success, "{r:#?}");
+        assert!(r.after_closing.unwrap().links_touching.len() >= 2);
+    }
+
+    #[test]
+    fn a_closing_gravity_out_of_range_is_refused() {
+        for g in [-9.81, f64::NAN, 1e3] {
+            let e = RapierEngine.prepare(&lying_cylinder(), &hand(None), &settings(g));
+            let message = e.err().unwrap().to_string();
+            assert!(message.contains("closing gravity"), "{message}");
+        }
+    }
+}
