@@ -66,6 +66,7 @@ pub fn label_object(
         body: body.kind,
         object_mass_kg: body.mass_kg,
         criteria: &config.criteria,
+        closing: prepared.scene.closing_setup(),
     };
     let results_file = ResultsFile::of(object, &plan_file, &setup, &results);
     let summary = ObjectSummary {

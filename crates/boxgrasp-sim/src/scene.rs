@@ -1,7 +1,7 @@
 //! The prepared scene: what every trial of one object and hand shares.
 
 use boxgrasp::math::Vec3;
-use boxgrasp::simulation::SuccessCriterion;
+use boxgrasp::simulation::{ClosingSetup, SuccessCriterion};
 
 use crate::config::SimulationConfig;
 use crate::object_body::ObjectBody;
@@ -20,4 +20,15 @@ pub struct Scene {
     pub origin: Vec3,
     /// The criteria every trial on this scene judges, in order.
     pub criteria: Vec<SuccessCriterion>,
+}
+
+impl Scene {
+    /// How the palm is held and the object weighed while the hand closes, for the results file.
+    pub fn closing_setup(&self) -> ClosingSetup {
+        ClosingSetup {
+            wrist: self.config.wrist.mode,
+            approach_m: self.config.wrist.approach_m,
+            closing_gravity_m_s2: self.config.closing_gravity_m_s2,
+        }
+    }
 }

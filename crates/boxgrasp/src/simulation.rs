@@ -134,6 +134,22 @@ impl WristMode {
     }
 }
 
+/// How the hand met the object in a run of trials (issue 17), what a results file records beside
+/// the hand's name so that a moving palm or a weighted object is told from the ADAMS model. A
+/// file written before it reads as that model: fixed palm, no approach, no weight in closing.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct ClosingSetup {
+    /// How the palm was held.
+    pub wrist: WristMode,
+    /// How far behind its pose the hand started, moving in while it closed, m (0: at the pose).
+    pub approach_m: f64,
+    /// The object's weight on the table while the hand closed, as gravity on the object, m/s^2
+    /// (0: none, as in ADAMS).
+    pub closing_gravity_m_s2: f64,
+}
+
 /// What a trial is asked to do, beyond the engine's own model settings.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TrialSettings {

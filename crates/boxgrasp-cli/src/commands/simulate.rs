@@ -178,6 +178,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             body: body.kind,
             object_mass_kg: body.mass_kg,
             criteria: &criteria,
+            closing: prepared.scene.closing_setup(),
         };
         let file = ResultsFile::of(object, &plan, &setup, &results);
         output::write_file_or_stdout(path, output::to_json_pretty(path, &file)?.as_bytes())?;

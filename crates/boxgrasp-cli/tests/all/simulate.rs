@@ -69,6 +69,34 @@ fn simulate_writes_one_result_per_pose_whatever_the_thread_count() {
     assert_eq!(outputs[0], outputs[1], "results depend on the thread count");
 }
 
+/// Issue 17: a results file says how the palm was held and whether the object weighed on the
+/// table while the hand closed, so that such runs are not mistaken for the ADAMS model's.
+#[test]
+fn a_results_file_records_how_the_hand_closed() {
+    let grasps = temp("mug-closing-grasps.json");
+    plan("builtin:mug", &grasps);
+    let g = grasps.to_str().unwrap();
+    let closing = |extra: &[&str]| {
+        let results = temp(&format!("mug-closing-{}.json", extra.len()));
+        let r = results.to_str().unwrap();
+        let mut args = vec!["simulate", "builtin:mug", "--grasps", g, "--criterion", "authors"];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["--out", r]);
+        let o = boxgrasp(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&results).unwrap()).unwrap();
+        json["closing"].clone()
+    };
+    let adams =
+        serde_json::json!({"wrist": "fixed", "approach_m": 0.0, "closing_gravity_m_s2": 0.0});
+    assert_eq!(closing(&[]), adams);
+    let weighted = closing(&["--closing-gravity", "9.81", "--approach-m", "0.01"]);
+    assert_eq!(weighted["closing_gravity_m_s2"], 9.81);
+    assert_eq!(weighted["approach_m"], 0.01);
+    assert_eq!(weighted["wrist"], "fixed");
+}
+
 #[test]
 fn grasps_of_another_object_are_refused() {
     let grasps = temp("box-grasps.json");

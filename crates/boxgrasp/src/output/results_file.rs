@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{ObjectRecord, OutputFile, PlanFile};
 use crate::input::Object;
-use crate::simulation::{BodyKind, Outcome, SuccessCriterion, Tally, TrialResult};
+use crate::simulation::{BodyKind, ClosingSetup, Outcome, SuccessCriterion, Tally, TrialResult};
 
 /// One trial beside its pose.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -71,6 +71,10 @@ pub struct ResultsFile {
     pub object_mass_kg: f64,
     /// The criteria run, in order.
     pub criteria: Vec<SuccessCriterion>,
+    /// How the palm was held and the object weighed while the hand closed (absent: the ADAMS
+    /// model's fixed palm and weightless object).
+    #[serde(default)]
+    pub closing: ClosingSetup,
     /// One per criterion.
     pub summary: Vec<Summary>,
     /// One per pose of the grasps file, in its order.
@@ -98,6 +102,8 @@ pub struct TrialSetup<'a> {
     pub object_mass_kg: f64,
     /// The criteria run.
     pub criteria: &'a [SuccessCriterion],
+    /// How the palm was held and the object weighed while the hand closed.
+    pub closing: ClosingSetup,
 }
 
 impl ResultsFile {
@@ -117,6 +123,7 @@ impl ResultsFile {
             body: setup.body,
             object_mass_kg: setup.object_mass_kg,
             criteria: setup.criteria.to_vec(),
+            closing: setup.closing,
             summary: Summary::of(results, setup.criteria),
             trials: plan
                 .grasps
