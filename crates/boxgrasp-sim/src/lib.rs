@@ -91,6 +91,16 @@ impl PhysicsEngine for RapierEngine {
             });
         }
         let mut warnings = Vec::new();
+        if config.closing_gravity_m_s2 > 0.0
+            && settings.criteria.contains(&boxgrasp::simulation::SuccessCriterion::Authors)
+        {
+            warnings.push(
+                "the object weighs on the table while the hand closes: the authors' rule then \
+                 counts an object the hand nudged and left at rest as held; read `release` or \
+                 `lift`"
+                    .into(),
+            );
+        }
         let mass = settings.object_mass_kg;
         let kind = settings.body.unwrap_or(match object.mesh {
             Some(_) => BodyKind::Mesh,

@@ -576,6 +576,9 @@ mod closing_weight {
         let pose = pose_from_above(0.03, 0.3);
         for g in [0.0, 9.81] {
             let prepared = engine.prepare(&lying_cylinder(), &hand(None), &settings(g)).unwrap();
+            // Under weight the authors' rule says little, and the user is told so.
+            let warned = prepared.warnings.iter().any(|w| w.contains("`release` or `lift`"));
+            assert_eq!(warned, g > 0.0, "{:?}", prepared.warnings);
             let r = engine.run(&prepared.scene, &pose);
             let authors = &r.criteria[0];
             assert_eq!(authors.outcome, Outcome::Failure, "{r:#?}");
