@@ -58,3 +58,9 @@ pub use hand::{HandModel, load_hand};
 pub use input::{LoadOptions, Loaded, Object, TriMesh, Units, UpAxis, load};
 pub use math::{Pose, Quat, Real, Vec3};
 pub use planning::{Grasp, Method, Plan, PlanParams, plan};
+
+/// The unit tests' scratch folders, shared with the integration tests.
+#[cfg(test)]
+mod test_scratch {
+    include!(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/support/scratch.rs"));
+}

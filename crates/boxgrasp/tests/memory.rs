@@ -12,6 +12,7 @@ use boxgrasp::decomposition::{DecomposeParams, check_decomposition, decompose};
 use boxgrasp::input::{LoadOptions, Units, UpAxis, builtin, load};
 use boxgrasp::math::{Quat, Vec3};
 use counting_allocator::peak_extra_heap;
+use support::scratch::scratch_dir;
 use support::shapes;
 
 /// Held by each test for its whole run, so no other test allocates meanwhile.
@@ -73,7 +74,7 @@ fn decompose_of_a_million_samples_with_up_auto_peaks_under_three_times_the_point
     let mug = builtin("mug").unwrap();
     let turn = Quat::from_axis_angle(Vec3::new(1.0, 0.4, -0.3).normalize(), 1.1);
     let vertices: Vec<Vec3> = mug.vertices.iter().map(|v| turn * *v).collect();
-    let dir = std::env::temp_dir().join(format!("boxgrasp-memory-{}", std::process::id()));
+    let dir = scratch_dir("memory");
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("mug.stl");
     std::fs::write(&path, binary_stl(&vertices, &mug.triangles)).unwrap();

@@ -3,6 +3,7 @@
 //! run; a rerun that skips finished objects and redoes a changed one; bad input refused with
 //! what to do and no finished work lost; and the example job files naming flags that exist.
 
+use crate::scratch::scratch_dir;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -15,7 +16,7 @@ fn text(o: &Output) -> String {
 }
 
 fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("boxgrasp-batch-test-{}", std::process::id()));
+    let dir = scratch_dir("batch-test");
     let path = dir.join(name);
     let _ = std::fs::remove_dir_all(&path);
     std::fs::create_dir_all(&path).unwrap();

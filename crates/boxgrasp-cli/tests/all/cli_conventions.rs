@@ -3,6 +3,7 @@
 //! per concept, `-` for stdout, `--quiet`/`--verbose`/`--json-summary`, exit codes, shell
 //! completions and a man page, clear errors for bad frames and up vectors).
 
+use crate::scratch::scratch_dir;
 use std::path::PathBuf;
 use std::process::Output;
 
@@ -19,7 +20,7 @@ fn stdout(o: &Output) -> String {
 }
 
 fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("boxgrasp-conventions-{}", std::process::id()));
+    let dir = scratch_dir("conventions");
     std::fs::create_dir_all(&dir).unwrap();
     dir.join(name)
 }

@@ -1,5 +1,6 @@
 //! `boxgrasp decompose` end to end: table, JSON to stdout and to a file, orders, bad parameters.
 
+use crate::scratch::scratch_dir;
 use std::process::Command;
 
 fn boxgrasp(args: &[&str]) -> (Option<i32>, String, String) {
@@ -54,7 +55,7 @@ fn the_pot_gives_handle_and_body_with_the_papers_settings() {
 
 #[test]
 fn table_and_json_file() {
-    let dir = std::env::temp_dir().join(format!("boxgrasp-decompose-cli-{}", std::process::id()));
+    let dir = scratch_dir("decompose-cli");
     std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join("boxes.json");
     let (code, stdout, stderr) =

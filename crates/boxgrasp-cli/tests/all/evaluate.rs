@@ -1,6 +1,7 @@
 //! `boxgrasp evaluate` end to end on built-in objects: Table I files under both protocols, and
 //! the inputs it must refuse.
 
+use crate::scratch::scratch_dir;
 use std::process::Command;
 
 fn boxgrasp(args: &[&str]) -> std::process::Output {
@@ -8,8 +9,7 @@ fn boxgrasp(args: &[&str]) -> std::process::Output {
 }
 
 fn temp_dir(name: &str) -> std::path::PathBuf {
-    let dir =
-        std::env::temp_dir().join(format!("boxgrasp-evaluate-test-{}-{name}", std::process::id()));
+    let dir = scratch_dir(&format!("evaluate-test-{name}"));
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }

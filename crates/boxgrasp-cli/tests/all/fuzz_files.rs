@@ -18,6 +18,7 @@
 //! `FUZZ_SEED=i` runs case `i` alone.
 
 use crate::fuzz_budget;
+use crate::scratch::scratch_dir;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -37,7 +38,7 @@ fn boxgrasp(args: &[&std::ffi::OsStr]) -> std::process::Output {
 fn work_dir() -> &'static Path {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
     DIR.get_or_init(|| {
-        let dir = std::env::temp_dir().join(format!("boxgrasp-fuzz-files-{}", std::process::id()));
+        let dir = scratch_dir("fuzz-files");
         std::fs::create_dir_all(&dir).unwrap();
         dir
     })

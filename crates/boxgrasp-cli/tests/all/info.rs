@@ -1,5 +1,6 @@
 //! `boxgrasp info` end to end: output, JSON, and one-line errors with a failing exit code.
 
+use crate::scratch::scratch_dir;
 use std::process::{Command, Output};
 
 fn boxgrasp(args: &[&str]) -> Output {
@@ -50,7 +51,7 @@ fn info_text_and_builtin_list() {
 
 #[test]
 fn bad_input_is_one_line_and_a_failing_exit_code() {
-    let dir = std::env::temp_dir().join(format!("boxgrasp-cli-test-{}", std::process::id()));
+    let dir = scratch_dir("cli-test");
     std::fs::create_dir_all(&dir).unwrap();
     let truncated = dir.join("truncated.ply");
     std::fs::write(
@@ -83,7 +84,7 @@ fn bad_input_is_one_line_and_a_failing_exit_code() {
 #[cfg(unix)]
 #[test]
 fn max_points_and_non_regular_files_are_one_line_errors() {
-    let dir = std::env::temp_dir().join(format!("boxgrasp-cli-bounds-{}", std::process::id()));
+    let dir = scratch_dir("cli-bounds");
     std::fs::create_dir_all(&dir).unwrap();
     let cloud = dir.join("tetra.xyz");
     std::fs::write(&cloud, "0 0 0\n0.1 0 0\n0 0.1 0\n0 0 0.1\n").unwrap();

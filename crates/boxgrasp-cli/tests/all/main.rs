@@ -4,6 +4,8 @@
 
 #[path = "../../../boxgrasp/tests/support/fuzz_budget.rs"]
 mod fuzz_budget;
+#[path = "../../../boxgrasp/tests/support/scratch.rs"]
+mod scratch;
 #[path = "../../../boxgrasp/tests/support/shared_data.rs"]
 mod shared_data;
 

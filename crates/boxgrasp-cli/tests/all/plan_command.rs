@@ -1,5 +1,6 @@
 //! `boxgrasp plan` end to end: the JSON it writes, its summary, and its errors.
 
+use crate::scratch::scratch_dir;
 use std::process::Command;
 
 fn boxgrasp(args: &[&str]) -> std::process::Output {
@@ -7,7 +8,7 @@ fn boxgrasp(args: &[&str]) -> std::process::Output {
 }
 
 fn temp_path(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("boxgrasp-plan-{}-{name}", std::process::id()));
+    let dir = scratch_dir(&format!("plan-{name}"));
     std::fs::create_dir_all(&dir).unwrap();
     dir.join("plan.json")
 }
@@ -84,7 +85,7 @@ fn a_plan_that_keeps_no_pose_exits_3_and_still_writes_its_file() {
     // handle) take no collision-free hand pose.
     let Some(laser) = shared_data::shared_data("pacman/laser") else { return };
     let cup = laser.join("9_Mug/9_a_Ceramic_mugs/cyl_w_closed_handle.ply");
-    let out = std::env::temp_dir().join(format!("boxgrasp-no-grasps-{}.json", std::process::id()));
+    let out = scratch_dir("no-grasps").join("grasps.json");
     let args =
         ["plan", cup.to_str().unwrap(), "--units", "mm", "--fit", "pca", "--criterion", "area"];
     let output = boxgrasp(&[&args[..], &["--boxes", "2", "--out", out.to_str().unwrap()]].concat());

@@ -1,5 +1,6 @@
 //! `boxgrasp render` end to end: bad output paths fail before any work and leave nothing.
 
+use crate::scratch::scratch_dir;
 use std::process::Command;
 
 fn boxgrasp(args: &[&str]) -> (Option<i32>, String) {
@@ -10,7 +11,7 @@ fn boxgrasp(args: &[&str]) -> (Option<i32>, String) {
 
 #[test]
 fn an_unknown_extension_is_refused_before_reading_the_object() {
-    let dir = std::env::temp_dir().join(format!("boxgrasp-render-cli-{}", std::process::id()));
+    let dir = scratch_dir("render-cli");
     std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join("figure.jpg");
     let (code, stderr) =
@@ -32,8 +33,7 @@ fn results_need_a_grasps_file() {
 }
 
 fn temp_dir(name: &str) -> std::path::PathBuf {
-    let dir =
-        std::env::temp_dir().join(format!("boxgrasp-render-cli-{name}-{}", std::process::id()));
+    let dir = scratch_dir(&format!("render-cli-{name}"));
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }

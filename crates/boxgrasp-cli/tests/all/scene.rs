@@ -2,6 +2,7 @@
 //! grasps of the object on the table out, in the camera and world frames; and every bad scene
 //! refused with a clear message and a non-zero exit.
 
+use crate::scratch::scratch_dir;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -10,7 +11,7 @@ fn boxgrasp(args: &[&str]) -> Output {
 }
 
 fn dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("boxgrasp-scene-{}-{name}", std::process::id()));
+    let dir = scratch_dir(&format!("scene-{name}"));
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }

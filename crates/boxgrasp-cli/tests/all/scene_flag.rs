@@ -1,6 +1,7 @@
 //! `--scene PATH.glb` of `decompose`, `plan` and `simulate`: a valid GLB with the named nodes,
 //! and a wrong extension refused before any work.
 
+use crate::scratch::scratch_dir;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -33,7 +34,7 @@ fn glb_node_names(path: &Path) -> Vec<String> {
 }
 
 fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("boxgrasp-scene-{name}-{}", std::process::id()));
+    let dir = scratch_dir(&format!("scene-{name}"));
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }

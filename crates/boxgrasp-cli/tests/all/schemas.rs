@@ -2,6 +2,7 @@
 //! the ones generated from the types (`BOXGRASP_BLESS=1` rewrites them), and every JSON file the
 //! CLI writes validates against its schema. A file of an unknown `schema_version` is refused.
 
+use crate::scratch::scratch_dir;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -15,7 +16,7 @@ fn run(args: &[&str]) {
 }
 
 fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("boxgrasp-schema-test-{}", std::process::id()));
+    let dir = scratch_dir("schema-test");
     std::fs::create_dir_all(&dir).unwrap();
     dir.join(name)
 }

@@ -1,6 +1,7 @@
 //! `boxgrasp simulate` end to end on a built-in mug: plan a few poses, simulate them, read the
 //! results back; and the inputs it must refuse.
 
+use crate::scratch::scratch_dir;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -9,7 +10,7 @@ fn boxgrasp(args: &[&str]) -> std::process::Output {
 }
 
 fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("boxgrasp-simulate-test-{}", std::process::id()));
+    let dir = scratch_dir("simulate-test");
     std::fs::create_dir_all(&dir).unwrap();
     dir.join(name)
 }

@@ -1,6 +1,7 @@
 //! `-` as stdin for the object and as stdout for every output flag; temporary output files
 //! removed when a run is killed (issue 15).
 
+use crate::scratch::scratch_dir;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -30,7 +31,7 @@ fn stderr(output: &Output) -> String {
 }
 
 fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("boxgrasp-stdio-{}-{name}", std::process::id()));
+    let dir = scratch_dir(&format!("stdio-{name}"));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir

@@ -2,6 +2,7 @@
 //! colours drawn, the elements present, and that bad output paths leave nothing behind.
 
 use crate::common;
+use crate::scratch::scratch_dir;
 
 use boxgrasp_render::{
     Error, ImageFormat, Outcome, PoseOutcomes, SuccessSample, View, render_figure,
@@ -232,7 +233,7 @@ fn success_map_refuses_no_samples_and_non_finite_values() {
 
 #[test]
 fn files_are_written_whole_and_bad_paths_leave_nothing() {
-    let dir = std::env::temp_dir().join(format!("boxgrasp-render-test-{}", std::process::id()));
+    let dir = scratch_dir("render-test");
     std::fs::create_dir_all(&dir).unwrap();
     let scene = mug_scene(1000, 2);
     let png = dir.join("figure.png");

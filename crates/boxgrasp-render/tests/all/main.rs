@@ -2,6 +2,8 @@
 
 #[path = "../common/mod.rs"]
 mod common;
+#[path = "../../../boxgrasp/tests/support/scratch.rs"]
+mod scratch;
 
 mod builtin_mug;
 mod figure_size;

@@ -2,6 +2,7 @@
 //! accessor bounds that match the binary data; and scenes built from plan files.
 
 use crate::common;
+use crate::scratch::scratch_dir;
 
 use std::collections::BTreeMap;
 
@@ -141,7 +142,7 @@ fn a_scene_of_points_alone_is_still_valid() {
 
 #[test]
 fn glb_is_written_whole_or_not_at_all() {
-    let dir = std::env::temp_dir().join(format!("boxgrasp-glb-test-{}", std::process::id()));
+    let dir = scratch_dir("glb-test");
     std::fs::create_dir_all(&dir).unwrap();
     let scene = mug_scene(300, 2);
     let path = dir.join("scene.glb");
@@ -161,7 +162,7 @@ type Spoil = fn(&mut Scene);
 /// file is not made.
 #[test]
 fn a_non_finite_value_is_refused_before_the_glb_is_written() {
-    let dir = std::env::temp_dir().join(format!("boxgrasp-glb-nan-{}", std::process::id()));
+    let dir = scratch_dir("glb-nan");
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("scene.glb");
     let spoiled: Vec<(&str, Spoil)> = vec![

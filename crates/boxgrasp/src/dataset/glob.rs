@@ -121,6 +121,7 @@ fn match_from(p: &[char], n: &[char]) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_scratch::scratch_dir;
 
     #[test]
     fn wildcards_match_within_a_part() {
@@ -135,7 +136,7 @@ mod tests {
 
     #[test]
     fn a_glob_finds_files_in_nested_folders_sorted() {
-        let dir = std::env::temp_dir().join(format!("boxgrasp-glob-{}", std::process::id()));
+        let dir = scratch_dir("glob");
         let _ = std::fs::remove_dir_all(&dir);
         for f in ["b/google_16k/textured.obj", "a/google_16k/textured.obj", "a/other.ply", "c.obj"]
         {

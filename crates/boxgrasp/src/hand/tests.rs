@@ -1,4 +1,5 @@
 use super::*;
+use crate::test_scratch::scratch_dir;
 
 fn corner_z_range(b: &HandBox) -> (f64, f64) {
     let r = b.hand_from_box.rotation_matrix();
@@ -97,7 +98,7 @@ fn a_file_with_rpy_and_a_simulation_table_parses() {
 
 #[test]
 fn a_hand_file_on_disk_loads() {
-    let dir = std::env::temp_dir().join(format!("boxgrasp-hand-{}", std::process::id()));
+    let dir = scratch_dir("hand");
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("hand.toml");
     std::fs::write(&path, GOOD).unwrap();
@@ -126,7 +127,7 @@ fn an_unknown_name_lists_the_presets() {
 #[cfg(unix)]
 #[test]
 fn a_hand_path_that_is_not_a_regular_file_is_refused() {
-    let dir = std::env::temp_dir().join(format!("boxgrasp-hand-bounds-{}", std::process::id()));
+    let dir = scratch_dir("hand-bounds");
     let folder = dir.join("folder.toml");
     std::fs::create_dir_all(&folder).unwrap();
     let fifo = dir.join("pipe.toml");

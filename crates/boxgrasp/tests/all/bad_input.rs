@@ -1,6 +1,7 @@
 //! Bad input: every case is a one-line error naming the file and what is wrong, never a panic,
 //! a hang or a giant allocation. The inputs are made here.
 
+use crate::support::scratch::scratch_dir;
 use std::path::PathBuf;
 
 use boxgrasp::Vec3;
@@ -8,7 +9,7 @@ use boxgrasp::input::{self, LoadOptions, Units, UpAxis};
 
 /// Write `bytes` to a fresh file named `name` in this test run's temporary folder.
 fn file(name: &str, bytes: &[u8]) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("boxgrasp-bad-input-{}", std::process::id()));
+    let dir = scratch_dir("bad-input");
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join(name);
     std::fs::write(&path, bytes).unwrap();

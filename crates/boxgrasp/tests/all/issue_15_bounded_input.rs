@@ -4,13 +4,14 @@
 //! `max_points` is refused before decoding, and a text line longer than 64 KiB is an error
 //! naming the line. Every hostile input is made here, small.
 
+use crate::support::scratch::scratch_dir;
 use std::path::{Path, PathBuf};
 
 use boxgrasp::input::{self, DEFAULT_MAX_LINE_BYTES, DEFAULT_MAX_POINTS, LoadOptions};
 
 /// A fresh folder for this test run.
 fn dir() -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("boxgrasp-bounded-input-{}", std::process::id()));
+    let dir = scratch_dir("bounded-input");
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }

@@ -1,6 +1,7 @@
 //! Issue 15: an error message quotes at most 80 characters of the file's content, with control
 //! bytes escaped, whatever the reader (ours or a crate's) and however long the bad line.
 
+use crate::support::scratch::scratch_dir;
 use boxgrasp::input::{LoadOptions, load};
 
 /// A bad token of 60 000 characters (under the 64 KiB line cap), with a control byte in it.
@@ -27,7 +28,7 @@ fn assert_quotes_little(what: &str, message: &str) {
 
 #[test]
 fn every_reader_quotes_at_most_80_characters_of_a_huge_garbage_line() {
-    let dir = std::env::temp_dir().join(format!("boxgrasp-quoted-{}", std::process::id()));
+    let dir = scratch_dir("quoted");
     std::fs::create_dir_all(&dir).unwrap();
     let g = garbage();
     // Words of content under the line cap: each quoted short, and the message short in all.

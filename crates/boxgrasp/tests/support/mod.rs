@@ -4,6 +4,7 @@
 pub mod exhaustive;
 pub mod fuzz_budget;
 pub mod pacman;
+pub mod scratch;
 pub mod shapes;
 // `pacman.rs` holds `shared_data.rs` (benches include `pacman.rs` alone): one copy of it.
 pub use pacman::shared_data;
