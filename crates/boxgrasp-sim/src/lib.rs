@@ -18,6 +18,7 @@ pub mod fixtures;
 mod free_closing;
 mod hand_body;
 mod limit_guard;
+mod moving_frame;
 mod object_body;
 mod open_hand;
 mod scene;

@@ -94,19 +94,28 @@ impl TrialWorld {
         let config = &scene.config;
         let mut world = hand_world(config, solver.dt, solver.iterations);
         let hand = build_hand(&mut world, config);
-        let mount = mount_palm(&mut world, &hand, config);
+        let mut mount = mount_palm(&mut world, &hand, config);
         let hand_from_object = object_from_hand.inverse();
+        // The admittance wrist simulates in the palm's frame: the object and the table start
+        // where the wrist's start puts them relative to the palm (`moving_frame.rs`).
+        let palm_from_hand = mount
+            .as_ref()
+            .and_then(PalmMount::moving_frame)
+            .map(|frame| frame.world_from_palm().inverse());
+        let in_sim = |p: PoseF64| palm_from_hand.map_or(p, |s| s * p);
         let object = world.insert_body(
             RigidBodyBuilder::dynamic()
-                .pose(to_f32_pose(&hand_from_object))
+                .pose(to_f32_pose(&in_sim(hand_from_object)))
                 .additional_mass_properties(scene.object.mass_properties)
                 .can_sleep(false),
         );
         // The object's weight on the table while the hand closes, when asked (not in ADAMS).
         let down = hand_from_object.transform_vector(-scene.up);
-        let weight = to_f32(down * scene.object.mass_properties.mass() as f64)
-            * config.closing_gravity_m_s2 as f32;
-        world.bodies[object].add_force(weight, true);
+        if palm_from_hand.is_none() {
+            let weight = to_f32(down * scene.object.mass_properties.mass() as f64)
+                * config.closing_gravity_m_s2 as f32;
+            world.bodies[object].add_force(weight, true);
+        }
         let object_collider = world.insert_collider(
             ColliderBuilder::new(scene.object.shape.clone())
                 .density(0.0)
@@ -126,9 +135,17 @@ impl TrialWorld {
             QuatF64::from_rotation_arc(Vec3F64::Z, up),
             scene.origin - up * (config.table_gap_m + f64::from(half[2])),
         );
-        let table = world.insert_body(
-            RigidBodyBuilder::fixed().pose(to_f32_pose(&(hand_from_object * object_from_table))),
-        );
+        let hand_from_table = hand_from_object * object_from_table;
+        let table = match palm_from_hand {
+            None => RigidBodyBuilder::fixed().pose(to_f32_pose(&hand_from_table)),
+            // Moved through the palm's frame: kinematic, so the contacts see its velocity.
+            Some(_) => RigidBodyBuilder::kinematic_position_based()
+                .pose(to_f32_pose(&in_sim(hand_from_table))),
+        };
+        let table = world.insert_body(table);
+        if let Some(frame) = mount.as_mut().and_then(PalmMount::moving_frame_mut) {
+            frame.carry(object, Some((table, hand_from_table)), down * config.closing_gravity_m_s2);
+        }
         let table_collider = world.insert_collider(
             ColliderBuilder::cuboid(half[0], half[1], half[2])
                 .friction(config.object_table_friction as f32)
@@ -198,7 +215,7 @@ impl TrialWorld {
         let dt = f64::from(self.world.integration_parameters.dt);
         actuate(&mut self.world, &self.hand, self.t_s);
         guard_limits(&mut self.world, &self.hand, dt as f32);
-        if let Some(mount) = &self.mount {
+        if let Some(mount) = &mut self.mount {
             mount.before_step(&mut self.world, &self.hand, self.t_s, dt);
         }
         self.world.step_with_events(&self.hooks, &());
@@ -252,9 +269,23 @@ impl TrialWorld {
             let (t, q) = (p.translation, p.rotation);
             [t.x, t.y, t.z, q.x, q.y, q.z, q.w].map(|v| round(f64::from(v)))
         };
-        let palm_pose = self.mount.as_ref().map(|_| pose(self.hand.palm));
-        // A kinematic palm carries the roots exactly; a compliant one through welds that give, or
-        // (admittance) one step behind.
+        let frame = self.moving_frame();
+        // The admittance wrist's palm is where the frame is in the world (the hand frame).
+        let in_world = |p: [f64; 7]| match frame {
+            None => p,
+            Some(frame) => {
+                let sim = PoseF64::new(
+                    QuatF64::from_xyzw(p[3], p[4], p[5], p[6]),
+                    Vec3F64::new(p[0], p[1], p[2]),
+                );
+                let p = frame.world_from_palm() * sim;
+                let (t, q) = (p.translation, p.rotation);
+                [t.x, t.y, t.z, q.x, q.y, q.z, q.w].map(round)
+            }
+        };
+        let palm_pose = self.mount.as_ref().map(|_| in_world(pose(self.hand.palm)));
+        // A kinematic palm carries the roots exactly, and so does the admittance wrist's fixed
+        // palm; a coupled one through welds that give.
         let finger_roots = match &self.mount {
             Some(m) if m.roots_off_palm() => self.hand.roots.iter().map(|&r| pose(r)).collect(),
             _ => Vec::new(),
@@ -263,7 +294,7 @@ impl TrialWorld {
         for angle in joint_angles_rad.iter_mut().flatten() {
             *angle = round(*angle);
         }
-        let object_pose = Some(pose(self.object));
+        let object_pose = Some(in_world(pose(self.object)));
         ClosedHand { palm_pose, finger_roots, object_pose, joint_angles_rad }
     }
 
@@ -321,11 +352,13 @@ impl TrialWorld {
             if !finite {
                 return Some("not a number in a body's state".into());
             }
-            if v.length() > max_speed_m_s {
-                return Some(format!(
-                    "a body moved at {:.2} m/s (limit {max_speed_m_s} m/s)",
-                    v.length()
-                ));
+            // In the world: the admittance wrist's frame moves (its speed at the body added).
+            let speed = match self.moving_frame() {
+                None => v.length(),
+                Some(frame) => frame.world_velocity(body.center_of_mass(), v, self.dt()).length(),
+            };
+            if speed > max_speed_m_s {
+                return Some(format!("a body moved at {speed:.2} m/s (limit {max_speed_m_s} m/s)"));
             }
         }
         let (_, reported) = self.contacts(f32::NEG_INFINITY);
@@ -371,17 +404,36 @@ impl TrialWorld {
         *self.world.bodies[self.object].position()
     }
 
+    /// The admittance wrist's moving frame, when the simulation runs in the palm's frame.
+    fn moving_frame(&self) -> Option<&crate::moving_frame::MovingFrame> {
+        self.mount.as_ref().and_then(PalmMount::moving_frame)
+    }
+
+    fn dt(&self) -> f64 {
+        f64::from(self.world.integration_parameters.dt)
+    }
+
     /// The speed of the object's centre of mass in the world (what an ejection is judged by:
     /// knocked away from where it was, whatever the palm does).
     fn object_speed(&self) -> f32 {
-        self.world.bodies[self.object].linvel().length()
+        let body = &self.world.bodies[self.object];
+        match self.moving_frame() {
+            None => body.linvel().length(),
+            Some(frame) => {
+                frame.world_velocity(body.center_of_mass(), body.linvel(), self.dt()).length()
+            }
+        }
     }
 
     /// The speed of the object frame's origin in the world.
     fn origin_speed(&self) -> f32 {
         let body = &self.world.bodies[self.object];
         let origin = body.position() * self.origin;
-        body.velocity_at_point(origin).length()
+        let v = body.velocity_at_point(origin);
+        match self.moving_frame() {
+            None => v.length(),
+            Some(frame) => frame.world_velocity(origin, v, self.dt()).length(),
+        }
     }
 
     /// The speed of the object's centre of mass relative to the palm: what "at rest" means
@@ -533,6 +585,10 @@ fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialR
     }
     // The criteria after closing weigh the object themselves (`lift`) or not at all.
     w.world.bodies[w.object].reset_forces(true);
+    if let Some(frame) = w.mount.as_mut().and_then(PalmMount::moving_frame_mut) {
+        frame.drop_table();
+        frame.set_gravity(Vec3F64::ZERO);
+    }
     let hold_steps = (config.hold_s / dt).round() as usize;
     let mut simulated = w.t_s;
     for &criterion in &scene.criteria {
@@ -551,9 +607,13 @@ fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialR
         }
         let mut run = w.fork();
         if criterion == SuccessCriterion::Lift {
-            run.world.gravity = to_f32(
-                object_from_hand.inverse().transform_vector(-scene.up * config.lift_gravity_m_s2),
-            );
+            let gravity =
+                object_from_hand.inverse().transform_vector(-scene.up * config.lift_gravity_m_s2);
+            // In the palm's frame, the object's gravity turns with the palm (`moving_frame.rs`).
+            match run.mount.as_mut().and_then(PalmMount::moving_frame_mut) {
+                None => run.world.gravity = to_f32(gravity),
+                Some(frame) => frame.set_gravity(gravity),
+            }
         }
         let mut invalid = None;
         let max_rotation = config.lift_max_rotation_deg.to_radians() as f32;
@@ -729,8 +789,8 @@ mod tests {
 
     /// The recorded closed hand, redrawn by forward kinematics, is where rapier left every
     /// link after a real closing on a cylinder: with the palm fixed, with the coupled compliant
-    /// wrist (palm moved, fingers on roots welded to it) and with the admittance one (fingers on
-    /// roots a step behind the palm).
+    /// wrist (palm moved, fingers on roots welded to it) and with the admittance one (the hand
+    /// still in the palm's frame, which the record maps to the hand frame).
     #[test]
     fn the_closed_hand_redraws_every_link_where_the_trial_left_it() {
         use crate::fixtures::{lying_cylinder, pose_above_lying_cylinder};
@@ -759,7 +819,11 @@ mod tests {
             assert_eq!(links.len(), w.hand.link_colliders.len());
             for ((handle, name), link) in w.hand.link_colliders.iter().zip(&links) {
                 assert_eq!(name, &link.name);
-                let p = w.world.colliders[*handle].position();
+                let p = *w.world.colliders[*handle].position();
+                let p = match w.moving_frame() {
+                    Some(frame) => crate::moving_frame::to_f32_pose(&frame.world_from_palm()) * p,
+                    None => p,
+                };
                 let t = p.translation;
                 let at = Vec3F64::new(t.x.into(), t.y.into(), t.z.into());
                 let error = (at - link.hand_from_box.translation).length();
@@ -848,6 +912,92 @@ mod tests {
         w.mount = None;
         assert_eq!(w.object_speed_in_palm().to_bits(), w.object_speed().to_bits());
         assert_eq!(w.origin_speed_in_palm().to_bits(), w.origin_speed().to_bits());
+    }
+
+    /// A trial world with the admittance wrist, the hand 30 cm above the built-in box (120 x 80
+    /// x 50 mm; nothing to touch), under `closing_gravity_m_s2`.
+    fn admittance_far_from_the_object(closing_gravity_m_s2: f64) -> TrialWorld {
+        use crate::fixtures::{object_from_mesh, pose_above_lying_cylinder};
+        use boxgrasp::simulation::{PhysicsEngine as _, TrialSettings, WristMode};
+        let hand = boxgrasp::hand::load_hand("softhand-paper").unwrap();
+        let settings =
+            TrialSettings { wrist: Some(WristMode::Compliant), ..TrialSettings::default() };
+        let object = object_from_mesh("box", boxgrasp::input::builtin("box").unwrap());
+        let mut scene = crate::RapierEngine.prepare(&object, &hand, &settings).unwrap().scene;
+        scene.config.wrist.model = crate::config::WristModel::Admittance;
+        scene.config.closing_gravity_m_s2 = closing_gravity_m_s2;
+        let config = &scene.config;
+        let solver = Solver { dt: config.time_step_s, iterations: config.solver_iterations };
+        TrialWorld::new(&scene, &pose_above_lying_cylinder(0.025, 0.0, 0.31), solver)
+    }
+
+    /// The object's pose in the world (the hand frame), through the moving frame.
+    fn object_in_world(w: &TrialWorld) -> PoseF64 {
+        let frame = w.moving_frame().unwrap();
+        frame.world_from_palm() * crate::moving_frame::to_f64_pose(&w.object_pose())
+    }
+
+    /// Issue 17, the admittance wrist in the palm's frame: a free closing (the object out of
+    /// reach, no weight) leaves the hand, the object and the table exactly where they were,
+    /// and the palm exactly at the wrist.
+    #[test]
+    fn an_admittance_free_closing_leaves_the_object_and_table_exactly_in_place() {
+        let mut w = admittance_far_from_the_object(0.0);
+        let table = w.world.colliders[w.table_collider].parent().unwrap();
+        let start = (w.object_pose(), *w.world.bodies[table].position());
+        let palm = *w.world.bodies[w.hand.palm].position();
+        for _ in 0..(3.0 / w.dt()).round() as usize {
+            w.step();
+        }
+        assert_eq!((w.object_pose(), *w.world.bodies[table].position()), start);
+        assert_eq!(*w.world.bodies[w.hand.palm].position(), palm);
+        assert_eq!(w.palm_motion().unwrap(), boxgrasp::simulation::PalmMotion::default());
+        assert_eq!(w.object_speed(), 0.0);
+    }
+
+    /// The palm's offset imposed: up to 41 mm and 0.04 rad at 3 Hz, from 0.3 s, starting at
+    /// rest (a sway of up to 7 m/s^2 at the palm, 9 m/s^2 at the object, more than the table's
+    /// friction, 0.7 g, could hold without the frame's fictitious force).
+    fn swaying(t_s: f64) -> PoseF64 {
+        let s = 0.5 - 0.5 * (std::f64::consts::TAU * 3.0 * (t_s - 0.3).max(0.0)).cos();
+        PoseF64::new(
+            QuatF64::from_scaled_axis(Vec3F64::new(0.03, -0.02, 0.02) * s),
+            Vec3F64::new(0.03, -0.02, 0.02) * s,
+        )
+    }
+
+    /// Issue 17, the frame check: with the palm forced through a known sway, an object resting
+    /// on the table (under its weight) stays at rest in the world: table and object move
+    /// together in the palm's frame, the fictitious force and the turned weight matching the
+    /// frame's motion (it creeps 1.2 mm while the frame moves it 41 mm in S; without the
+    /// fictitious force friction would carry it with the table or let it slide). The same run
+    /// twice gives the same states.
+    #[test]
+    fn an_object_at_rest_in_the_world_stays_at_rest_when_the_palm_sways() {
+        let run = || {
+            let mut w = admittance_far_from_the_object(9.81);
+            w.mount.as_mut().unwrap().moving_frame_mut().unwrap().imposed = Some(swaying);
+            let mut settled = None;
+            let (mut drift, mut turn, mut moved_in_palm) = (0.0_f64, 0.0_f64, 0.0_f32);
+            for _ in 0..(1.5 / w.dt()).round() as usize {
+                w.step();
+                let now = object_in_world(&w);
+                if w.t_s < 0.3 - 1e-9 {
+                    continue;
+                }
+                let (start, start_in_palm) = *settled.get_or_insert((now, w.object_pose()));
+                drift = drift.max((now.translation - start.translation).length());
+                turn = turn.max(now.rotation.angle_between(start.rotation));
+                let in_palm = w.object_pose().translation - start_in_palm.translation;
+                moved_in_palm = moved_in_palm.max(in_palm.length());
+            }
+            (drift, turn, moved_in_palm, w.object_pose(), w.object_speed())
+        };
+        let (drift, turn, moved_in_palm, pose, speed) = run();
+        assert!(moved_in_palm > 0.03, "the palm's frame moved {moved_in_palm} m");
+        assert!(drift < 3e-3 && turn < 5e-3, "the object moved {drift} m, {turn} rad");
+        assert!(speed < 0.01, "{speed} m/s in the world");
+        assert_eq!(run().3, pose, "deterministic");
     }
 
     #[test]

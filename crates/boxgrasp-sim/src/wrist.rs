@@ -7,10 +7,11 @@
 //! impedance's springs and dampers. The fingers stay five small multibodies (one 38-DoF
 //! multibody costs ten times as much, BENCHMARKS.md), each rooted at a free body welded to the
 //! palm by a fixed impulse joint, so that the contact forces on the phalanges reach the palm
-//! through the solver. Compliant, `admittance` model: the palm stays kinematic as for an
-//! approach, and [`crate::admittance`] moves it under the measured contact wrench. Either way
-//! the arm carries the hand's weight: gravity does not act on the hand. A fixed wrist that
-//! approaches makes the palm kinematic, and the fingers' fixed roots follow it after each step.
+//! through the solver; the arm carries the hand's weight: gravity does not act on the hand.
+//! Compliant, `admittance` model: the hand stays exactly as the fixed palm builds it, and
+//! [`crate::admittance`] moves the world around it instead ([`crate::moving_frame`]: the
+//! simulation runs in the palm's frame). A fixed wrist that approaches makes the palm kinematic,
+//! and the fingers' fixed roots follow it after each step.
 
 use rapier3d::prelude::*;
 
@@ -21,6 +22,7 @@ use crate::admittance::Admittance;
 use crate::config::{SimulationConfig, WristModel};
 use crate::contact_wrench::contact_wrench;
 use crate::hand_body::HandBodies;
+use crate::moving_frame::MovingFrame;
 
 /// How the palm is held.
 #[derive(Clone, Debug)]
@@ -29,14 +31,15 @@ enum Hold {
     Kinematic,
     /// Dynamic, on the coupled model's spring-damper joint, the fingers on welded roots.
     Coupled,
-    /// Kinematic, moved by the admittance wrist; the wrist-from-palm pose of the next step.
-    Admittance(Box<Admittance>, Pose),
+    /// Fixed as the fixed palm's; the admittance wrist moves the world around it.
+    Admittance(Box<MovingFrame>),
 }
 
 /// The bodies that hold and move the palm, and what it did.
 #[derive(Clone, Debug)]
 pub struct PalmMount {
-    wrist: RigidBodyHandle,
+    /// The wrist body (none for the admittance wrist, which moves the world instead).
+    wrist: Option<RigidBodyHandle>,
     /// The fixed bodies that must be moved with a kinematic palm: the fingers' roots.
     followers: Vec<RigidBodyHandle>,
     hold: Hold,
@@ -59,6 +62,19 @@ pub fn mount_palm(
         return None;
     }
     let compliant = w.mode == WristMode::Compliant;
+    if compliant && w.model == WristModel::Admittance {
+        // Nothing of the hand changes: the trial moves the world (`moving_frame.rs`).
+        let c = Vec3F64::from_array(config.palm.center_mm.map(|v| v * 0.001));
+        let frame = MovingFrame::new(Admittance::new(w, c), -w.approach_m, w.approach_speed_m_s);
+        return Some(PalmMount {
+            wrist: None,
+            followers: Vec::new(),
+            hold: Hold::Admittance(Box::new(frame)),
+            start_z_m: -w.approach_m,
+            speed_m_s: w.approach_speed_m_s,
+            motion: PalmMotion::default(),
+        });
+    }
     let coupled = compliant && w.model == WristModel::Coupled;
     let start = Pose::from_translation(Vector::new(0.0, 0.0, -w.approach_m as f32));
     let com = mm(config.palm.center_mm);
@@ -113,12 +129,6 @@ pub fn mount_palm(
     } else {
         world.bodies[palm].set_body_type(RigidBodyType::KinematicPositionBased, true);
         followers = hand.roots.clone();
-        if compliant {
-            // The arm carries the hand's weight (gravity compensation), as in the coupled model.
-            for &b in &hand.bodies {
-                world.bodies[b].set_gravity_scale(0.0, false);
-            }
-        }
     }
     let wrist = if w.approach_m > 0.0 {
         RigidBodyBuilder::kinematic_position_based()
@@ -149,16 +159,9 @@ pub fn mount_palm(
         }
         world.insert_impulse_joint(wrist, palm, joint.build());
     }
-    let hold = if coupled {
-        Hold::Coupled
-    } else if compliant {
-        let c = config.palm.center_mm.map(|v| v * 0.001);
-        Hold::Admittance(Box::new(Admittance::new(w, Vec3F64::from_array(c))), Pose::IDENTITY)
-    } else {
-        Hold::Kinematic
-    };
+    let hold = if coupled { Hold::Coupled } else { Hold::Kinematic };
     Some(PalmMount {
-        wrist,
+        wrist: Some(wrist),
         followers,
         hold,
         start_z_m: -w.approach_m,
@@ -199,9 +202,26 @@ fn mm(p: [f64; 3]) -> Vector {
 
 impl PalmMount {
     /// Whether the fingers' chains may be rooted off the palm: on the coupled model's welds,
-    /// which give, or on the admittance model's roots, which follow the palm one step behind.
+    /// which give.
     pub fn roots_off_palm(&self) -> bool {
-        !matches!(self.hold, Hold::Kinematic)
+        matches!(self.hold, Hold::Coupled)
+    }
+
+    /// The admittance wrist's moving frame (the simulation runs in the palm's frame), if it is
+    /// that wrist.
+    pub fn moving_frame(&self) -> Option<&MovingFrame> {
+        match &self.hold {
+            Hold::Admittance(frame) => Some(frame),
+            _ => None,
+        }
+    }
+
+    /// [`Self::moving_frame`], to change.
+    pub fn moving_frame_mut(&mut self) -> Option<&mut MovingFrame> {
+        match &mut self.hold {
+            Hold::Admittance(frame) => Some(frame),
+            _ => None,
+        }
     }
 
     /// The wrist's commanded pose at time `t_s`: on its way in, then at the pose.
@@ -210,27 +230,26 @@ impl PalmMount {
         Pose::from_translation(Vector::new(0.0, 0.0, z as f32))
     }
 
-    /// Before the step from `t_s` to `t_s + dt_s`: move the wrist (and a kinematic palm) on.
-    pub fn before_step(&self, world: &mut PhysicsWorld, hand: &HandBodies, t_s: f64, dt_s: f64) {
-        if let Hold::Admittance(_, wrist_from_palm) = &self.hold {
-            // The roots where the palm starts the step (what the fingers' chains are computed
-            // from in it), the palm on to where the admittance put it.
-            let palm_pose = *world.bodies[hand.palm].position();
-            for &f in &self.followers {
-                world.bodies[f].set_position(palm_pose, false);
-            }
-            let next = self.wrist_pose(t_s + dt_s);
-            if self.start_z_m != 0.0 {
-                world.bodies[self.wrist].set_next_kinematic_position(next);
-            }
-            world.bodies[hand.palm].set_next_kinematic_position(next * *wrist_from_palm);
+    /// Before the step from `t_s` to `t_s + dt_s`: move the wrist (and a kinematic palm) on, or
+    /// (admittance) the world around the hand.
+    pub fn before_step(
+        &mut self,
+        world: &mut PhysicsWorld,
+        hand: &HandBodies,
+        t_s: f64,
+        dt_s: f64,
+    ) {
+        if let Hold::Admittance(frame) = &mut self.hold {
+            frame.before_step(world, t_s, dt_s);
             return;
         }
         if self.start_z_m == 0.0 {
             return;
         }
-        let next = self.wrist_pose(t_s + dt_s);
-        world.bodies[self.wrist].set_next_kinematic_position(next);
+        let (Some(wrist), next) = (self.wrist, self.wrist_pose(t_s + dt_s)) else {
+            return;
+        };
+        world.bodies[wrist].set_next_kinematic_position(next);
         if matches!(self.hold, Hold::Kinematic) {
             world.bodies[hand.palm].set_next_kinematic_position(next);
         }
@@ -246,44 +265,38 @@ impl PalmMount {
         object: Option<ColliderHandle>,
     ) {
         let palm_pose = *world.bodies[hand.palm].position();
-        let wrist = *world.bodies[self.wrist].position();
-        if let Hold::Admittance(admittance, wrist_from_palm) = &mut self.hold {
+        if let Hold::Admittance(frame) = &mut self.hold {
+            // The wrench in S, the palm's frame, about the hand's centre of mass.
             let dt = f64::from(world.integration_parameters.dt);
             let wrench = match object {
                 Some(object) => {
-                    let c = admittance.center_of_mass_m();
+                    let c = frame.center_of_mass_m();
                     let com = palm_pose * Vector::new(c.x as f32, c.y as f32, c.z as f32);
                     let colliders = hand.link_colliders.iter().map(|(c, _)| *c);
                     contact_wrench(world, colliders, object, com)
                 }
                 None => Default::default(),
             };
-            let to_wrist = |v: Vector| f64v(wrist.rotation.inverse() * v);
-            admittance.step(to_wrist(wrench.force), to_wrist(wrench.torque), dt);
-            let (t, q) = admittance.wrist_from_palm();
-            *wrist_from_palm = to_f32_pose(t, q);
-        } else {
-            for &f in &self.followers {
-                world.bodies[f].set_position(palm_pose, false);
-            }
+            let offset = frame.after_step(wrench.force, wrench.torque, dt);
+            self.motion.record(
+                offset.translation.length(),
+                offset.rotation.angle_between(QuatF64::IDENTITY),
+            );
+            return;
         }
+        for &f in &self.followers {
+            world.bodies[f].set_position(palm_pose, false);
+        }
+        let Some(wrist) = self.wrist else {
+            return;
+        };
+        let wrist = *world.bodies[wrist].position();
         let offset = wrist.inverse() * palm_pose;
         self.motion.record(
             f64::from(offset.translation.length()),
             f64::from(Rotation::IDENTITY.angle_between(offset.rotation)),
         );
     }
-}
-
-fn f64v(v: Vector) -> Vec3F64 {
-    Vec3F64::new(v.x.into(), v.y.into(), v.z.into())
-}
-
-fn to_f32_pose(t: Vec3F64, q: QuatF64) -> Pose {
-    Pose::from_parts(
-        Vector::new(t.x as f32, t.y as f32, t.z as f32),
-        Rotation::from_xyzw(q.x as f32, q.y as f32, q.z as f32, q.w as f32),
-    )
 }
 
 #[cfg(test)]
@@ -294,6 +307,8 @@ mod tests {
     /// The admittance wrist under a known steady force: a 0.2 kg box resting on the open hand
     /// with gravity along the palm's normal, about 20 mm off the hand's centre of mass. The
     /// palm settles at F / k along the force and turns by the box weight's torque over k_rot.
+    /// The simulation runs in the palm's frame: the box's weight turns with the palm there, and
+    /// the palm's pose in the world is the moving frame's.
     #[test]
     fn an_admittance_palm_pushed_by_a_steady_force_settles_at_its_spring_deflection() {
         let mut config = SimulationConfig::softhand().unwrap();
@@ -302,7 +317,6 @@ mod tests {
         let dt = config.time_step_s;
         let mut world = crate::trial::hand_world(&config, dt, config.solver_iterations);
         let g = 9.81_f32;
-        world.gravity = Vector::new(0.0, 0.0, -g);
         let hand = build_hand(&mut world, &config);
         let mut mount = mount_palm(&mut world, &hand, &config).unwrap();
         let (mass, half) = (0.2_f32, 0.02_f32);
@@ -323,6 +337,8 @@ mod tests {
             ),
             Some(body),
         );
+        let frame = mount.moving_frame_mut().unwrap();
+        frame.carry(body, None, Vec3F64::new(0.0, 0.0, -f64::from(g)));
         let hooks = HandHandFriction { friction: config.hand_hand_friction as f32 };
         let steps = (3.0 / dt).round() as usize;
         for i in 0..steps {
@@ -330,7 +346,10 @@ mod tests {
             world.step_with_events(&hooks, &());
             mount.after_step(&mut world, &hand, Some(object));
         }
-        let palm = *world.bodies[hand.palm].position();
+        // The hand never moved in the simulation.
+        assert_eq!(*world.bodies[hand.palm].position(), Pose::IDENTITY);
+        let world_from_palm = mount.moving_frame().unwrap().world_from_palm();
+        let palm = crate::moving_frame::to_f32_pose(&world_from_palm);
         let weight = f64::from(mass * g);
         let sink = weight / config.wrist.stiffness_n_m;
         // The centre of mass moved by F / k straight down.
@@ -339,7 +358,7 @@ mod tests {
         assert!((moved - expected).length() < 0.02 * sink as f32, "{moved:?} vs {expected:?}");
         // Turned by the weight's torque about the hand's centre of mass, where the box came to
         // rest (it slides 3 mm towards the thumb it partly rests on).
-        let lever = world.bodies[body].center_of_mass() - palm * com;
+        let lever = palm * world.bodies[body].center_of_mass() - palm * com;
         let torque = lever.cross(Vector::new(0.0, 0.0, -weight as f32));
         assert!(torque.y > 0.03, "{torque:?}");
         let expected = torque / config.wrist.rotational_stiffness_n_m_rad as f32;

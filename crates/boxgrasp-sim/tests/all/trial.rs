@@ -502,11 +502,12 @@ mod wrist {
         let motion = held.palm_motion.unwrap();
         assert!(motion.max_translation_m > 0.001, "{motion:?}");
         assert!(motion.final_translation_m < motion.max_translation_m, "{motion:?}");
-        // The palm where the wrist let it go; the roots where it was a step before.
+        // The palm where the wrist let it go, the roots on it (the hand never moves in the
+        // palm's frame the trial runs in).
         let closed = held.closed_hand.unwrap();
         let palm = closed.hand_from_palm();
         assert!(palm.translation.length() > 0.0 && palm.translation.length() < 0.02, "{palm:?}");
-        assert_eq!(closed.finger_roots.len(), 5);
+        assert!(closed.finger_roots.is_empty(), "{closed:?}");
         // Not the coupled model's run.
         let coupled = hand_with_model("coupled");
         let prepared = engine.prepare(&lying_cylinder(), &coupled, &settings).unwrap();
