@@ -5,9 +5,11 @@
 //! The hand is one rigid body of the hand file's mass and inertia (about its centre of mass, the
 //! palm box's centre), pulled to the wrist's pose by the wrist's springs and dampers and driven
 //! by the wrench the object's contacts applied to the hand in the last step
-//! ([`crate::contact_wrench`]); its new pose becomes the palm's next kinematic pose, and the
-//! fingers' fixed roots follow the palm. So the multibodies stay as small as the fixed palm's
-//! (the coupled model's free roots tripled their mass-matrix cost, BENCHMARKS.md).
+//! ([`crate::contact_wrench`]); its new pose is where the palm is in the world at the end of the
+//! next step. The hand itself never moves in the simulation: the trial runs in the palm's frame
+//! and moves the world around it ([`crate::moving_frame`]), so the fingers keep the fixed palm's
+//! fixed roots and 7-DoF multibodies (the coupled model's free roots tripled their mass-matrix
+//! cost, BENCHMARKS.md) and nothing is teleported.
 //!
 //! What it leaves out: the fingers' inertial reaction on the palm. Their forces on the palm are
 //! internal to the hand, so the whole hand's centre of mass still obeys the external wrench

@@ -138,9 +138,10 @@ pub enum WristModel {
     /// finger rooted at a free body welded to it (`wrist.rs`).
     #[default]
     Coupled,
-    /// By us, as an arm under admittance control does it: the palm kinematic, moved after each
-    /// step by the hand's rigid-body dynamics under the measured contact wrench
-    /// (`admittance.rs`); the fingers keep the fixed palm's cheap fixed roots.
+    /// By us, as an arm under admittance control does it: the hand's rigid-body dynamics under
+    /// the measured contact wrench (`admittance.rs`) give the palm's pose in the world, and the
+    /// trial, run in the palm's frame, moves the table and the object instead of the hand
+    /// (`moving_frame.rs`); the hand keeps the fixed palm's cheap fixed roots.
     Admittance,
 }
 
