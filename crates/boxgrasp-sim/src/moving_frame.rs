@@ -16,11 +16,12 @@
 //! the object's centre of mass and velocity in S.
 //!
 //! Of the rotational terms only the Euler torque `-I alpha` is kept: it is first order in the
-//! frame's motion, and `alpha` is what the admittance's transients make large. The gyroscopic
-//! terms (`w x (I w)` and the cross terms with the object's own spin in S) are second order in
-//! rates that stay at tenths of a rad/s (the palm turns by hundredths of a radian over tens of
-//! milliseconds): on a kettle trial they are orders of magnitude below the Euler torque
-//! (BENCHMARKS.md, "Compliant wrist"). The fingers' links get no fictitious forces (their
+//! frame's motion, and `alpha` is what the admittance's transients make large (tens to hundreds
+//! of rad/s^2 in a step). The gyroscopic terms (`w x (I w)` and the cross terms with the
+//! object's own spin in S) are second order in the frame's rate, which stays under 0.5 rad/s
+//! while the hand holds: on a traced kettle trial they peak at 1-3% of the Euler torque's peak
+//! (0.0074 against 0.85 N m; 0.29 against 11.5 N m where the kettle bounces off the palm at
+//! up to 5 rad/s; BENCHMARKS.md, "Compliant wrist"). The fingers' links get no fictitious forces (their
 //! inertial reaction is internal to the hand, as the admittance leaves it out), and the arm
 //! carries the hand's weight, so nothing acts on the hand but the contacts.
 
