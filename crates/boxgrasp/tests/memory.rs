@@ -75,7 +75,6 @@ fn decompose_of_a_million_samples_with_up_auto_peaks_under_three_times_the_point
     let turn = Quat::from_axis_angle(Vec3::new(1.0, 0.4, -0.3).normalize(), 1.1);
     let vertices: Vec<Vec3> = mug.vertices.iter().map(|v| turn * *v).collect();
     let dir = scratch_dir("memory");
-    std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("mug.stl");
     std::fs::write(&path, binary_stl(&vertices, &mug.triangles)).unwrap();
     drop((mug, vertices));

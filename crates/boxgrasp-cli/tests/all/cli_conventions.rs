@@ -21,7 +21,6 @@ fn stdout(o: &Output) -> String {
 
 fn temp(name: &str) -> PathBuf {
     let dir = scratch_dir("conventions");
-    std::fs::create_dir_all(&dir).unwrap();
     dir.join(name)
 }
 

@@ -56,7 +56,6 @@ fn the_pot_gives_handle_and_body_with_the_papers_settings() {
 #[test]
 fn table_and_json_file() {
     let dir = scratch_dir("decompose-cli");
-    std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join("boxes.json");
     let (code, stdout, stderr) =
         boxgrasp(&["decompose", "builtin:mug", "--json", out.to_str().unwrap()]);

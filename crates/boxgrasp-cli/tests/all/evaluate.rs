@@ -9,9 +9,7 @@ fn boxgrasp(args: &[&str]) -> std::process::Output {
 }
 
 fn temp_dir(name: &str) -> std::path::PathBuf {
-    let dir = scratch_dir(&format!("evaluate-test-{name}"));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    scratch_dir(&format!("evaluate-test-{name}"))
 }
 
 #[test]

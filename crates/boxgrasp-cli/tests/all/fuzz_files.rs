@@ -39,7 +39,6 @@ fn work_dir() -> &'static Path {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
     DIR.get_or_init(|| {
         let dir = scratch_dir("fuzz-files");
-        std::fs::create_dir_all(&dir).unwrap();
         dir
     })
 }

@@ -52,7 +52,6 @@ fn info_text_and_builtin_list() {
 #[test]
 fn bad_input_is_one_line_and_a_failing_exit_code() {
     let dir = scratch_dir("cli-test");
-    std::fs::create_dir_all(&dir).unwrap();
     let truncated = dir.join("truncated.ply");
     std::fs::write(
         &truncated,
@@ -85,7 +84,6 @@ fn bad_input_is_one_line_and_a_failing_exit_code() {
 #[test]
 fn max_points_and_non_regular_files_are_one_line_errors() {
     let dir = scratch_dir("cli-bounds");
-    std::fs::create_dir_all(&dir).unwrap();
     let cloud = dir.join("tetra.xyz");
     std::fs::write(&cloud, "0 0 0\n0.1 0 0\n0 0.1 0\n0 0 0.1\n").unwrap();
     let cloud = cloud.to_str().unwrap();

@@ -9,7 +9,6 @@ fn boxgrasp(args: &[&str]) -> std::process::Output {
 
 fn temp_path(name: &str) -> std::path::PathBuf {
     let dir = scratch_dir(&format!("plan-{name}"));
-    std::fs::create_dir_all(&dir).unwrap();
     dir.join("plan.json")
 }
 

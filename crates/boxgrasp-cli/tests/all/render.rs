@@ -12,7 +12,6 @@ fn boxgrasp(args: &[&str]) -> (Option<i32>, String) {
 #[test]
 fn an_unknown_extension_is_refused_before_reading_the_object() {
     let dir = scratch_dir("render-cli");
-    std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join("figure.jpg");
     let (code, stderr) =
         boxgrasp(&["render", "no-such-object.ply", "--out", out.to_str().unwrap()]);
@@ -33,9 +32,7 @@ fn results_need_a_grasps_file() {
 }
 
 fn temp_dir(name: &str) -> std::path::PathBuf {
-    let dir = scratch_dir(&format!("render-cli-{name}"));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    scratch_dir(&format!("render-cli-{name}"))
 }
 
 #[test]

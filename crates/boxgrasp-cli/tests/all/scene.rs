@@ -12,7 +12,6 @@ fn boxgrasp(args: &[&str]) -> Output {
 
 fn dir(name: &str) -> PathBuf {
     let dir = scratch_dir(&format!("scene-{name}"));
-    std::fs::create_dir_all(&dir).unwrap();
     dir
 }
 

@@ -34,9 +34,7 @@ fn glb_node_names(path: &Path) -> Vec<String> {
 }
 
 fn temp_dir(name: &str) -> PathBuf {
-    let dir = scratch_dir(&format!("scene-{name}"));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    scratch_dir(&format!("scene-{name}"))
 }
 
 #[test]

@@ -17,7 +17,6 @@ fn run(args: &[&str]) {
 
 fn temp(name: &str) -> PathBuf {
     let dir = scratch_dir("schema-test");
-    std::fs::create_dir_all(&dir).unwrap();
     dir.join(name)
 }
 

@@ -11,7 +11,6 @@ fn boxgrasp(args: &[&str]) -> std::process::Output {
 
 fn temp(name: &str) -> PathBuf {
     let dir = scratch_dir("simulate-test");
-    std::fs::create_dir_all(&dir).unwrap();
     dir.join(name)
 }
 

@@ -31,10 +31,7 @@ fn stderr(output: &Output) -> String {
 }
 
 fn temp_dir(name: &str) -> PathBuf {
-    let dir = scratch_dir(&format!("stdio-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    scratch_dir(&format!("stdio-{name}"))
 }
 
 fn names_in(dir: &Path) -> Vec<String> {

@@ -234,7 +234,6 @@ fn success_map_refuses_no_samples_and_non_finite_values() {
 #[test]
 fn files_are_written_whole_and_bad_paths_leave_nothing() {
     let dir = scratch_dir("render-test");
-    std::fs::create_dir_all(&dir).unwrap();
     let scene = mug_scene(1000, 2);
     let png = dir.join("figure.png");
     write_figure(&png, &scene, &[View::Iso]).unwrap();

@@ -143,7 +143,6 @@ fn a_scene_of_points_alone_is_still_valid() {
 #[test]
 fn glb_is_written_whole_or_not_at_all() {
     let dir = scratch_dir("glb-test");
-    std::fs::create_dir_all(&dir).unwrap();
     let scene = mug_scene(300, 2);
     let path = dir.join("scene.glb");
     write_scene_glb(&path, &scene).unwrap();
@@ -163,7 +162,6 @@ type Spoil = fn(&mut Scene);
 #[test]
 fn a_non_finite_value_is_refused_before_the_glb_is_written() {
     let dir = scratch_dir("glb-nan");
-    std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("scene.glb");
     let spoiled: Vec<(&str, Spoil)> = vec![
         ("object point 7", (|s: &mut Scene| s.points[7].y = f64::NAN)),

@@ -99,7 +99,6 @@ fn a_file_with_rpy_and_a_simulation_table_parses() {
 #[test]
 fn a_hand_file_on_disk_loads() {
     let dir = scratch_dir("hand");
-    std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("hand.toml");
     std::fs::write(&path, GOOD).unwrap();
     let hand = load_hand(path.to_str().unwrap()).unwrap();

@@ -145,10 +145,7 @@ mod tests {
     use crate::test_scratch::scratch_dir;
 
     fn temp_dir(name: &str) -> std::path::PathBuf {
-        let dir = scratch_dir(&format!("output-{name}"));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        dir
+        scratch_dir(&format!("output-{name}"))
     }
 
     fn leftovers(dir: &Path) -> Vec<String> {

@@ -10,7 +10,6 @@ use boxgrasp::input::{self, LoadOptions, Units, UpAxis};
 /// Write `bytes` to a fresh file named `name` in this test run's temporary folder.
 fn file(name: &str, bytes: &[u8]) -> PathBuf {
     let dir = scratch_dir("bad-input");
-    std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join(name);
     std::fs::write(&path, bytes).unwrap();
     path

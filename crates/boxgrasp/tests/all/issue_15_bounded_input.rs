@@ -12,7 +12,6 @@ use boxgrasp::input::{self, DEFAULT_MAX_LINE_BYTES, DEFAULT_MAX_POINTS, LoadOpti
 /// A fresh folder for this test run.
 fn dir() -> PathBuf {
     let dir = scratch_dir("bounded-input");
-    std::fs::create_dir_all(&dir).unwrap();
     dir
 }
 

@@ -29,7 +29,6 @@ fn assert_quotes_little(what: &str, message: &str) {
 #[test]
 fn every_reader_quotes_at_most_80_characters_of_a_huge_garbage_line() {
     let dir = scratch_dir("quoted");
-    std::fs::create_dir_all(&dir).unwrap();
     let g = garbage();
     // Words of content under the line cap: each quoted short, and the message short in all.
     let word = &g[..20_000];

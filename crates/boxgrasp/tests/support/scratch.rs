@@ -5,11 +5,13 @@
 
 use std::path::PathBuf;
 use std::sync::OnceLock;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 static SCRATCH_ROOT: OnceLock<PathBuf> = OnceLock::new();
+static SCRATCH_COUNT: AtomicUsize = AtomicUsize::new(0);
 
-/// The folder `name` under this process's scratch folder, made if missing (so the tests of a
-/// module may share one: nothing in it is removed before the process ends).
+/// A new, empty folder `name-N` under this process's scratch folder: every call gets its own,
+/// so tests running in parallel never share (or remove) each other's files.
 #[allow(dead_code)]
 pub fn scratch_dir(name: &str) -> PathBuf {
     let root = SCRATCH_ROOT.get_or_init(|| {
@@ -21,7 +23,8 @@ pub fn scratch_dir(name: &str) -> PathBuf {
         }
         root
     });
-    let dir = root.join(name);
+    let count = SCRATCH_COUNT.fetch_add(1, Ordering::Relaxed);
+    let dir = root.join(format!("{name}-{count}"));
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
