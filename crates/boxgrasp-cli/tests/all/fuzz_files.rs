@@ -37,10 +37,7 @@ fn boxgrasp(args: &[&std::ffi::OsStr]) -> std::process::Output {
 /// A folder of its own for this test binary.
 fn work_dir() -> &'static Path {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
-    DIR.get_or_init(|| {
-        let dir = scratch_dir("fuzz-files");
-        dir
-    })
+    DIR.get_or_init(|| scratch_dir("fuzz-files"))
 }
 
 /// The corpus: (name, text), made once.

@@ -11,8 +11,7 @@ fn boxgrasp(args: &[&str]) -> Output {
 }
 
 fn dir(name: &str) -> PathBuf {
-    let dir = scratch_dir(&format!("scene-{name}"));
-    dir
+    scratch_dir(&format!("scene-{name}"))
 }
 
 fn text(output: &Output) -> String {

@@ -11,8 +11,7 @@ use boxgrasp::input::{self, DEFAULT_MAX_LINE_BYTES, DEFAULT_MAX_POINTS, LoadOpti
 
 /// A fresh folder for this test run.
 fn dir() -> PathBuf {
-    let dir = scratch_dir("bounded-input");
-    dir
+    scratch_dir("bounded-input")
 }
 
 /// Write `bytes` to a file named `name` in this run's folder.
