@@ -130,20 +130,12 @@ pub struct Wrist {
     pub approach_speed_m_s: f64,
 }
 
-/// How a compliant wrist's spring-damper is simulated (the same impedance either way).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum WristModel {
-    /// In rapier's solver: the palm a dynamic body on a 6-DoF impulse joint to the wrist, each
-    /// finger rooted at a free body welded to it (`wrist.rs`).
-    #[default]
-    Coupled,
-    /// By us, as an arm under admittance control does it: the hand's rigid-body dynamics under
-    /// the measured contact wrench (`admittance.rs`) give the palm's pose in the world, and the
-    /// trial, run in the palm's frame, moves the table and the object instead of the hand
-    /// (`moving_frame.rs`); the hand keeps the fixed palm's cheap fixed roots.
-    Admittance,
-}
+/// How a compliant wrist's spring-damper is simulated: `coupled`, in rapier's solver (the palm a
+/// dynamic body on a 6-DoF impulse joint to the wrist, each finger rooted at a free body welded
+/// to it, `wrist.rs`), or `admittance`, by us as an arm's admittance controller does it (the
+/// hand's rigid-body dynamics under the measured contact wrench, `admittance.rs`, with the trial
+/// run in the palm's frame, `moving_frame.rs`, so the hand keeps the fixed palm's fixed roots).
+pub use boxgrasp::simulation::WristModel;
 
 impl Default for Wrist {
     fn default() -> Self {

@@ -1,7 +1,7 @@
 //! The prepared scene: what every trial of one object and hand shares.
 
 use boxgrasp::math::Vec3;
-use boxgrasp::simulation::{ClosingSetup, SuccessCriterion};
+use boxgrasp::simulation::{ClosingSetup, CompliantWristSetup, SuccessCriterion, WristMode};
 
 use crate::config::SimulationConfig;
 use crate::object_body::ObjectBody;
@@ -25,9 +25,16 @@ pub struct Scene {
 impl Scene {
     /// How the palm is held and the object weighed while the hand closes, for the results file.
     pub fn closing_setup(&self) -> ClosingSetup {
+        let wrist = &self.config.wrist;
         ClosingSetup {
-            wrist: self.config.wrist.mode,
-            approach_m: self.config.wrist.approach_m,
+            wrist: wrist.mode,
+            compliant_wrist: (wrist.mode == WristMode::Compliant).then_some(CompliantWristSetup {
+                model: wrist.model,
+                stiffness_n_m: wrist.stiffness_n_m,
+                rotational_stiffness_n_m_rad: wrist.rotational_stiffness_n_m_rad,
+                damping_ratio: wrist.damping_ratio,
+            }),
+            approach_m: wrist.approach_m,
             closing_gravity_m_s2: self.config.closing_gravity_m_s2,
         }
     }

@@ -134,6 +134,44 @@ impl WristMode {
     }
 }
 
+/// How a compliant wrist's spring-damper is simulated (the same impedance either way).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub enum WristModel {
+    /// In the physics engine's solver: the palm a dynamic body on a 6-DoF joint to the wrist,
+    /// each finger rooted at a body welded to it.
+    #[default]
+    Coupled,
+    /// As an arm under admittance control does it: the hand's rigid-body dynamics under the
+    /// measured contact wrench give the palm's pose; the fingers keep the fixed palm's roots.
+    Admittance,
+}
+
+impl WristModel {
+    /// The name hand files use: `coupled`, `admittance`.
+    pub fn name(self) -> &'static str {
+        match self {
+            WristModel::Coupled => "coupled",
+            WristModel::Admittance => "admittance",
+        }
+    }
+}
+
+/// The compliant wrist a run of trials used: its model and impedance, from the hand file.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct CompliantWristSetup {
+    /// How the spring-damper was simulated.
+    pub model: WristModel,
+    /// Translational stiffness, N/m.
+    pub stiffness_n_m: f64,
+    /// Rotational stiffness, N m/rad.
+    pub rotational_stiffness_n_m_rad: f64,
+    /// The damping's share of critical damping (1: critical).
+    pub damping_ratio: f64,
+}
+
 /// How the hand met the object in a run of trials (issue 17), what a results file records beside
 /// the hand's name so that a moving palm or a weighted object is told from the ADAMS model. A
 /// file written before it reads as that model: fixed palm, no approach, no weight in closing.
@@ -143,6 +181,10 @@ impl WristMode {
 pub struct ClosingSetup {
     /// How the palm was held.
     pub wrist: WristMode,
+    /// The compliant wrist's model and impedance (only with `wrist` compliant: a hand file's
+    /// copy with other values keeps the hand's name).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub compliant_wrist: Option<CompliantWristSetup>,
     /// How far behind its pose the hand started, moving in while it closed, m (0: at the pose).
     pub approach_m: f64,
     /// The object's weight on the table while the hand closed, as gravity on the object, m/s^2

@@ -69,8 +69,9 @@ fn simulate_writes_one_result_per_pose_whatever_the_thread_count() {
     assert_eq!(outputs[0], outputs[1], "results depend on the thread count");
 }
 
-/// Issue 17: a results file says how the palm was held and whether the object weighed on the
-/// table while the hand closed, so that such runs are not mistaken for the ADAMS model's.
+/// Issue 17: a results file says how the palm was held (a compliant wrist's model and impedance
+/// too) and whether the object weighed on the table while the hand closed, so that such runs are
+/// not mistaken for the ADAMS model's.
 #[test]
 fn a_results_file_records_how_the_hand_closed() {
     let grasps = temp("mug-closing-grasps.json");
@@ -95,6 +96,11 @@ fn a_results_file_records_how_the_hand_closed() {
     assert_eq!(weighted["closing_gravity_m_s2"], 9.81);
     assert_eq!(weighted["approach_m"], 0.01);
     assert_eq!(weighted["wrist"], "fixed");
+    let compliant = closing(&["--wrist", "compliant"]);
+    assert_eq!(compliant["wrist"], "compliant");
+    let wrist = serde_json::json!({"model": "coupled", "stiffness_n_m": 500.0,
+        "rotational_stiffness_n_m_rad": 20.0, "damping_ratio": 1.0});
+    assert_eq!(compliant["compliant_wrist"], wrist);
 }
 
 #[test]
