@@ -29,6 +29,20 @@
 //! 78 mm. In continuous time the filtered loop is stable for any load (the Routh condition of
 //! `I_h tau s^3 + (I_h + I_o + c tau) s^2 + (c + k tau) s + k`), and the filter leaves the
 //! steady deflection `F / k` as it is.
+//!
+//! The filter does not make the loop passive: against a stiff environment (a heavy object
+//! pressed into the table, a bounce that lasts a step or two) the wrench of a step moves the palm
+//! in the next, after the contact has changed, and the hand can give the object more energy than
+//! it ever took from it (the kettle's 7 cm swings, BENCHMARKS.md, "Why it still swings"). So the
+//! wrench port carries a time-domain passivity observer and controller (Hannaford & Ryu 2002;
+//! Ryu, Kwon & Hannaford 2004): each step it adds the work the object really did on the hand,
+//! the measured wrench times the palm's motion during the step that measured it, and takes off
+//! what the continuous spring-damper would hold (`m v^2 / 2 + k x^2 / 2`, per axis and rotation)
+//! and would have dissipated (`c v^2 dt` of every step). A negative balance is energy the
+//! discrete loop made; the controller then takes just that much out of the hand's kinetic energy
+//! (a damping impulse against its velocity) before the next step. It never acts under a steady
+//! or slowly varying wrench (there the filter's lag only makes the balance positive), so the
+//! steady deflection stays exactly `F / k`.
 
 use boxgrasp::math::{Quat, Vec3};
 
@@ -61,6 +75,12 @@ pub struct Admittance {
     /// The measured wrench after the low-pass, wrist frame.
     force_n: Vec3,
     torque_n_m: Vec3,
+    /// The passivity observer: the work the measured wrench did on the hand, less the damper's
+    /// dissipation, J (the stored energy is taken off when it is read, [`Self::observed_j`]; what
+    /// the controller takes out is not counted, so its impulse brings the balance back up).
+    port_work_j: f64,
+    /// Whether the passivity controller acts (off only in tests, to show what it prevents).
+    passivity_control: bool,
 }
 
 impl Admittance {
@@ -81,6 +101,8 @@ impl Admittance {
             angular_velocity_rad_s: Vec3::ZERO,
             force_n: Vec3::ZERO,
             torque_n_m: Vec3::ZERO,
+            port_work_j: 0.0,
+            passivity_control: true,
         }
     }
 
@@ -88,7 +110,17 @@ impl Admittance {
     /// both in the wrist frame: the low-pass (backward Euler, `f' = f + dt / (tau + dt) (F - f)`),
     /// then backward Euler on `m a = f - k x - c v` per axis:
     /// `v' = (m v + dt (f - k x)) / (m + dt c + dt^2 k)`, `x' = x + dt v'`.
+    ///
+    /// Before the update, the passivity observer adds the work the measured wrench did over the
+    /// step that measured it (the palm moved by `dt v`, `dt w` in it: the current velocities) and
+    /// the controller takes out of the kinetic energy whatever the hand holds beyond that work.
     pub fn step(&mut self, force_n: Vec3, torque_n_m: Vec3, dt_s: f64) {
+        self.port_work_j +=
+            dt_s * (force_n.dot(self.velocity_m_s) + torque_n_m.dot(self.angular_velocity_rad_s));
+        let observed = self.observed_j();
+        if observed < 0.0 && self.passivity_control {
+            self.dissipate(-observed);
+        }
         let alpha = dt_s / (WRENCH_TIME_CONSTANT_S + dt_s);
         self.force_n += alpha * (force_n - self.force_n);
         self.torque_n_m += alpha * (torque_n_m - self.torque_n_m);
@@ -102,6 +134,7 @@ impl Admittance {
             / (m + dt_s * c + dt_s * dt_s * k);
         self.velocity_m_s = v;
         self.displacement_m += dt_s * v;
+        self.port_work_j -= dt_s * c * v.length_squared();
         let (i, k, c) = (
             self.inertia_kg_m2,
             self.rotational_stiffness_n_m_rad,
@@ -112,6 +145,43 @@ impl Admittance {
             / (i + dt_s * c + dt_s * dt_s * k);
         self.angular_velocity_rad_s = w;
         self.rotation = (Quat::from_scaled_axis(dt_s * w) * self.rotation).normalize();
+        self.port_work_j -= dt_s * (c * w * w).element_sum();
+    }
+
+    /// The hand's kinetic energy, J.
+    fn kinetic_j(&self) -> f64 {
+        let w = self.angular_velocity_rad_s;
+        0.5 * (self.mass_kg * self.velocity_m_s.length_squared()
+            + (self.inertia_kg_m2 * w * w).element_sum())
+    }
+
+    /// The energy the spring-damper would hold, kinetic and in the springs, J.
+    fn stored_j(&self) -> f64 {
+        let angle = self.rotation.to_scaled_axis();
+        self.kinetic_j()
+            + 0.5
+                * (self.stiffness_n_m * self.displacement_m.length_squared()
+                    + self.rotational_stiffness_n_m_rad * angle.length_squared())
+    }
+
+    /// The passivity observer's balance, J: the work the object did on the hand, less what the
+    /// hand holds and its damper dissipated. Negative: the discrete loop made that much energy.
+    fn observed_j(&self) -> f64 {
+        self.port_work_j - self.stored_j()
+    }
+
+    /// The passivity controller: a damping impulse against the hand's velocity (linear and
+    /// angular scaled alike) that dissipates `energy_j` of its kinetic energy, or all of it when
+    /// it holds less (the rest stays in the balance for the next steps).
+    fn dissipate(&mut self, energy_j: f64) {
+        let kinetic = self.kinetic_j();
+        if kinetic <= 0.0 {
+            return;
+        }
+        // What it takes out leaves the hand, so the balance rises by it (to zero, or towards it).
+        let scale = (1.0 - energy_j / kinetic).max(0.0).sqrt();
+        self.velocity_m_s *= scale;
+        self.angular_velocity_rad_s *= scale;
     }
 
     /// The hand's centre of mass in the palm frame, m.
@@ -170,17 +240,25 @@ mod tests {
     }
 
     /// Stable where explicit Euler is not: a stiff rotation (20 N m/rad on 5.4e-4 kg m^2,
-    /// about 190 rad/s) kicked and left alone decays at the 5 ms step and at a 50 ms one.
+    /// about 190 rad/s) kicked and left alone decays at the 5 ms step and at a 50 ms one. The
+    /// integration's test, so without the passivity controller; with it the hand comes back too,
+    /// slower: the kick was measured while the hand stood still, so by the port's balance it did
+    /// no work, and the controller takes the kinetic energy the spring would give back every step
+    /// (an overdamped return, `x' = x (1 - dt^2 k / (m + dt c + dt^2 k))` a step: 0.27 s at 5 ms).
     #[test]
     fn a_kicked_hand_comes_back_at_any_step() {
-        for dt in [0.005, 0.05] {
+        for (dt, passivity_control, within) in
+            [(0.005, false, 1e-6), (0.05, false, 1e-6), (0.005, true, 1e-5), (0.05, true, 1e-6)]
+        {
             let mut a = Admittance::new(&wrist(), Vec3::ZERO);
+            a.passivity_control = passivity_control;
             a.step(Vec3::new(50.0, 0.0, 0.0), Vec3::new(0.0, 1.0, 0.0), dt);
             for _ in 0..(2.0 / dt) as usize {
                 a.step(Vec3::ZERO, Vec3::ZERO, dt);
             }
             let (t, q) = a.wrist_from_palm();
-            assert!(t.length() < 1e-6 && q.to_scaled_axis().length() < 1e-6, "{dt}: {t:?} {q:?}");
+            let off = t.length().max(q.to_scaled_axis().length());
+            assert!(off < within, "{dt}, {passivity_control}: {t:?} {q:?}");
         }
     }
 
@@ -223,5 +301,43 @@ mod tests {
         }
         let (_, largest) = held_object(2.0, false);
         assert!(largest > 10.0 * settle, "unfiltered: {largest} m");
+    }
+
+    /// The hand pushed with 3 N into a stiff wall 1 mm away (1e5 N/m, 200 times the wrist's
+    /// spring: a heavy object pressed into the table), the wall's force measured a step late as
+    /// the trial measures the contacts' wrench. The whole system's energy (the hand's, its
+    /// spring's, the wall's, and the push's potential `-F x`) starts at 0 and can only fall: the
+    /// damper dissipates and nothing else supplies any. Without the passivity controller the
+    /// lagged loop gains energy and keeps bouncing off the wall; with it, the energy never rises
+    /// above its start and the hand settles where the forces balance.
+    fn against_a_stiff_wall(passivity_control: bool) -> (f64, Vec3) {
+        let w = wrist();
+        let mut a = Admittance::new(&w, Vec3::ZERO);
+        a.passivity_control = passivity_control;
+        let (push, wall_m, k_wall) = (3.0, 1e-3, 1e5);
+        let wall = |x: f64| if x > wall_m { k_wall * (x - wall_m) } else { 0.0 };
+        let energy = |a: &Admittance| {
+            let x = a.displacement_m.x;
+            let spring = if x > wall_m { 0.5 * k_wall * (x - wall_m).powi(2) } else { 0.0 };
+            a.stored_j() + spring - push * x
+        };
+        let mut highest = f64::NEG_INFINITY;
+        for _ in 0..2000 {
+            let force = push - wall(a.displacement_m.x);
+            a.step(Vec3::new(force, 0.0, 0.0), Vec3::ZERO, 0.005);
+            highest = highest.max(energy(&a));
+        }
+        (highest, a.displacement_m)
+    }
+
+    #[test]
+    fn a_stiff_lagged_contact_gains_no_energy_with_the_passivity_controller() {
+        let (highest, x) = against_a_stiff_wall(false);
+        assert!(highest > 1e-3, "without the controller: {highest} J at most");
+        let (highest, x_pc) = against_a_stiff_wall(true);
+        assert!(highest <= 0.0, "with the controller: {highest} J");
+        let settled = (3.0 + 1e5 * 1e-3) / (1e5 + Wrist::default().stiffness_n_m);
+        assert!((x_pc - Vec3::new(settled, 0.0, 0.0)).length() < 1e-9, "{x_pc:?} vs {settled}");
+        assert!((x.x - settled).abs() > 1e-4, "without: {x:?} settled");
     }
 }
