@@ -110,7 +110,7 @@ pub struct SimulationConfig {
 pub struct Wrist {
     /// `fixed` (default) or `compliant`.
     pub mode: boxgrasp::simulation::WristMode,
-    /// How the compliant wrist is simulated: `coupled` (default) or `admittance`.
+    /// How the compliant wrist is simulated: `admittance` (default) or `coupled`.
     pub model: WristModel,
     /// Translational stiffness, N/m (impedance-controlled arms: 300-1000).
     pub stiffness_n_m: f64,
@@ -141,7 +141,7 @@ impl Default for Wrist {
     fn default() -> Self {
         Self {
             mode: boxgrasp::simulation::WristMode::Fixed,
-            model: WristModel::Coupled,
+            model: WristModel::Admittance,
             stiffness_n_m: 500.0,
             rotational_stiffness_n_m_rad: 20.0,
             damping_ratio: 1.0,

@@ -141,10 +141,10 @@ impl WristMode {
 pub enum WristModel {
     /// In the physics engine's solver: the palm a dynamic body on a 6-DoF joint to the wrist,
     /// each finger rooted at a body welded to it.
-    #[default]
     Coupled,
     /// As an arm under admittance control does it: the hand's rigid-body dynamics under the
     /// measured contact wrench give the palm's pose; the fingers keep the fixed palm's roots.
+    #[default]
     Admittance,
 }
 

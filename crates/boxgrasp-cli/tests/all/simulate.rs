@@ -98,7 +98,7 @@ fn a_results_file_records_how_the_hand_closed() {
     assert_eq!(weighted["wrist"], "fixed");
     let compliant = closing(&["--wrist", "compliant"]);
     assert_eq!(compliant["wrist"], "compliant");
-    let wrist = serde_json::json!({"model": "coupled", "stiffness_n_m": 500.0,
+    let wrist = serde_json::json!({"model": "admittance", "stiffness_n_m": 500.0,
         "rotational_stiffness_n_m_rad": 20.0, "damping_ratio": 1.0});
     assert_eq!(compliant["compliant_wrist"], wrist);
 }

@@ -392,15 +392,17 @@ mod wrist {
     }
 
     #[test]
-    fn a_compliant_wrist_yields_to_contact_far_more_than_to_the_fingers_own_closing() {
+    fn a_coupled_compliant_wrist_yields_to_contact_far_more_than_to_the_fingers_own_closing() {
         let mut config = SimulationConfig::softhand().unwrap();
         assert_eq!(boxgrasp_sim::free_closing_palm_motion(&config, 3.0), None, "fixed palm");
         config.wrist.mode = WristMode::Compliant;
+        config.wrist.model = boxgrasp_sim::WristModel::Coupled;
         // Nothing to touch: only the fingers' own swing moves the hand (their reaction).
         let free = boxgrasp_sim::free_closing_palm_motion(&config, 3.0).unwrap();
         let engine = RapierEngine;
+        let coupled = hand_with_model("coupled");
         let prepared = engine
-            .prepare(&lying_cylinder(), &hand(None), &settings(WristMode::Compliant, 0.0))
+            .prepare(&lying_cylinder(), &coupled, &settings(WristMode::Compliant, 0.0))
             .unwrap();
         let held = engine.run(&prepared.scene, &pose_from_above(0.03, 0.005));
         let motion = held.palm_motion.unwrap();
@@ -419,14 +421,15 @@ mod wrist {
         assert_eq!(closed.finger_roots.len(), 5);
     }
 
-    /// The fingers' reaction torques reach the palm: held by an all but free wrist, the palm
-    /// turns against the closing fingers (the hand's angular momentum stays zero). It stayed
-    /// within 0.004 rad while rapier's default damping of the fingers' free roots held it to the
-    /// world.
+    /// The fingers' reaction torques reach the coupled model's palm: held by an all but free
+    /// wrist, the palm turns against the closing fingers (the hand's angular momentum stays
+    /// zero). It stayed within 0.004 rad while rapier's default damping of the fingers' free
+    /// roots held it to the world.
     #[test]
-    fn a_free_palm_turns_against_the_closing_fingers() {
+    fn a_free_coupled_palm_turns_against_the_closing_fingers() {
         let mut config = SimulationConfig::softhand().unwrap();
         config.wrist.mode = WristMode::Compliant;
+        config.wrist.model = boxgrasp_sim::WristModel::Coupled;
         config.wrist.stiffness_n_m = 1e-4;
         config.wrist.rotational_stiffness_n_m_rad = 1e-6;
         // Only the fingers' swing: no stop on the palm.
