@@ -148,16 +148,6 @@ pub enum WristModel {
     Admittance,
 }
 
-impl WristModel {
-    /// The name hand files use: `coupled`, `admittance`.
-    pub fn name(self) -> &'static str {
-        match self {
-            WristModel::Coupled => "coupled",
-            WristModel::Admittance => "admittance",
-        }
-    }
-}
-
 /// The compliant wrist a run of trials used: its model and impedance, from the hand file.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
