@@ -30,7 +30,9 @@ fn trial(c: &mut Bench) {
         });
     }
     // The compliant wrist (`--wrist compliant`): the palm on its spring-damper, the authors'
-    // rule, which judges the 3 s closing (the same case as `5s_authors`); each wrist model.
+    // rule, which judges the 3 s closing (the same case as `5s_authors`); each wrist model
+    // (`5s_authors_compliant` is the coupled model's: it was the default when the case was named,
+    // and BENCHMARKS.md's figures go by that name).
     let settings = TrialSettings {
         criteria: vec![SuccessCriterion::Authors],
         wrist: Some(WristMode::Compliant),
