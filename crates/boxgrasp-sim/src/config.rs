@@ -130,11 +130,7 @@ pub struct Wrist {
     pub approach_speed_m_s: f64,
 }
 
-/// How a compliant wrist's spring-damper is simulated: `coupled`, in rapier's solver (the palm a
-/// dynamic body on a 6-DoF impulse joint to the wrist, each finger rooted at a free body welded
-/// to it, `wrist.rs`), or `admittance`, by us as an arm's admittance controller does it (the
-/// hand's rigid-body dynamics under the measured contact wrench, `admittance.rs`, with the trial
-/// run in the palm's frame, `moving_frame.rs`, so the hand keeps the fixed palm's fixed roots).
+/// `coupled` is built in `wrist.rs`; `admittance` in `admittance.rs` and `moving_frame.rs`.
 pub use boxgrasp::simulation::WristModel;
 
 impl Default for Wrist {

@@ -12,8 +12,8 @@ pub struct WristArgs {
     /// `fixed` (the authors' model: the palm fixed at the pose) or `compliant` (a 6-DoF
     /// spring-damper to the wrist, like an arm under impedance control; stiffness, damping and
     /// `model`, admittance or coupled, in the hand file's `[simulation.wrist]`). Default: the
-    /// hand file's, fixed. `evaluate`
-    /// runs the box method both ways, its compliant rows beside its fixed-palm rows.
+    /// hand file's, fixed. `evaluate` runs the box method both ways, its compliant rows beside
+    /// its fixed-palm rows.
     #[arg(long, value_enum)]
     pub wrist: Option<WristArg>,
     /// Approach, then close: the hand starts this far behind its pose along its approach axis

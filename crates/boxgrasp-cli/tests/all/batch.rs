@@ -16,11 +16,7 @@ fn text(o: &Output) -> String {
 }
 
 fn temp(name: &str) -> PathBuf {
-    let dir = scratch_dir("batch-test");
-    let path = dir.join(name);
-    let _ = std::fs::remove_dir_all(&path);
-    std::fs::create_dir_all(&path).unwrap();
-    path
+    scratch_dir(&format!("batch-test-{name}"))
 }
 
 /// Validate the file at `path` against the committed schema `name` (docs/schema/).

@@ -137,7 +137,6 @@ mod tests {
     #[test]
     fn a_glob_finds_files_in_nested_folders_sorted() {
         let dir = scratch_dir("glob");
-        let _ = std::fs::remove_dir_all(&dir);
         for f in ["b/google_16k/textured.obj", "a/google_16k/textured.obj", "a/other.ply", "c.obj"]
         {
             let path = dir.join(f);

@@ -130,7 +130,6 @@ fn a_hand_path_that_is_not_a_regular_file_is_refused() {
     let folder = dir.join("folder.toml");
     std::fs::create_dir_all(&folder).unwrap();
     let fifo = dir.join("pipe.toml");
-    let _ = std::fs::remove_file(&fifo);
     assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
     for (path, expected) in [
         (folder.to_str().unwrap(), "a folder, not a regular file"),
