@@ -67,7 +67,7 @@ pub fn contact_wrench(
             let tangent2 = dir1.cross(tangent1);
             let contacts = &manifold.data.solver_contacts;
             let contacts = &contacts[..contacts.len().min(MAX_MANIFOLD_POINTS)];
-            let (mut normal_total, mut normal_last) = (0.0_f32, 0.0_f32);
+            let (mut normal_total, mut normal_last) = (0.0_f64, 0.0_f64);
             let mut center = Vector::ZERO;
             for solver_contact in contacts {
                 let Some(point) = manifold.points.get(solver_contact.contact_indices()[0] as usize)
@@ -92,7 +92,7 @@ pub fn contact_wrench(
                 continue;
             };
             let scale = normal_total / normal_last;
-            let center = center / contacts.len() as f32;
+            let center = center / contacts.len() as f64;
             let friction = first.data.warmstart_tangent_world * scale;
             impulse.add(sign * friction, center, about);
             impulse.torque += sign * dir1 * (first.data.warmstart_twist_impulse * scale);
@@ -107,14 +107,14 @@ mod tests {
     use super::*;
     use crate::config::SimulationConfig;
 
-    const MASS_KG: f32 = 0.3;
-    const G: f32 = 9.81;
+    const MASS_KG: f64 = 0.3;
+    const G: f64 = 9.81;
 
     /// A 0.3 kg box resting under gravity for 1 s on a plate tilted by `tilt_rad` (friction
     /// holds it), the plate a kinematic rigid body or (`on_link`) a link of a multibody welded
     /// to a fixed root, in the trials' world settings: the wrench the box applied to the plate,
     /// about the plate's centre, and the box's centre of mass.
-    fn resting_box(on_link: bool, tilt_rad: f32) -> (Wrench, Vector) {
+    fn resting_box(on_link: bool, tilt_rad: f64) -> (Wrench, Vector) {
         let config = SimulationConfig::softhand().unwrap();
         let mut world = crate::trial::hand_world(&config, 0.005, 4);
         world.gravity = Vector::new(0.0, 0.0, -G);
@@ -157,7 +157,7 @@ mod tests {
         // friction, per point on a multibody link, per manifold (scaled to the step) on a
         // rigid body.
         for on_link in [false, true] {
-            for tilt in [0.0_f32, 20.0] {
+            for tilt in [0.0_f64, 20.0] {
                 let (wrench, lever) = resting_box(on_link, tilt.to_radians());
                 let what = format!("on_link {on_link}, tilt {tilt}: {wrench:?}");
                 assert!((wrench.force - weight).length() < 0.01 * MASS_KG * G, "{what}");

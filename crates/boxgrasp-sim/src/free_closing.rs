@@ -9,7 +9,7 @@ use crate::hand_body::{HandHandFriction, actuate, build_hand, rolling_angles_rad
 pub fn free_closing(config: &SimulationConfig, times_s: &[f64]) -> Vec<Vec<Vec<f64>>> {
     let mut world = crate::trial::hand_world(config, config.time_step_s, config.solver_iterations);
     let hand = build_hand(&mut world, config);
-    let hooks = HandHandFriction { friction: config.hand_hand_friction as f32 };
+    let hooks = HandHandFriction { friction: config.hand_hand_friction };
     let mut t_s = 0.0;
     let mut samples = Vec::with_capacity(times_s.len());
     for &until in times_s {
@@ -33,7 +33,7 @@ pub fn free_closing_palm_motion(
     let mut world = crate::trial::hand_world(config, config.time_step_s, config.solver_iterations);
     let hand = build_hand(&mut world, config);
     let mut mount = crate::wrist::mount_palm(&mut world, &hand, config)?;
-    let hooks = HandHandFriction { friction: config.hand_hand_friction as f32 };
+    let hooks = HandHandFriction { friction: config.hand_hand_friction };
     let mut t_s = 0.0;
     while t_s + 0.5 * config.time_step_s < until_s {
         actuate(&mut world, &hand, t_s);

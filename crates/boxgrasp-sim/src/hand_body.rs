@@ -93,7 +93,7 @@ enum LinkRole {
 /// Sets the friction of the hand's self-contacts (rapier combines one coefficient per
 /// collider, which cannot give 0.9 hand-object, 0.4 hand-hand and 0.7 object-table at once).
 pub struct HandHandFriction {
-    pub friction: f32,
+    pub friction: f64,
 }
 
 impl PhysicsHooks for HandHandFriction {
@@ -148,11 +148,11 @@ pub struct HandBodies {
     pub finger_joints: Vec<Vec<MultibodyJointHandle>>,
     /// Every limited joint with its limits, rad (about its axis, `AngX` of the joint frame):
     /// what [`crate::limit_guard::guard_limits`] gives the solver when a joint nears them.
-    pub limits: Vec<(MultibodyJointHandle, [f32; 2])>,
+    pub limits: Vec<(MultibodyJointHandle, [f64; 2])>,
 }
 
 fn v3(p: [f64; 3]) -> Vector {
-    Vector::new(p[0] as f32, p[1] as f32, p[2] as f32)
+    Vector::new(p[0], p[1], p[2])
 }
 
 fn mm(p: [f64; 3]) -> Vector {
@@ -161,7 +161,7 @@ fn mm(p: [f64; 3]) -> Vector {
 
 /// Add the hand to `world` (palm fixed at the identity of the world frame = the hand frame).
 pub fn build_hand(world: &mut PhysicsWorld, config: &SimulationConfig) -> HandBodies {
-    let friction = config.hand_object_friction as f32;
+    let friction = config.hand_object_friction;
     let palm = world.insert_body(RigidBodyBuilder::fixed());
     let palm_half = mm(config.palm.size_mm) * 0.5;
     let palm_collider = ColliderBuilder::cuboid(palm_half.x, palm_half.y, palm_half.z)
@@ -195,7 +195,7 @@ pub fn build_hand(world: &mut PhysicsWorld, config: &SimulationConfig) -> HandBo
         if let Some((mb, link)) = world.multibody_joints.get_mut(joint) {
             let dof = mb.link(link).map(|l| l.assembly_id());
             if let Some(dof) = dof {
-                mb.damping_mut()[dof] = damping as f32;
+                mb.damping_mut()[dof] = damping;
             }
         }
     }
@@ -270,11 +270,11 @@ impl FingerLayout {
                 let overhang = if k >= 2 {
                     let prev = &segments[k - 1];
                     let gap = (prev.end - prev.start).length();
-                    ((finger.phalanges[k - 1].length_mm as f32 * 0.001 - gap) * 0.5).max(0.0)
+                    ((finger.phalanges[k - 1].length_mm * 0.001 - gap) * 0.5).max(0.0)
                 } else {
                     0.008
                 };
-                start + along * (finger.phalanges[k].length_mm as f32 * 0.001 - 2.0 * overhang)
+                start + along * (finger.phalanges[k].length_mm * 0.001 - 2.0 * overhang)
             };
             segments.push(Segment { start, end });
         }
@@ -301,7 +301,7 @@ fn add_finger(
     let (base, flex_axis, segments) = (layout.base, layout.flex_axis, &layout.segments);
     let joints = segments.len() - 1;
     let axes: Vec<Vector> = finger.axes_mm.iter().map(|p| mm(*p)).collect();
-    let flex_limit = (config.flexion.limit_deg as f32).to_radians();
+    let flex_limit = config.flexion.limit_deg.to_radians();
     let mut rolling_joints = Vec::new();
     let mut chain = Vec::new();
     // Each finger is its own multibody, rooted at a fixed body that coincides with the palm:
@@ -319,18 +319,18 @@ fn add_finger(
         };
         let rotation = Rotation::from_mat3(&layout.axes(segment));
         // Rounded edges (3 mm): a sharp box corner digs into the object and gives poor normals.
-        let border = 0.003_f32;
+        let border = 0.003_f64;
         let shape = ColliderBuilder::round_cuboid(
-            phalanx.width_mm as f32 * 0.0005 - border,
-            phalanx.length_mm as f32 * 0.0005 - border,
-            phalanx.thickness_mm as f32 * 0.0005 - border,
+            phalanx.width_mm * 0.0005 - border,
+            phalanx.length_mm * 0.0005 - border,
+            phalanx.thickness_mm * 0.0005 - border,
             border,
         )
         .position(Pose::from_parts(Vector::ZERO, rotation))
-        .mass(phalanx.mass_kg as f32)
+        .mass(phalanx.mass_kg)
         .collision_groups(link_groups(config, finger_index, role))
         .active_hooks(self_contact_hooks(config, role))
-        .friction(config.hand_object_friction as f32)
+        .friction(config.hand_object_friction)
         .friction_combine_rule(CoefficientCombineRule::Min);
         let name = format!("{}_{}", finger.name, phalanx.name);
         if k == 0 && finger.abduction.is_none() {
@@ -352,8 +352,7 @@ fn add_finger(
             if axis.cross(center - base).dot(v3(a.closing_direction)) < 0.0 {
                 axis = -axis;
             }
-            let limits =
-                [(a.limit_deg[0] as f32).to_radians(), (a.limit_deg[1] as f32).to_radians()];
+            let limits = [a.limit_deg[0].to_radians(), a.limit_deg[1].to_radians()];
             let actuator =
                 Motor { spring_n_m_rad: a.spring_n_m_rad, damping_n_m_s_rad: a.damping_n_m_s_rad };
             let joint =
@@ -375,8 +374,8 @@ fn add_finger(
             // Rolling joint k-1: parent phalanx -> tiny link -> this phalanx.
             let (a1, a2) = (axes[2 * (k - 1)], axes[2 * (k - 1) + 1]);
             let link_pos = (a1 + a2) * 0.5;
-            let m = config.rolling_link_mass_kg as f32;
-            let r = 0.005_f32;
+            let m = config.rolling_link_mass_kg;
+            let r = 0.005_f64;
             let link = world.insert_body(
                 RigidBodyBuilder::dynamic()
                     .translation(link_pos)
@@ -440,7 +439,7 @@ fn revolute(
     axis: Vector,
     anchor1: Vector,
     anchor2: Vector,
-    limits: Option<[f32; 2]>,
+    limits: Option<[f64; 2]>,
     motor: Option<Motor>,
 ) -> GenericJoint {
     let mut joint = RevoluteJointBuilder::new(axis)
@@ -451,11 +450,8 @@ fn revolute(
         joint = joint.limits(limits);
     }
     if let Some(m) = motor {
-        joint = joint.motor_model(MotorModel::ForceBased).motor_position(
-            0.0,
-            m.spring_n_m_rad as f32,
-            0.0,
-        );
+        joint =
+            joint.motor_model(MotorModel::ForceBased).motor_position(0.0, m.spring_n_m_rad, 0.0);
     }
     joint.build().into()
 }
@@ -468,8 +464,8 @@ pub fn actuate(world: &mut PhysicsWorld, hand: &HandBodies, t_s: f64) {
         {
             link.joint.data.set_motor_position(
                 JointAxis::AngX,
-                a.target_rad(t_s) as f32,
-                a.spring_n_m_rad as f32,
+                a.target_rad(t_s),
+                a.spring_n_m_rad,
                 0.0,
             );
         }
@@ -495,7 +491,7 @@ fn angles_rad(world: &PhysicsWorld, fingers: &[Vec<MultibodyJointHandle>]) -> Ve
                 .iter()
                 .filter_map(|&h| world.multibody_joints.get(h))
                 .filter_map(|(mb, link)| mb.link(link))
-                .map(|link| f64::from(link.joint.coords()[3]))
+                .map(|link| link.joint.coords()[3])
                 .collect()
         })
         .collect()

@@ -14,14 +14,14 @@ use crate::hand_body::HandBodies;
 /// [`SPEED_FACTOR`] steps at its current speed. The limits are guards far past where the
 /// fingers go (flexion 80 degrees per axis against 38-45 at 3 s; abduction 30), so the solver
 /// sees them only in the rare trial that nears one.
-const MARGIN_RAD: f32 = 0.2;
+const MARGIN_RAD: f64 = 0.2;
 /// How many steps ahead a joint's current speed is projected: to miss its limit a joint would
 /// have to average, over one 5 ms step, 40 rad/s more than four times its speed at the start.
-const SPEED_FACTOR: f32 = 4.0;
+const SPEED_FACTOR: f64 = 4.0;
 
 /// Give the solver, for the step of `dt_s` seconds about to be taken, the limits of the joints
 /// of `hand` that may reach theirs in it, and take the others' away.
-pub fn guard_limits(world: &mut PhysicsWorld, hand: &HandBodies, dt_s: f32) {
+pub fn guard_limits(world: &mut PhysicsWorld, hand: &HandBodies, dt_s: f64) {
     for &(joint, [lo, hi]) in &hand.limits {
         let Some((mb, link_id)) = world.multibody_joints.get_mut(joint) else {
             continue;

@@ -70,31 +70,15 @@ fn twist(a: &PoseF64, b: &PoseF64, dt_s: f64) -> (Vec3F64, Vec3F64) {
     ((b.translation - a.translation) / dt_s, turn.to_scaled_axis() / dt_s)
 }
 
-fn f32v(v: Vec3F64) -> Vector {
-    Vector::new(v.x as f32, v.y as f32, v.z as f32)
+/// A pose for rapier (the same f64 glam types; rapier keeps its own pose type).
+pub fn to_sim_pose(p: &PoseF64) -> Pose {
+    Pose::from_parts(p.translation, p.rotation.normalize())
 }
 
-fn f64v(v: Vector) -> Vec3F64 {
-    Vec3F64::new(v.x.into(), v.y.into(), v.z.into())
-}
-
-/// A pose in f32 for rapier.
-pub fn to_f32_pose(p: &PoseF64) -> Pose {
-    let (t, q) = (p.translation, p.rotation);
-    Pose::from_parts(
-        f32v(t),
-        Rotation::from_xyzw(q.x as f32, q.y as f32, q.z as f32, q.w as f32).normalize(),
-    )
-}
-
-/// A rapier pose in f64.
+/// A rapier pose as the core library's.
 #[cfg(test)]
-pub fn to_f64_pose(p: &Pose) -> PoseF64 {
-    let q = p.rotation;
-    PoseF64::new(
-        boxgrasp::math::Quat::from_xyzw(q.x.into(), q.y.into(), q.z.into(), q.w.into()),
-        f64v(p.translation),
-    )
+pub fn to_core_pose(p: &Pose) -> PoseF64 {
+    PoseF64::new(p.rotation, p.translation)
 }
 
 impl MovingFrame {
@@ -155,14 +139,11 @@ impl MovingFrame {
     /// last step (a body's velocity read back in the world), in S's axes (its length is the
     /// world speed): where the point is in the world now, less where it was a step ago.
     pub fn world_velocity(&self, point: Vector, velocity: Vector, dt_s: f64) -> Vector {
-        f32v(
-            self.now.rotation.inverse()
-                * self.world_velocity_f64(f64v(point), f64v(velocity), dt_s),
-        )
+        self.now.rotation.inverse() * self.world_velocity_in_world(point, velocity, dt_s)
     }
 
-    /// [`Self::world_velocity`] in the world's axes, f64.
-    fn world_velocity_f64(&self, r: Vec3F64, v: Vec3F64, dt_s: f64) -> Vec3F64 {
+    /// [`Self::world_velocity`] in the world's axes.
+    fn world_velocity_in_world(&self, r: Vec3F64, v: Vec3F64, dt_s: f64) -> Vec3F64 {
         (self.now.transform_point(r) - self.before.transform_point(r - dt_s * v)) / dt_s
     }
 
@@ -176,7 +157,7 @@ impl MovingFrame {
     /// velocities, not positions, and its substeps integrate a force differently from a
     /// kinematic body's path).
     fn fictitious(&self, r: Vec3F64, v: Vec3F64, dt_s: f64) -> (Vec3F64, Vec3F64) {
-        let u = self.world_velocity_f64(r, v, dt_s);
+        let u = self.world_velocity_in_world(r, v, dt_s);
         let r_next = self.next.inverse().transform_point(self.now.transform_point(r) + dt_s * u);
         let accel = ((r_next - r) / dt_s - v) / dt_s;
         let (_, w0) = twist(&self.before, &self.now, dt_s);
@@ -201,20 +182,20 @@ impl MovingFrame {
             return;
         };
         if let Some((table, world_from_table)) = &carried.table {
-            let pose = to_f32_pose(&(self.next.inverse() * *world_from_table));
+            let pose = to_sim_pose(&(self.next.inverse() * *world_from_table));
             world.bodies[*table].set_next_kinematic_position(pose);
         }
         let body = &world.bodies[carried.object];
-        let mass = f64::from(body.mass());
-        let (r, v) = (f64v(body.center_of_mass()), f64v(body.linvel()));
+        let mass = body.mass();
+        let (r, v) = (body.center_of_mass(), body.linvel());
         let (accel, alpha) = self.fictitious(r, v, dt_s);
         let carried_object = carried.object;
         let weight = self.now.rotation.inverse() * carried.gravity_m_s2;
-        let force = f32v(mass * (weight + accel));
+        let force = mass * (weight + accel);
         // The Euler torque -I alpha, with the object's inertia in S.
         let rotation = *body.rotation();
         let inertia = body.mass_properties().local_mprops.reconstruct_inertia_matrix();
-        let torque = -(rotation * (inertia * (rotation.inverse() * f32v(alpha))));
+        let torque = -(rotation * (inertia * (rotation.inverse() * alpha)));
         let body = &mut world.bodies[carried_object];
         body.reset_forces(false);
         body.add_force(force, true);
@@ -229,7 +210,7 @@ impl MovingFrame {
         self.now = self.next;
         // The wrench in the wrist's axes: S's turned by the palm's rotation from the wrist.
         let q = self.wrist_from_palm.rotation;
-        self.admittance.step(q * f64v(force_n), q * f64v(torque_n_m), dt_s);
+        self.admittance.step(q * force_n, q * torque_n_m, dt_s);
         self.wrist_from_palm
     }
 
@@ -279,7 +260,7 @@ mod tests {
         let continuous = -(a + alpha.cross(r) + 2.0 * w.cross(v_mid) + w.cross(w.cross(r)));
         assert!((continuous - accel).length() < 0.02 * accel.length(), "{continuous:?}");
         // And its world velocity, read back from S, is zero.
-        let u = frame.world_velocity(f32v(r), f32v(v), dt);
+        let u = frame.world_velocity(r, v, dt);
         assert!(u.length() < 1e-6, "{u:?} against {v:?}");
     }
 }

@@ -3,7 +3,7 @@
 //! an open scan, one convex hull per leaf box of the decomposition, weighed from their volume.
 
 use rapier3d::parry::transformation::vhacd::VHACDParameters;
-use rapier3d::prelude::{MassProperties, Pose, SharedShape, Vector};
+use rapier3d::prelude::{MassProperties, Pose, SharedShape};
 
 use boxgrasp::decomposition::Decomposition;
 use boxgrasp::error::{Error, Result};
@@ -12,7 +12,7 @@ use boxgrasp::simulation::BodyKind;
 
 use crate::config::SimulationConfig;
 
-/// What a trial needs of the object, in the object frame (f32, rapier's precision).
+/// What a trial needs of the object, in the object frame.
 #[derive(Clone)]
 pub struct ObjectBody {
     /// The convex parts, as one compound shape.
@@ -51,10 +51,6 @@ fn check_mass(object: &Object, mass_kg: Option<f64>) -> Result<()> {
     }
 }
 
-fn to_f32(points: &[boxgrasp::math::Vec3]) -> Vec<Vector> {
-    points.iter().map(|v| Vector::new(v.x as f32, v.y as f32, v.z as f32)).collect()
-}
-
 impl ObjectBody {
     /// One convex hull per leaf of `decomposition` (of the leaf's points), weighed at the
     /// configured density unless `mass_kg` is given.
@@ -68,16 +64,16 @@ impl ObjectBody {
         mass_kg: Option<f64>,
     ) -> Result<Self> {
         check_mass(object, mass_kg)?;
-        let density = config.object_density_kg_m3 as f32;
+        let density = config.object_density_kg_m3;
         let mut parts = Vec::new();
         let mut props = Vec::new();
         for leaf in &decomposition.leaves {
             let points: Vec<_> =
                 leaf.point_indices.iter().map(|&i| object.points[i as usize]).collect();
             let Some(hull) = boxgrasp::geometry::convex_hull(&points) else { continue };
-            let vertices = to_f32(&hull.vertices);
-            let part_props = MassProperties::from_trimesh(density, &vertices, &hull.triangles);
-            let Some(shape) = SharedShape::convex_hull(&vertices) else { continue };
+            let vertices = &hull.vertices;
+            let part_props = MassProperties::from_trimesh(density, vertices, &hull.triangles);
+            let Some(shape) = SharedShape::convex_hull(vertices) else { continue };
             if !(part_props.mass() > 0.0 && part_props.mass().is_finite()) {
                 continue;
             }
@@ -96,13 +92,13 @@ impl ObjectBody {
         }
         let unit_props: MassProperties = props.into_iter().sum();
         let mass_properties = match mass_kg {
-            Some(m) => scale_mass(unit_props, m as f32 / unit_props.mass()),
+            Some(m) => scale_mass(unit_props, m / unit_props.mass()),
             None => unit_props,
         };
         Ok(Self {
             parts: parts.len(),
             shape: SharedShape::compound(parts),
-            mass_kg: mass_properties.mass() as f64,
+            mass_kg: mass_properties.mass(),
             mass_properties,
             closed: true,
             kind: BodyKind::Hulls,
@@ -130,10 +126,10 @@ impl ObjectBody {
         {
             return Err(bad(format!("triangle index {i} is out of range of the mesh vertices")));
         }
-        let vertices = to_f32(&mesh.vertices);
+        let vertices = &mesh.vertices;
         // The core's one closed-mesh test: every edge twice, in opposite directions.
         let closed = mesh.is_closed();
-        let density = config.object_density_kg_m3 as f32;
+        let density = config.object_density_kg_m3;
         let unit_props = if closed {
             let volume = mesh.signed_volume();
             let triangles: Vec<[u32; 3]> = if volume < 0.0 {
@@ -141,7 +137,7 @@ impl ObjectBody {
             } else {
                 mesh.triangles.clone()
             };
-            MassProperties::from_trimesh(density, &vertices, &triangles)
+            MassProperties::from_trimesh(density, vertices, &triangles)
         } else {
             warnings.push(format!(
                 "{}: the mesh is not closed (some edges are not shared by exactly two \
@@ -150,7 +146,7 @@ impl ObjectBody {
             ));
             let hull = boxgrasp::geometry::convex_hull(&mesh.vertices)
                 .ok_or_else(|| bad("the mesh is flat: it has no volume to simulate".into()))?;
-            MassProperties::from_trimesh(density, &to_f32(&hull.vertices), &hull.triangles)
+            MassProperties::from_trimesh(density, &hull.vertices, &hull.triangles)
         };
         let natural_mass = unit_props.mass();
         if !(natural_mass.is_finite() && natural_mass > 0.0) {
@@ -159,17 +155,17 @@ impl ObjectBody {
             ));
         }
         let mass_properties = match mass_kg {
-            Some(m) => scale_mass(unit_props, m as f32 / natural_mass),
+            Some(m) => scale_mass(unit_props, m / natural_mass),
             None => unit_props,
         };
         let params = VHACDParameters {
             resolution: config.vhacd_resolution,
-            concavity: config.vhacd_concavity as f32,
+            concavity: config.vhacd_concavity,
             max_convex_hulls: config.vhacd_max_parts as u32,
             ..VHACDParameters::default()
         };
         let shape =
-            SharedShape::convex_decomposition_with_params(&vertices, &mesh.triangles, &params);
+            SharedShape::convex_decomposition_with_params(vertices, &mesh.triangles, &params);
         let parts = shape.as_compound().map_or(1, |c| c.shapes().len());
         if parts == 0 {
             return Err(bad("the convex decomposition of the mesh is empty".into()));
@@ -186,7 +182,7 @@ impl ObjectBody {
 }
 
 /// Scale mass and inertia by `factor` (same shape, another density).
-fn scale_mass(props: MassProperties, factor: f32) -> MassProperties {
+fn scale_mass(props: MassProperties, factor: f64) -> MassProperties {
     MassProperties::with_principal_inertia_frame(
         props.local_com,
         props.mass() * factor,

@@ -37,7 +37,7 @@ pub(crate) fn mm(p: [f64; 3]) -> Vec3 {
 }
 
 pub(crate) fn f64s(v: rapier3d::math::Vector) -> Vec3 {
-    Vec3::new(v.x.into(), v.y.into(), v.z.into())
+    Vec3::new(v.x, v.y, v.z)
 }
 
 /// The palm's box in the palm body's frame (the hand frame while the palm is at its pose).
@@ -127,7 +127,7 @@ mod tests {
             let collider = &world.colliders[*handle];
             let position = collider.position();
             let t = position.translation;
-            let at = Vec3::new(f64::from(t.x), f64::from(t.y), f64::from(t.z));
+            let at = Vec3::new(t.x, t.y, t.z);
             assert!((at - link.hand_from_box.translation).length() < 1e-5, "{name}: {at}");
             let shape = collider.shape();
             let half = match (shape.as_cuboid(), shape.as_round_cuboid()) {
@@ -139,15 +139,14 @@ mod tests {
             };
             for axis in 0..3 {
                 // The link's box axis `axis`, in the hand frame, from both.
-                let mut unit = [0.0_f32; 3];
+                let mut unit = [0.0_f64; 3];
                 unit[axis] = 1.0;
                 let ours =
                     link.hand_from_box.transform_vector(Vec3::from_array(unit.map(f64::from)));
                 let theirs = position.rotation * rapier3d::prelude::Vector::from_array(unit);
-                let theirs =
-                    Vec3::new(f64::from(theirs.x), f64::from(theirs.y), f64::from(theirs.z));
+                let theirs = Vec3::new(theirs.x, theirs.y, theirs.z);
                 assert!((ours - theirs).length() < 1e-5, "{name} axis {axis}: {ours} {theirs}");
-                let h = f64::from(half[axis]);
+                let h = half[axis];
                 assert!((h - link.half_extents[axis]).abs() < 1e-6, "{name}: {h}");
             }
         }

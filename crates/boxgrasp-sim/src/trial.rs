@@ -18,11 +18,12 @@ use crate::hand_body::{
     joint_angles_rad,
 };
 use crate::limit_guard::guard_limits;
+use crate::moving_frame::to_sim_pose;
 use crate::scene::Scene;
 use crate::wrist::{PalmMount, mount_palm};
 
 /// Half extents of the table, m (its top face is the object's support plane).
-const TABLE_HALF_EXTENTS: [f32; 3] = [0.5, 0.5, 0.02];
+const TABLE_HALF_EXTENTS: [f64; 3] = [0.5, 0.5, 0.02];
 
 /// Over how long a moving palm's object speed is measured, s: from the object's poses in the
 /// palm frame, not from the palm body's velocity, which for the compliant palm is not its
@@ -30,25 +31,12 @@ const TABLE_HALF_EXTENTS: [f32; 3] = [0.5, 0.5, 0.02];
 /// the kettle while its pose turns a few hundredths of that).
 const IN_PALM_WINDOW_S: f64 = 0.1;
 
-fn to_f32_pose(p: &PoseF64) -> Pose {
-    let q = p.rotation;
-    let t = p.translation;
-    Pose::from_parts(
-        Vector::new(t.x as f32, t.y as f32, t.z as f32),
-        Rotation::from_xyzw(q.x as f32, q.y as f32, q.z as f32, q.w as f32).normalize(),
-    )
-}
-
-fn to_f32(v: Vec3F64) -> Vector {
-    Vector::new(v.x as f32, v.y as f32, v.z as f32)
-}
-
 /// An empty world without gravity set up for a hand-sized scene, at step `dt` (s): what every
 /// trial and the free closing run in.
 pub(crate) fn hand_world(config: &SimulationConfig, dt: f64, iterations: usize) -> PhysicsWorld {
     let mut world = PhysicsWorld::new();
     world.gravity = Vector::ZERO;
-    world.integration_parameters.dt = dt as f32;
+    world.integration_parameters.dt = dt;
     world.integration_parameters.num_solver_iterations = iterations;
     // Hand-sized scene: rapier's tolerances are tuned for metre-sized bodies (5 mm slop, 2 cm
     // prediction, 5 cm contact recycling); scale them to a decimetre, and never recycle
@@ -59,9 +47,9 @@ pub(crate) fn hand_world(config: &SimulationConfig, dt: f64, iterations: usize) 
     // trials meet the false deep contacts described at `deepest_overlap`.
     world.integration_parameters.contact_clustering = false;
     world.integration_parameters.contact_softness.natural_frequency =
-        config.contact_natural_frequency_hz as f32;
+        config.contact_natural_frequency_hz;
     world.integration_parameters.static_contact_softness.natural_frequency =
-        config.fixed_contact_natural_frequency_hz as f32;
+        config.fixed_contact_natural_frequency_hz;
     world
 }
 
@@ -105,21 +93,20 @@ impl TrialWorld {
         let in_sim = |p: PoseF64| palm_from_hand.map_or(p, |s| s * p);
         let object = world.insert_body(
             RigidBodyBuilder::dynamic()
-                .pose(to_f32_pose(&in_sim(hand_from_object)))
+                .pose(to_sim_pose(&in_sim(hand_from_object)))
                 .additional_mass_properties(scene.object.mass_properties)
                 .can_sleep(false),
         );
         // The object's weight on the table while the hand closes, when asked (not in ADAMS).
         let down = hand_from_object.transform_vector(-scene.up);
         if palm_from_hand.is_none() {
-            let weight = to_f32(down * scene.object.mass_properties.mass() as f64)
-                * config.closing_gravity_m_s2 as f32;
+            let weight = down * scene.object.mass_properties.mass() * config.closing_gravity_m_s2;
             world.bodies[object].add_force(weight, true);
         }
         let object_collider = world.insert_collider(
             ColliderBuilder::new(scene.object.shape.clone())
                 .density(0.0)
-                .friction(config.hand_object_friction as f32)
+                .friction(config.hand_object_friction)
                 .friction_combine_rule(CoefficientCombineRule::Min)
                 .collision_groups(InteractionGroups::new(
                     OBJECT_GROUP,
@@ -133,14 +120,14 @@ impl TrialWorld {
         let half = TABLE_HALF_EXTENTS;
         let object_from_table = PoseF64::new(
             QuatF64::from_rotation_arc(Vec3F64::Z, up),
-            scene.origin - up * (config.table_gap_m + f64::from(half[2])),
+            scene.origin - up * (config.table_gap_m + half[2]),
         );
         let hand_from_table = hand_from_object * object_from_table;
         let table = match palm_from_hand {
-            None => RigidBodyBuilder::fixed().pose(to_f32_pose(&hand_from_table)),
+            None => RigidBodyBuilder::fixed().pose(to_sim_pose(&hand_from_table)),
             // Moved through the palm's frame: kinematic, so the contacts see its velocity.
             Some(_) => RigidBodyBuilder::kinematic_position_based()
-                .pose(to_f32_pose(&in_sim(hand_from_table))),
+                .pose(to_sim_pose(&in_sim(hand_from_table))),
         };
         let table = world.insert_body(table);
         if let Some(frame) = mount.as_mut().and_then(PalmMount::moving_frame_mut) {
@@ -148,7 +135,7 @@ impl TrialWorld {
         }
         let table_collider = world.insert_collider(
             ColliderBuilder::cuboid(half[0], half[1], half[2])
-                .friction(config.object_table_friction as f32)
+                .friction(config.object_table_friction)
                 .friction_combine_rule(CoefficientCombineRule::Min)
                 .collision_groups(InteractionGroups::new(
                     TABLE_GROUP,
@@ -157,8 +144,8 @@ impl TrialWorld {
                 )),
             Some(table),
         );
-        let hooks = HandHandFriction { friction: config.hand_hand_friction as f32 };
-        let origin = to_f32(scene.origin);
+        let hooks = HandHandFriction { friction: config.hand_hand_friction };
+        let origin = scene.origin;
         let in_palm_poses =
             if mount.is_some() { (IN_PALM_WINDOW_S / solver.dt).round() as usize + 1 } else { 0 };
         Self {
@@ -212,9 +199,9 @@ impl TrialWorld {
     }
 
     fn step(&mut self) {
-        let dt = f64::from(self.world.integration_parameters.dt);
+        let dt = self.world.integration_parameters.dt;
         actuate(&mut self.world, &self.hand, self.t_s);
-        guard_limits(&mut self.world, &self.hand, dt as f32);
+        guard_limits(&mut self.world, &self.hand, dt);
         if let Some(mount) = &mut self.mount {
             mount.before_step(&mut self.world, &self.hand, self.t_s, dt);
         }
@@ -267,7 +254,7 @@ impl TrialWorld {
         let pose = |body: RigidBodyHandle| {
             let p = self.world.bodies[body].position();
             let (t, q) = (p.translation, p.rotation);
-            [t.x, t.y, t.z, q.x, q.y, q.z, q.w].map(|v| round(f64::from(v)))
+            [t.x, t.y, t.z, q.x, q.y, q.z, q.w].map(&round)
         };
         let frame = self.moving_frame();
         // The admittance wrist's palm is where the frame is in the world (the hand frame).
@@ -304,14 +291,14 @@ impl TrialWorld {
     }
 
     /// Hand links touching the object, and the deepest contact (m, positive = penetration).
-    fn contacts(&self, contact_distance_m: f32) -> (usize, f32) {
+    fn contacts(&self, contact_distance_m: f64) -> (usize, f64) {
         let mut touching = 0;
         let deepest = self.each_touching_link(contact_distance_m, |_| touching += 1);
         (touching, deepest)
     }
 
     /// The names of the hand links touching the object.
-    fn touching_links(&self, contact_distance_m: f32) -> Vec<String> {
+    fn touching_links(&self, contact_distance_m: f64) -> Vec<String> {
         let mut links = Vec::new();
         self.each_touching_link(contact_distance_m, |name| links.push(name.to_string()));
         links
@@ -319,8 +306,8 @@ impl TrialWorld {
 
     /// Call `touching` with the name of every hand link closer to the object than
     /// `contact_distance_m`; returns the deepest contact. Checked every step: no allocation.
-    fn each_touching_link(&self, contact_distance_m: f32, mut touching: impl FnMut(&str)) -> f32 {
-        let mut deepest = 0.0_f32;
+    fn each_touching_link(&self, contact_distance_m: f64, mut touching: impl FnMut(&str)) -> f64 {
+        let mut deepest = 0.0_f64;
         for (collider, name) in &self.hand.link_colliders {
             let Some(pair) = self.world.narrow_phase.contact_pair(*collider, self.object_collider)
             else {
@@ -341,7 +328,7 @@ impl TrialWorld {
     }
 
     /// Why the state is not a trustworthy simulation, if it is not.
-    fn invalid_reason(&self, max_speed_m_s: f32, max_penetration_m: f32) -> Option<String> {
+    fn invalid_reason(&self, max_speed_m_s: f64, max_penetration_m: f64) -> Option<String> {
         for (_, body) in self.world.bodies.iter() {
             let pose = body.position();
             let (v, w) = (body.linvel(), body.angvel());
@@ -361,7 +348,7 @@ impl TrialWorld {
                 return Some(format!("a body moved at {speed:.2} m/s (limit {max_speed_m_s} m/s)"));
             }
         }
-        let (_, reported) = self.contacts(f32::NEG_INFINITY);
+        let (_, reported) = self.contacts(f64::NEG_INFINITY);
         // A deep contact point is confirmed by an exact query before the trial is invalid.
         if reported > max_penetration_m {
             let (deepest, link) = self.deepest_overlap();
@@ -381,9 +368,9 @@ impl TrialWorld {
     /// parry's face clipping (0.31) can report points tens of millimetres deep while the two
     /// shapes are millimetres apart (62 of 160 trials on the PaCMan pot were called invalid
     /// that way).
-    fn deepest_overlap(&self) -> (f32, &str) {
+    fn deepest_overlap(&self) -> (f64, &str) {
         let object = &self.world.colliders[self.object_collider];
-        let mut deepest = (0.0_f32, "");
+        let mut deepest = (0.0_f64, "");
         for (handle, name) in &self.hand.link_colliders {
             let link = &self.world.colliders[*handle];
             if let Ok(Some(contact)) = rapier3d::parry::query::contact(
@@ -410,12 +397,12 @@ impl TrialWorld {
     }
 
     fn dt(&self) -> f64 {
-        f64::from(self.world.integration_parameters.dt)
+        self.world.integration_parameters.dt
     }
 
     /// The speed of the object's centre of mass in the world (what an ejection is judged by:
     /// knocked away from where it was, whatever the palm does).
-    fn object_speed(&self) -> f32 {
+    fn object_speed(&self) -> f64 {
         let body = &self.world.bodies[self.object];
         match self.moving_frame() {
             None => body.linvel().length(),
@@ -426,7 +413,7 @@ impl TrialWorld {
     }
 
     /// The speed of the object frame's origin in the world.
-    fn origin_speed(&self) -> f32 {
+    fn origin_speed(&self) -> f64 {
         let body = &self.world.bodies[self.object];
         let origin = body.position() * self.origin;
         let v = body.velocity_at_point(origin);
@@ -438,7 +425,7 @@ impl TrialWorld {
 
     /// The speed of the object's centre of mass relative to the palm: what "at rest" means
     /// for an object in the hand. The world speed while the palm is fixed.
-    fn object_speed_in_palm(&self) -> f32 {
+    fn object_speed_in_palm(&self) -> f64 {
         match &self.mount {
             None => self.object_speed(),
             Some(_) => self.speed_in_palm(self.world.bodies[self.object].local_center_of_mass()),
@@ -447,7 +434,7 @@ impl TrialWorld {
 
     /// The speed of the object frame's origin relative to the palm (the world speed while the
     /// palm is fixed): what the authors' rule reads.
-    fn origin_speed_in_palm(&self) -> f32 {
+    fn origin_speed_in_palm(&self) -> f64 {
         match &self.mount {
             None => self.origin_speed(),
             Some(_) => self.speed_in_palm(self.origin),
@@ -457,12 +444,12 @@ impl TrialWorld {
     /// The mean speed in the palm frame of the object's point `local` (object body frame)
     /// over the recorded window: a held object carried along by a moving palm is at rest in
     /// it. 0 before two steps are recorded.
-    fn speed_in_palm(&self, local: Vector) -> f32 {
+    fn speed_in_palm(&self, local: Vector) -> f64 {
         let (Some(first), Some(last)) = (self.recent_in_palm.front(), self.recent_in_palm.back())
         else {
             return 0.0;
         };
-        let steps = self.recent_in_palm.len().saturating_sub(1).max(1) as f32;
+        let steps = self.recent_in_palm.len().saturating_sub(1).max(1) as f64;
         let dt = self.world.integration_parameters.dt;
         (*last * local - *first * local).length() / (steps * dt)
     }
@@ -521,9 +508,9 @@ fn for_every_criterion(
 fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialResult {
     let dt = solver.dt;
     let config = &scene.config;
-    let max_speed = config.max_speed_m_s as f32;
-    let max_depth = config.max_penetration_m as f32;
-    let touch = config.contact_distance_m as f32;
+    let max_speed = config.max_speed_m_s;
+    let max_depth = config.max_penetration_m;
+    let touch = config.contact_distance_m;
     let mut w = TrialWorld::new(scene, object_from_hand, solver);
     let mut result = TrialResult {
         early_contact: false,
@@ -543,7 +530,7 @@ fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialR
         result.simulated_s = t_s;
     };
     let closing_steps = (config.closing_s / dt).round() as usize;
-    let early_touch = config.early_contact_distance_m as f32;
+    let early_touch = config.early_contact_distance_m;
     for _ in 0..closing_steps {
         w.step();
         if w.t_s <= config.early_contact_s + 1e-9 && w.contacts(early_touch).0 > 0 {
@@ -553,7 +540,7 @@ fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialR
                 "the open hand touches the object within the first {:.0} ms",
                 config.early_contact_s * 1e3
             );
-            let motion = (0.0, 0.0, f64::from(w.object_speed_in_palm()));
+            let motion = (0.0, 0.0, w.object_speed_in_palm());
             let links = w.contacts(touch).0;
             result.criteria = for_every_criterion(scene, Outcome::Failure, motion, links, &reason);
             result.palm_motion = w.palm_motion();
@@ -567,12 +554,12 @@ fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialR
         }
     }
     let links = w.touching_links(touch);
-    let com_speed = f64::from(w.object_speed());
+    let com_speed = w.object_speed();
     // The hand never pushed on the object (which a moving palm's relative speed cannot tell;
     // without its weight the object is then exactly still).
     let never_touched = !w.touched;
     let closing = ClosingState {
-        origin_speed_m_s: f64::from(w.origin_speed_in_palm()),
+        origin_speed_m_s: w.origin_speed_in_palm(),
         com_speed_m_s: com_speed,
         ejected: is_ejected(config, links.len(), com_speed),
         links_touching: links,
@@ -611,12 +598,12 @@ fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialR
                 object_from_hand.inverse().transform_vector(-scene.up * config.lift_gravity_m_s2);
             // In the palm's frame, the object's gravity turns with the palm (`moving_frame.rs`).
             match run.mount.as_mut().and_then(PalmMount::moving_frame_mut) {
-                None => run.world.gravity = to_f32(gravity),
+                None => run.world.gravity = gravity,
                 Some(frame) => frame.set_gravity(gravity),
             }
         }
         let mut invalid = None;
-        let max_rotation = config.lift_max_rotation_deg.to_radians() as f32;
+        let max_rotation = config.lift_max_rotation_deg.to_radians();
         for _ in 0..hold_steps {
             run.step();
             if let Some(reason) = run.invalid_reason(max_speed, max_depth) {
@@ -628,7 +615,7 @@ fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialR
             let pose = run.object_in_palm();
             if criterion == SuccessCriterion::Lift
                 && ((pose.translation - closed_pose.translation).length()
-                    > config.lift_max_displacement_m as f32
+                    > config.lift_max_displacement_m
                     || closed_pose.rotation.angle_between(pose.rotation) > max_rotation)
             {
                 break;
@@ -636,9 +623,9 @@ fn run_with(scene: &Scene, object_from_hand: &PoseF64, solver: Solver) -> TrialR
         }
         simulated += run.t_s - w.t_s;
         let pose = run.object_in_palm();
-        let displacement = f64::from((pose.translation - closed_pose.translation).length());
-        let rotation = f64::from(closed_pose.rotation.angle_between(pose.rotation));
-        let speed = f64::from(run.object_speed_in_palm());
+        let displacement = (pose.translation - closed_pose.translation).length();
+        let rotation = closed_pose.rotation.angle_between(pose.rotation);
+        let speed = run.object_speed_in_palm();
         let links = run.contacts(touch).0;
         let (outcome, reason) = match invalid {
             Some(reason) => (Outcome::Invalid, Some(reason)),
@@ -780,10 +767,10 @@ mod tests {
         let solver = Solver { dt: 0.005, iterations: 4 };
         let mut w = TrialWorld::new(&prepared.scene, &pose, solver);
         w.step();
-        assert_eq!(w.invalid_reason(f32::INFINITY, f32::INFINITY), None);
-        let nan = Vector::new(f32::NAN, 0.0, 0.0);
+        assert_eq!(w.invalid_reason(f64::INFINITY, f64::INFINITY), None);
+        let nan = Vector::new(f64::NAN, 0.0, 0.0);
         w.world.bodies[w.object].set_angvel(nan, false);
-        let reason = w.invalid_reason(f32::INFINITY, f32::INFINITY).unwrap();
+        let reason = w.invalid_reason(f64::INFINITY, f64::INFINITY).unwrap();
         assert!(reason.contains("not a number"), "{reason}");
     }
 
@@ -821,19 +808,17 @@ mod tests {
                 assert_eq!(name, &link.name);
                 let p = *w.world.colliders[*handle].position();
                 let p = match w.moving_frame() {
-                    Some(frame) => crate::moving_frame::to_f32_pose(&frame.world_from_palm()) * p,
+                    Some(frame) => to_sim_pose(&frame.world_from_palm()) * p,
                     None => p,
                 };
                 let t = p.translation;
-                let at = Vec3F64::new(t.x.into(), t.y.into(), t.z.into());
+                let at = t;
                 let error = (at - link.hand_from_box.translation).length();
                 assert!(error < 1e-5, "{wrist:?} {name}: {error} m off");
-                // The box axes from both (an angle between f32 quaternions is too coarse).
+                // The box axes from both (as a reader of the file would compare them).
                 let turn = (0..3)
                     .map(|axis| {
                         let theirs = p.rotation * Vector::AXES[axis];
-                        let theirs =
-                            Vec3F64::new(theirs.x.into(), theirs.y.into(), theirs.z.into());
                         let ours = link.hand_from_box.transform_vector(Vec3F64::AXES[axis]);
                         (theirs - ours).length()
                     })
@@ -870,18 +855,18 @@ mod tests {
         let solver = Solver { dt: config.time_step_s, iterations: config.solver_iterations };
         let mut w = TrialWorld::new(&scene, &pose_above_lying_cylinder(0.03, 0.04, 0.005), solver);
         w.step();
-        let limit = config.authors_max_speed_m_s as f32;
-        let dt = solver.dt as f32;
+        let limit = config.authors_max_speed_m_s;
+        let dt = solver.dt;
         let palm0 = *w.world.bodies[w.hand.palm].position();
         let in_palm0 = palm0.inverse() * w.object_pose();
         let origin_in_world = |w: &TrialWorld| w.object_pose() * w.origin;
         // The palm slides at 0.3 m/s and turns at 0.9 rad/s; the object slips along the palm
         // normal at `slip` m/s.
-        let run = |w: &mut TrialWorld, slip: f32| {
+        let run = |w: &mut TrialWorld, slip: f64| {
             w.recent_in_palm.clear();
             let mut world_path = Vec::new();
             for i in 0..w.in_palm_poses {
-                let t = i as f32 * dt;
+                let t = i as f64 * dt;
                 let palm = Pose::from_parts(
                     palm0.translation + Vector::new(0.3 * t, 0.0, 0.0),
                     Rotation::from_axis_angle(Vector::new(0.0, 0.6, 0.8), 0.9 * t) * palm0.rotation,
@@ -892,20 +877,20 @@ mod tests {
                 w.record_in_palm();
                 world_path.push(origin_in_world(w));
             }
-            let time = (w.in_palm_poses - 1) as f32 * dt;
+            let time = (w.in_palm_poses - 1) as f64 * dt;
             (world_path[world_path.len() - 1] - world_path[0]).length() / time
         };
         let world = run(&mut w, 0.0);
         assert!(world > 4.0 * limit, "{world} m/s in the world");
         let (origin, com) = (w.origin_speed_in_palm(), w.object_speed_in_palm());
         assert!(origin < 1e-4 && com < 1e-4, "{origin} {com} m/s in the palm");
-        let held = judge_authors(config, false, f64::from(origin));
+        let held = judge_authors(config, false, origin);
         assert_eq!(held.0, Outcome::Success, "{held:?}");
         run(&mut w, 1.2 * limit);
         let slip = w.origin_speed_in_palm();
         assert!((slip - 1.2 * limit).abs() < 1e-4, "{slip}");
-        assert_eq!(judge_authors(config, false, f64::from(slip)).0, Outcome::Failure);
-        let com = f64::from(w.object_speed_in_palm());
+        assert_eq!(judge_authors(config, false, slip).0, Outcome::Failure);
+        let com = w.object_speed_in_palm();
         let release = judge(SuccessCriterion::Release, config, 0.0, 0.0, com, 3).0;
         assert_eq!(release, Outcome::Failure, "{com}");
         // A fixed palm: the speed in the palm is the world speed, exactly.
@@ -934,7 +919,7 @@ mod tests {
     /// The object's pose in the world (the hand frame), through the moving frame.
     fn object_in_world(w: &TrialWorld) -> PoseF64 {
         let frame = w.moving_frame().unwrap();
-        frame.world_from_palm() * crate::moving_frame::to_f64_pose(&w.object_pose())
+        frame.world_from_palm() * crate::moving_frame::to_core_pose(&w.object_pose())
     }
 
     /// Issue 17, the admittance wrist in the palm's frame: a free closing (the object out of
@@ -978,7 +963,7 @@ mod tests {
             let mut w = admittance_far_from_the_object(9.81);
             w.mount.as_mut().unwrap().moving_frame_mut().unwrap().imposed = Some(swaying);
             let mut settled = None;
-            let (mut drift, mut turn, mut moved_in_palm) = (0.0_f64, 0.0_f64, 0.0_f32);
+            let (mut drift, mut turn, mut moved_in_palm) = (0.0_f64, 0.0_f64, 0.0_f64);
             for _ in 0..(1.5 / w.dt()).round() as usize {
                 w.step();
                 let now = object_in_world(&w);

@@ -76,7 +76,7 @@ pub fn mount_palm(
         });
     }
     let coupled = compliant && w.model == WristModel::Coupled;
-    let start = Pose::from_translation(Vector::new(0.0, 0.0, -w.approach_m as f32));
+    let start = Pose::from_translation(Vector::new(0.0, 0.0, -w.approach_m));
     let com = mm(config.palm.center_mm);
     let palm = hand.palm;
     // Every hand body to the start (the phalanges too: their colliders must be there for the
@@ -99,18 +99,15 @@ pub fn mount_palm(
             .sum();
         let palm_mass = (w.hand_mass_kg - fingers).max(0.1 * w.hand_mass_kg);
         let i = w.hand_inertia_kg_m2;
-        let share = (palm_mass / w.hand_mass_kg) as f32;
-        let inertia = Vector::new(i[0] as f32, i[1] as f32, i[2] as f32) * share;
+        let share = palm_mass / w.hand_mass_kg;
+        let inertia = Vector::new(i[0], i[1], i[2]) * share;
         let colliders: Vec<ColliderHandle> = world.bodies[palm].colliders().to_vec();
         for c in colliders {
             world.colliders[c].set_density(0.0);
         }
         let body = &mut world.bodies[palm];
         body.set_body_type(RigidBodyType::Dynamic, true);
-        body.set_additional_mass_properties(
-            MassProperties::new(com, palm_mass as f32, inertia),
-            true,
-        );
+        body.set_additional_mass_properties(MassProperties::new(com, palm_mass, inertia), true);
         // The arm carries the hand's weight (gravity compensation).
         for &b in &hand.bodies {
             world.bodies[b].set_gravity_scale(0.0, false);
@@ -137,15 +134,15 @@ pub fn mount_palm(
     };
     let wrist = world.insert_body(wrist.pose(start));
     if coupled {
-        let (k, k_rot) = (w.stiffness_n_m as f32, w.rotational_stiffness_n_m_rad as f32);
-        let (c, c_rot) = (w.damping_n_s_m() as f32, w.rotational_damping_n_m_s_rad());
+        let (k, k_rot) = (w.stiffness_n_m, w.rotational_stiffness_n_m_rad);
+        let (c, c_rot) = (w.damping_n_s_m(), w.rotational_damping_n_m_s_rad());
         let axes = [
             (JointAxis::LinX, k, c),
             (JointAxis::LinY, k, c),
             (JointAxis::LinZ, k, c),
-            (JointAxis::AngX, k_rot, c_rot[0] as f32),
-            (JointAxis::AngY, k_rot, c_rot[1] as f32),
-            (JointAxis::AngZ, k_rot, c_rot[2] as f32),
+            (JointAxis::AngX, k_rot, c_rot[0]),
+            (JointAxis::AngY, k_rot, c_rot[1]),
+            (JointAxis::AngZ, k_rot, c_rot[2]),
         ];
         // About the hand's centre of mass: translation and rotation do not couple there.
         let mut joint = GenericJointBuilder::new(JointAxesMask::empty())
@@ -197,7 +194,7 @@ fn free_root_undamped(world: &mut PhysicsWorld, root: RigidBodyHandle) {
 }
 
 fn mm(p: [f64; 3]) -> Vector {
-    Vector::new(p[0] as f32, p[1] as f32, p[2] as f32) * 0.001
+    Vector::new(p[0], p[1], p[2]) * 0.001
 }
 
 impl PalmMount {
@@ -227,7 +224,7 @@ impl PalmMount {
     /// The wrist's commanded pose at time `t_s`: on its way in, then at the pose.
     fn wrist_pose(&self, t_s: f64) -> Pose {
         let z = (self.start_z_m + self.speed_m_s * t_s).min(0.0);
-        Pose::from_translation(Vector::new(0.0, 0.0, z as f32))
+        Pose::from_translation(Vector::new(0.0, 0.0, z))
     }
 
     /// Before the step from `t_s` to `t_s + dt_s`: move the wrist (and a kinematic palm) on, or
@@ -267,11 +264,11 @@ impl PalmMount {
         let palm_pose = *world.bodies[hand.palm].position();
         if let Hold::Admittance(frame) = &mut self.hold {
             // The wrench in S, the palm's frame, about the hand's centre of mass.
-            let dt = f64::from(world.integration_parameters.dt);
+            let dt = world.integration_parameters.dt;
             let wrench = match object {
                 Some(object) => {
                     let c = frame.center_of_mass_m();
-                    let com = palm_pose * Vector::new(c.x as f32, c.y as f32, c.z as f32);
+                    let com = palm_pose * c;
                     let colliders = hand.link_colliders.iter().map(|(c, _)| *c);
                     contact_wrench(world, colliders, object, com)
                 }
@@ -292,10 +289,8 @@ impl PalmMount {
         };
         let wrist = *world.bodies[wrist].position();
         let offset = wrist.inverse() * palm_pose;
-        self.motion.record(
-            f64::from(offset.translation.length()),
-            f64::from(Rotation::IDENTITY.angle_between(offset.rotation)),
-        );
+        self.motion
+            .record(offset.translation.length(), Rotation::IDENTITY.angle_between(offset.rotation));
     }
 }
 
@@ -316,12 +311,12 @@ mod tests {
         config.wrist.model = WristModel::Admittance;
         let dt = config.time_step_s;
         let mut world = crate::trial::hand_world(&config, dt, config.solver_iterations);
-        let g = 9.81_f32;
+        let g = 9.81_f64;
         let hand = build_hand(&mut world, &config);
         let mut mount = mount_palm(&mut world, &hand, &config).unwrap();
-        let (mass, half) = (0.2_f32, 0.02_f32);
+        let (mass, half) = (0.2_f64, 0.02_f64);
         let com = mm(config.palm.center_mm);
-        let top = com.z + 0.0005 * config.palm.size_mm[2] as f32;
+        let top = com.z + 0.0005 * config.palm.size_mm[2];
         let body = world.insert_body(
             RigidBodyBuilder::dynamic()
                 .translation(Vector::new(com.x + 0.02, com.y, top + half + 0.001))
@@ -338,8 +333,8 @@ mod tests {
             Some(body),
         );
         let frame = mount.moving_frame_mut().unwrap();
-        frame.carry(body, None, Vec3F64::new(0.0, 0.0, -f64::from(g)));
-        let hooks = HandHandFriction { friction: config.hand_hand_friction as f32 };
+        frame.carry(body, None, Vec3F64::new(0.0, 0.0, -g));
+        let hooks = HandHandFriction { friction: config.hand_hand_friction };
         let steps = (3.0 / dt).round() as usize;
         for i in 0..steps {
             mount.before_step(&mut world, &hand, i as f64 * dt, dt);
@@ -349,19 +344,19 @@ mod tests {
         // The hand never moved in the simulation.
         assert_eq!(*world.bodies[hand.palm].position(), Pose::IDENTITY);
         let world_from_palm = mount.moving_frame().unwrap().world_from_palm();
-        let palm = crate::moving_frame::to_f32_pose(&world_from_palm);
-        let weight = f64::from(mass * g);
+        let palm = crate::moving_frame::to_sim_pose(&world_from_palm);
+        let weight = mass * g;
         let sink = weight / config.wrist.stiffness_n_m;
         // The centre of mass moved by F / k straight down.
         let moved = palm * com - com;
-        let expected = Vector::new(0.0, 0.0, -sink as f32);
-        assert!((moved - expected).length() < 0.02 * sink as f32, "{moved:?} vs {expected:?}");
+        let expected = Vector::new(0.0, 0.0, -sink);
+        assert!((moved - expected).length() < 0.02 * sink, "{moved:?} vs {expected:?}");
         // Turned by the weight's torque about the hand's centre of mass, where the box came to
         // rest (it slides 3 mm towards the thumb it partly rests on).
         let lever = palm * world.bodies[body].center_of_mass() - palm * com;
-        let torque = lever.cross(Vector::new(0.0, 0.0, -weight as f32));
+        let torque = lever.cross(Vector::new(0.0, 0.0, -weight));
         assert!(torque.y > 0.03, "{torque:?}");
-        let expected = torque / config.wrist.rotational_stiffness_n_m_rad as f32;
+        let expected = torque / config.wrist.rotational_stiffness_n_m_rad;
         let angle = palm.rotation.to_scaled_axis();
         assert!(
             (angle - expected).length() < 0.02 * expected.length(),
