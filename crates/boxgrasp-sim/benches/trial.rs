@@ -12,7 +12,7 @@ fn trial(c: &mut Bench) {
     let radius = 0.02;
     let object = lying_cylinder(radius, 0.10, 24);
     let hand = boxgrasp::hand::load_hand("softhand-paper").expect("preset");
-    let pose = pose_above_lying_cylinder(radius, 0.03, 0.005);
+    let pose = pose_above_lying_cylinder(radius, 0.025, 0.005);
     let mut group = c.benchmark_group("trial");
     group.sample_size(10);
     for criterion in SuccessCriterion::ALL {

@@ -24,7 +24,7 @@ fn lift_with(changes: &[(&str, toml::Value)]) -> (CriterionResult, Vec<Outcome>)
     let engine = RapierEngine;
     let object = lying_cylinder(0.02, 0.10, 24);
     let prepared = engine.prepare(&object, &hand, &TrialSettings::default()).unwrap();
-    let result = engine.run(&prepared.scene, &pose_above_lying_cylinder(0.02, 0.03, 0.005));
+    let result = engine.run(&prepared.scene, &pose_above_lying_cylinder(0.02, 0.025, 0.005));
     let others = result
         .criteria
         .iter()

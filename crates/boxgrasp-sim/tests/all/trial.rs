@@ -57,7 +57,7 @@ fn the_hand_holds_a_cylinder_it_wraps_and_not_one_it_misses() {
     let prepared =
         engine.prepare(&lying_cylinder(), &hand(None), &TrialSettings::default()).unwrap();
     assert!(prepared.warnings.is_empty(), "{:?}", prepared.warnings);
-    let held = engine.run(&prepared.scene, &pose_from_above(0.03, 0.005));
+    let held = engine.run(&prepared.scene, &pose_from_above(0.025, 0.005));
     assert!(!held.early_contact);
     assert_eq!(held.time_step_s, 0.005, "a valid trial is not run again");
     assert_eq!(held.solver_iterations, 4);
@@ -366,7 +366,7 @@ fn a_small_object_flicked_by_the_fingertips_is_ejected_and_the_authors_rule_stil
     let prepared = engine.prepare(&object, &hand(None), &TrialSettings::default()).unwrap();
     let r = engine.run(
         &prepared.scene,
-        &boxgrasp_sim::fixtures::pose_above_lying_cylinder(radius, 0.10, 0.005),
+        &boxgrasp_sim::fixtures::pose_above_lying_cylinder(radius, 0.092, 0.009),
     );
     let closing = r.after_closing.as_ref().unwrap();
     assert!(closing.ejected && closing.links_touching.is_empty(), "{r:#?}");
