@@ -115,6 +115,10 @@ impl TrialWorld {
                 )),
             Some(object),
         );
+        // Its mass now, not at the first step: the admittance wrist's moving frame weighs the
+        // first step's fictitious force by it (an approach starts the frame moving there).
+        let colliders = &world.colliders;
+        world.bodies[object].recompute_mass_properties_from_colliders(colliders);
         // The table: top face `table_gap_m` below the support plane, under the object's origin.
         let up = scene.up;
         let half = TABLE_HALF_EXTENTS;

@@ -537,6 +537,25 @@ mod wrist {
         assert!(e.contains("model") || e.contains("solver"), "{e}");
     }
 
+    /// A weightless object the approaching hand never reaches stays where it is in the world,
+    /// though the admittance wrist simulates it in the moving palm's frame (the frame starts
+    /// moving in the first step; the object's mass was 0 there once, so it rode along with the
+    /// hand at the approach's speed and was knocked off the table by it).
+    #[test]
+    fn an_object_the_admittance_hand_approaches_but_never_reaches_stays_put() {
+        let engine = RapierEngine;
+        let hand = hand_with_model("admittance");
+        let mut settings = settings(WristMode::Compliant, 0.03);
+        settings.criteria = vec![SuccessCriterion::Release];
+        let prepared = engine.prepare(&lying_cylinder(), &hand, &settings).unwrap();
+        let pose = pose_from_above(0.03, 0.3);
+        let r = engine.run(&prepared.scene, &pose);
+        let closing = r.after_closing.as_ref().unwrap();
+        assert!(closing.links_touching.is_empty() && closing.com_speed_m_s < 1e-6, "{r:#?}");
+        let moved = pose * r.closed_hand.unwrap().hand_from_object().unwrap();
+        assert!(moved.translation.length() < 1e-6, "{moved:?}");
+    }
+
     #[test]
     fn the_wrist_table_has_defaults_and_refuses_bad_values() {
         let doc: toml::Table = toml::from_str(boxgrasp_sim::SOFTHAND_TOML).unwrap();
