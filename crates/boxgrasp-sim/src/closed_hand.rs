@@ -9,7 +9,7 @@ use boxgrasp::simulation::ClosedHand;
 
 use crate::config::{Finger, SimulationConfig};
 use crate::hand_body::FingerLayout;
-use crate::open_hand::{f64s, mm, palm_box, phalanx_box, phalanx_frame};
+use crate::open_hand::{mm, palm_box, phalanx_box, phalanx_frame};
 
 /// The palm and phalanges of `hand` where `closed` puts them (names as the trial's links),
 /// each a pose in the frame of the pose tried and half extents, metres.
@@ -103,8 +103,7 @@ fn across_joint(
 /// and its chain's angles.
 fn finger_links(finger: &Finger, palm: &Pose, root: &Pose, angles: &[f64]) -> Vec<HandBox> {
     let layout = FingerLayout::of(finger);
-    let base = f64s(layout.base);
-    let flex_axis = f64s(layout.flex_axis);
+    let (base, flex_axis) = (layout.base, layout.flex_axis);
     let axes: Vec<Vec3> = finger.axes_mm.iter().map(|p| mm(*p)).collect();
     let mut angles = angles.iter().copied();
     let mut links = Vec::with_capacity(layout.segments.len());

@@ -15,6 +15,7 @@
 use rapier3d::prelude::*;
 
 use crate::config::{Finger, SimulationConfig};
+use crate::open_hand::mm;
 
 /// Collision groups: the hand touches the object and, through the self-contact groups below,
 /// itself; the table touches only the object.
@@ -151,14 +152,6 @@ pub struct HandBodies {
     pub limits: Vec<(MultibodyJointHandle, [f64; 2])>,
 }
 
-fn v3(p: [f64; 3]) -> Vector {
-    Vector::new(p[0], p[1], p[2])
-}
-
-fn mm(p: [f64; 3]) -> Vector {
-    v3(p) * 0.001
-}
-
 /// Add the hand to `world` (palm fixed at the identity of the world frame = the hand frame).
 pub fn build_hand(world: &mut PhysicsWorld, config: &SimulationConfig) -> HandBodies {
     let friction = config.hand_object_friction;
@@ -253,7 +246,7 @@ impl FingerLayout {
         let along =
             if axes.len() >= 2 { (axes[axes.len() - 1] - axes[0]).normalize() } else { Vector::Y };
         // Flexion closes the hand: the tip moves towards the palm normal (+z) for a positive angle.
-        let mut flex_axis = v3(finger.flexion_axis).normalize();
+        let mut flex_axis = Vector::from_array(finger.flexion_axis).normalize();
         if flex_axis.cross(along).z < 0.0 {
             flex_axis = -flex_axis;
         }
@@ -348,8 +341,8 @@ fn add_finger(
         hand.bodies.push(body);
         if k == 0 {
             let a = finger.abduction.as_ref().expect("checked above");
-            let mut axis = v3(a.axis).normalize();
-            if axis.cross(center - base).dot(v3(a.closing_direction)) < 0.0 {
+            let mut axis = Vector::from_array(a.axis).normalize();
+            if axis.cross(center - base).dot(Vector::from_array(a.closing_direction)) < 0.0 {
                 axis = -axis;
             }
             let limits = [a.limit_deg[0].to_radians(), a.limit_deg[1].to_radians()];

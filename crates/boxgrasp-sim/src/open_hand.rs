@@ -32,12 +32,9 @@ pub fn open_links(config: &SimulationConfig) -> Vec<HandBox> {
     links
 }
 
+/// A hand file's millimetres as metres.
 pub(crate) fn mm(p: [f64; 3]) -> Vec3 {
     Vec3::from_array(p) * 0.001
-}
-
-pub(crate) fn f64s(v: rapier3d::math::Vector) -> Vec3 {
-    Vec3::new(v.x, v.y, v.z)
 }
 
 /// The palm's box in the palm body's frame (the hand frame while the palm is at its pose).
@@ -53,8 +50,8 @@ pub(crate) fn palm_box(config: &SimulationConfig) -> HandBox {
 /// it.
 pub(crate) fn phalanx_frame(layout: &FingerLayout, segment: &Segment) -> (Mat3, Vec3) {
     let axes = layout.axes(segment);
-    let rotation = Mat3::from_cols(f64s(axes.x_axis), f64s(axes.y_axis), f64s(axes.z_axis));
-    (rotation, f64s(segment.start + segment.end) * 0.5)
+    let rotation = Mat3::from_cols(axes.x_axis, axes.y_axis, axes.z_axis);
+    (rotation, (segment.start + segment.end) * 0.5)
 }
 
 /// A phalanx's box (named as the trial's link, e.g. `index_distal`) at `hand_from_box`.
@@ -126,25 +123,18 @@ mod tests {
             assert_eq!(name, &link.name);
             let collider = &world.colliders[*handle];
             let position = collider.position();
-            let t = position.translation;
-            let at = Vec3::new(t.x, t.y, t.z);
+            let at = position.translation;
             assert!((at - link.hand_from_box.translation).length() < 1e-5, "{name}: {at}");
             let shape = collider.shape();
             let half = match (shape.as_cuboid(), shape.as_round_cuboid()) {
                 (Some(c), _) => c.half_extents,
-                (_, Some(r)) => {
-                    r.inner_shape.half_extents + rapier3d::prelude::Vector::splat(r.border_radius)
-                }
+                (_, Some(r)) => r.inner_shape.half_extents + Vec3::splat(r.border_radius),
                 _ => panic!("{name}: not a box"),
             };
             for axis in 0..3 {
                 // The link's box axis `axis`, in the hand frame, from both.
-                let mut unit = [0.0_f64; 3];
-                unit[axis] = 1.0;
-                let ours =
-                    link.hand_from_box.transform_vector(Vec3::from_array(unit.map(f64::from)));
-                let theirs = position.rotation * rapier3d::prelude::Vector::from_array(unit);
-                let theirs = Vec3::new(theirs.x, theirs.y, theirs.z);
+                let ours = link.hand_from_box.transform_vector(Vec3::AXES[axis]);
+                let theirs = position.rotation * Vec3::AXES[axis];
                 assert!((ours - theirs).length() < 1e-5, "{name} axis {axis}: {ours} {theirs}");
                 let h = half[axis];
                 assert!((h - link.half_extents[axis]).abs() < 1e-6, "{name}: {h}");

@@ -23,6 +23,7 @@ use crate::config::{SimulationConfig, WristModel};
 use crate::contact_wrench::contact_wrench;
 use crate::hand_body::HandBodies;
 use crate::moving_frame::MovingFrame;
+use crate::open_hand::mm;
 
 /// How the palm is held.
 #[derive(Clone, Debug)]
@@ -100,7 +101,7 @@ pub fn mount_palm(
         let palm_mass = (w.hand_mass_kg - fingers).max(0.1 * w.hand_mass_kg);
         let i = w.hand_inertia_kg_m2;
         let share = palm_mass / w.hand_mass_kg;
-        let inertia = Vector::new(i[0], i[1], i[2]) * share;
+        let inertia = Vector::from_array(i) * share;
         let colliders: Vec<ColliderHandle> = world.bodies[palm].colliders().to_vec();
         for c in colliders {
             world.colliders[c].set_density(0.0);
@@ -191,10 +192,6 @@ fn free_root_undamped(world: &mut PhysicsWorld, root: RigidBodyHandle) {
     for dof in first..first + n {
         mb.damping_mut()[dof] = 0.0;
     }
-}
-
-fn mm(p: [f64; 3]) -> Vector {
-    Vector::new(p[0], p[1], p[2]) * 0.001
 }
 
 impl PalmMount {
