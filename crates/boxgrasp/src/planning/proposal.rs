@@ -19,10 +19,12 @@ pub const UNIFORM_SHARE: f64 = 0.2;
 /// Posterior draws that estimate how likely each box is the best.
 const THOMPSON_DRAWS: usize = 4096;
 
-/// The narrowest kernel, as a share of the range it draws in: a box with one success still
-/// draws around it, not on it.
-const MIN_BANDWIDTH_SHARE: f64 = 0.05;
-/// The widest kernel, as a share of the range.
+/// The narrowest kernel, as a share of the range it draws in: 2 mm and 0.8 degrees on the
+/// colander's 200 mm and 80 degrees, so that two successes on top of each other still draw around
+/// them, not on them (within 1 mm and 0.5 degrees of a held pose, 96% of the colander's poses
+/// hold too: BENCHMARKS.md, "Refined sampling").
+const MIN_BANDWIDTH_SHARE: f64 = 0.01;
+/// The widest kernel, as a share of the range: a success with no other near it.
 const MAX_BANDWIDTH_SHARE: f64 = 0.25;
 
 /// One trial of a pose on a box, as the proposal learns from it.
@@ -151,7 +153,7 @@ impl Proposal {
         match self.boxes.get(&node_id) {
             Some(history) if !history.successes.is_empty() => Sampler::Kernel {
                 bounds,
-                bandwidth: bandwidth(&history.successes, &bounds),
+                bandwidths: bandwidths(&history.successes, &bounds),
                 centers: &history.successes,
             },
             _ => Sampler::Uniform(bounds),
@@ -196,7 +198,8 @@ pub(crate) enum Sampler<'a> {
     /// ([`UNIFORM_SHARE`]), truncated to the bounds.
     Kernel {
         bounds: Bounds,
-        bandwidth: (f64, f64),
+        /// Each centre's kernel width in (x_t, alpha_t).
+        bandwidths: Vec<(f64, f64)>,
         centers: &'a [(f64, f64)],
     },
 }
@@ -209,11 +212,12 @@ impl Sampler<'_> {
     pub(crate) fn draw(&self, rng: &mut ChaCha8Rng) -> (f64, f64) {
         match self {
             Sampler::Uniform(bounds) => bounds.uniform(rng),
-            Sampler::Kernel { bounds, bandwidth, centers } => {
+            Sampler::Kernel { bounds, bandwidths, centers } => {
                 if rng.random::<f64>() < UNIFORM_SHARE {
                     return bounds.uniform(rng);
                 }
-                let (cx, ca) = centers[rng.random_range(0..centers.len())];
+                let i = rng.random_range(0..centers.len());
+                let ((cx, ca), bandwidth) = (centers[i], bandwidths[i]);
                 // Truncated: redraw outside the bounds (the centres are inside, so a kernel at
                 // most a quarter of the range wide lands inside often).
                 for _ in 0..32 {
@@ -229,22 +233,37 @@ impl Sampler<'_> {
     }
 }
 
-/// Scott's rule in 2-D (`sigma * n^(-1/6)`) per axis, kept within 5-25% of the range: a box with
-/// few successes neither collapses onto them nor spreads over the whole range.
-fn bandwidth(successes: &[(f64, f64)], bounds: &Bounds) -> (f64, f64) {
-    let n = successes.len() as f64;
-    let spread = |value: fn(&(f64, f64)) -> f64| {
-        let mean = successes.iter().map(value).sum::<f64>() / n;
-        (successes.iter().map(|s| (value(s) - mean).powi(2)).sum::<f64>() / n).sqrt()
+/// Each success's own kernel width per axis (a sample-point adaptive kernel): the distance to the
+/// nearest other success, both axes scaled to their ranges, kept within
+/// [`MIN_BANDWIDTH_SHARE`]..[`MAX_BANDWIDTH_SHARE`] of the range. A success among others draws
+/// close to them; a lone (perhaps lucky) one draws widely around it. One width for the whole box
+/// (Scott's rule on the successes' spread) is wide wherever they lie in several places (38 mm of
+/// the colander's 195 mm range), and drew almost as a uniform round does (BENCHMARKS.md,
+/// "Refined sampling"). All pairs: a box has at most a few hundred successes.
+fn bandwidths(successes: &[(f64, f64)], bounds: &Bounds) -> Vec<(f64, f64)> {
+    let width = (bounds.x_m.1 - bounds.x_m.0, 2.0 * bounds.alpha_rad);
+    let scaled = |s: &(f64, f64)| {
+        (
+            if width.0 > 0.0 { s.0 / width.0 } else { 0.0 },
+            if width.1 > 0.0 { s.1 / width.1 } else { 0.0 },
+        )
     };
-    let scott = n.powf(-1.0 / 6.0);
-    let within = |sigma: f64, width: f64| {
-        (sigma * scott).clamp(MIN_BANDWIDTH_SHARE * width, MAX_BANDWIDTH_SHARE * width)
-    };
-    (
-        within(spread(|s| s.0), bounds.x_m.1 - bounds.x_m.0),
-        within(spread(|s| s.1), 2.0 * bounds.alpha_rad),
-    )
+    successes
+        .iter()
+        .enumerate()
+        .map(|(i, a)| {
+            let a = scaled(a);
+            let nearest = (successes.iter().enumerate())
+                .filter(|&(j, _)| j != i)
+                .map(|(_, b)| {
+                    let b = scaled(b);
+                    (a.0 - b.0).hypot(a.1 - b.1)
+                })
+                .fold(MAX_BANDWIDTH_SHARE, f64::min);
+            let share = nearest.max(MIN_BANDWIDTH_SHARE);
+            (share * width.0, share * width.1)
+        })
+        .collect()
 }
 
 /// A draw of Beta(a, b), as X / (X + Y) of two Gamma draws.
@@ -344,11 +363,22 @@ mod tests {
     }
 
     #[test]
-    fn bandwidth_stays_within_its_share_of_the_range() {
+    fn a_success_among_others_draws_close_and_a_lone_one_widely() {
         let bounds = Bounds { x_m: (0.0, 0.1), alpha_rad: 0.5 };
-        let (hx, ha) = bandwidth(&[(0.05, 0.0)], &bounds);
-        assert!((hx - 0.005).abs() < 1e-12 && (ha - 0.05).abs() < 1e-12);
-        let (hx, _) = bandwidth(&[(0.0, 0.0), (0.1, 0.0)], &bounds);
-        assert!((hx - 0.025).abs() < 1e-12);
+        // Three successes 2 mm apart at one end, one alone at the other.
+        let successes = [(0.010, 0.0), (0.012, 0.0), (0.014, 0.0), (0.09, 0.0)];
+        let widths = bandwidths(&successes, &bounds);
+        // 2 mm is 2% of the 100 mm range: 2% of the alpha range (1 rad) too.
+        for &(hx, ha) in &widths[..3] {
+            assert!((hx - 0.002).abs() < 1e-12 && (ha - 0.02).abs() < 1e-12, "{hx} {ha}");
+        }
+        // The lone one is 76 mm from the nearest: the widest kernel, a quarter of the range.
+        assert_eq!(widths[3], (0.025, 0.25));
+        // Two successes on the same pose still draw around it; a single one, widely.
+        let same = bandwidths(&[(0.05, 0.1), (0.05, 0.1)], &bounds);
+        assert!(
+            same.iter().all(|&(hx, ha)| (hx - 0.001).abs() < 1e-12 && (ha - 0.01).abs() < 1e-12)
+        );
+        assert_eq!(bandwidths(&[(0.05, 0.0)], &bounds), vec![(0.025, 0.25)]);
     }
 }
