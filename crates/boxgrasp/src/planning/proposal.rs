@@ -362,6 +362,36 @@ mod tests {
         }
     }
 
+    /// Rounds of 200 poses on a box whose poses hold only within 3 mm of three places along
+    /// x_t (9% of its 200 mm range, alpha_t anywhere), as the colander's do: round 3, drawn
+    /// around the successes of rounds 1 and 2, holds several times as often as the uniform round
+    /// 1. (One Scott's-rule width for the box, 38 mm there, drew almost uniformly.)
+    #[test]
+    fn rounds_drawn_around_narrow_successes_find_them() {
+        let holds = |x: f64| [-0.09, -0.045, 0.09].iter().any(|c| (x - c).abs() < 0.003);
+        let range = range(-0.1, 0.1);
+        let mut proposal = Proposal::default();
+        let mut rates = Vec::new();
+        for round in 0..3 {
+            let mut rng = ChaCha8Rng::seed_from_u64(round);
+            let sampler = proposal.sampler(1, &range, 0.7);
+            let draws: Vec<(f64, f64)> = (0..200).map(|_| sampler.draw(&mut rng)).collect();
+            let trials: Vec<BoxTrial> = draws
+                .iter()
+                .map(|&(x_t_m, alpha_t_rad)| BoxTrial {
+                    node_id: 1,
+                    x_t_m,
+                    alpha_t_rad,
+                    held: holds(x_t_m),
+                })
+                .collect();
+            rates.push(trials.iter().filter(|t| t.held).count() as f64 / 200.0);
+            proposal.add_trials(trials);
+        }
+        assert!(rates[0] < 0.15, "round 1 is uniform: {rates:?}");
+        assert!(rates[2] > 3.0 * rates[0], "{rates:?}");
+    }
+
     #[test]
     fn a_success_among_others_draws_close_and_a_lone_one_widely() {
         let bounds = Bounds { x_m: (0.0, 0.1), alpha_rad: 0.5 };
