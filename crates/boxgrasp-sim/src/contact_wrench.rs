@@ -67,7 +67,7 @@ pub fn contact_wrench(
             let tangent2 = dir1.cross(tangent1);
             let contacts = &manifold.data.solver_contacts;
             let contacts = &contacts[..contacts.len().min(MAX_MANIFOLD_POINTS)];
-            let (mut normal_total, mut normal_last) = (0.0_f64, 0.0_f64);
+            let (mut normal_total, mut normal_last) = (0.0, 0.0);
             let mut center = Vector::ZERO;
             for solver_contact in contacts {
                 let Some(point) = manifold.points.get(solver_contact.contact_indices()[0] as usize)

@@ -312,7 +312,7 @@ fn add_finger(
         };
         let rotation = Rotation::from_mat3(&layout.axes(segment));
         // Rounded edges (3 mm): a sharp box corner digs into the object and gives poor normals.
-        let border = 0.003_f64;
+        let border = 0.003;
         let shape = ColliderBuilder::round_cuboid(
             phalanx.width_mm * 0.0005 - border,
             phalanx.length_mm * 0.0005 - border,
@@ -368,7 +368,7 @@ fn add_finger(
             let (a1, a2) = (axes[2 * (k - 1)], axes[2 * (k - 1) + 1]);
             let link_pos = (a1 + a2) * 0.5;
             let m = config.rolling_link_mass_kg;
-            let r = 0.005_f64;
+            let r = 0.005;
             let link = world.insert_body(
                 RigidBodyBuilder::dynamic()
                     .translation(link_pos)

@@ -311,7 +311,7 @@ impl TrialWorld {
     /// Call `touching` with the name of every hand link closer to the object than
     /// `contact_distance_m`; returns the deepest contact. Checked every step: no allocation.
     fn each_touching_link(&self, contact_distance_m: f64, mut touching: impl FnMut(&str)) -> f64 {
-        let mut deepest = 0.0_f64;
+        let mut deepest = 0.0;
         for (collider, name) in &self.hand.link_colliders {
             let Some(pair) = self.world.narrow_phase.contact_pair(*collider, self.object_collider)
             else {
@@ -374,7 +374,7 @@ impl TrialWorld {
     /// that way).
     fn deepest_overlap(&self) -> (f64, &str) {
         let object = &self.world.colliders[self.object_collider];
-        let mut deepest = (0.0_f64, "");
+        let mut deepest = (0.0, "");
         for (handle, name) in &self.hand.link_colliders {
             let link = &self.world.colliders[*handle];
             if let Ok(Some(contact)) = rapier3d::parry::query::contact(
@@ -815,8 +815,7 @@ mod tests {
                     Some(frame) => to_sim_pose(&frame.world_from_palm()) * p,
                     None => p,
                 };
-                let t = p.translation;
-                let at = t;
+                let at = p.translation;
                 let error = (at - link.hand_from_box.translation).length();
                 assert!(error < 1e-5, "{wrist:?} {name}: {error} m off");
                 // The box axes from both (as a reader of the file would compare them).

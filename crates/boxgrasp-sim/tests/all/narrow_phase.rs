@@ -8,6 +8,8 @@
 
 use boxgrasp::input::{LoadOptions, Object, Units};
 use boxgrasp_sim::{ObjectBody, SimulationConfig};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 use rapier3d::parry::query;
 use rapier3d::parry::shape::{Cuboid, RoundCuboid, Shape};
 use rapier3d::prelude::{Pose, Real, Rotation, Vector};
@@ -34,19 +36,6 @@ fn point_to_round_box(point: Vector, round: &RoundCuboid) -> Real {
     (outside.length() - round.border_radius).max(0.0)
 }
 
-/// A deterministic stream of numbers in [0, 1) (splitmix64).
-struct Stream(u64);
-
-impl Stream {
-    fn next(&mut self) -> Real {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as Real / (1u64 << 53) as Real
-    }
-}
-
 /// Checks `poses_per_part` fingertip poses around every convex part of `object`'s trial body;
 /// returns how many poses were checked and how many of them overlapped the part.
 fn check_parts(object: &Object, poses_per_part: usize) -> (usize, usize) {
@@ -54,18 +43,19 @@ fn check_parts(object: &Object, poses_per_part: usize) -> (usize, usize) {
     let body = ObjectBody::new(object, &config, None, &mut Vec::new()).unwrap();
     let compound = body.shape.as_compound().expect("a mesh body is a compound of convex parts");
     let tip = fingertip();
-    let mut stream = Stream(17);
+    let mut rng = ChaCha8Rng::seed_from_u64(17);
+    let mut next = || rng.random::<Real>();
     let (mut checked, mut overlapping) = (0, 0);
     for (part_index, (part_pose, part)) in compound.shapes().iter().enumerate() {
         let vertices = part.as_convex_polyhedron().expect("a convex part").points();
         let aabb = part.compute_local_aabb();
         for _ in 0..poses_per_part {
             // Anywhere over the part's box grown by a fingertip, turned at random.
-            let u = Vector::new(stream.next(), stream.next(), stream.next());
+            let u = Vector::new(next(), next(), next());
             let at =
                 aabb.mins - Vector::splat(0.01) + u * (aabb.maxs - aabb.mins + Vector::splat(0.02));
-            let axis = Vector::new(stream.next() - 0.5, stream.next() - 0.5, stream.next() - 0.5);
-            let turn = Rotation::from_scaled_axis(axis.normalize_or_zero() * stream.next() * 6.3);
+            let axis = Vector::new(next() - 0.5, next() - 0.5, next() - 0.5);
+            let turn = Rotation::from_scaled_axis(axis.normalize_or_zero() * next() * 6.3);
             let tip_pose = *part_pose * Pose::from_parts(at, turn);
             let distance = query::distance(&tip_pose, &tip as &dyn Shape, part_pose, part.as_ref())
                 .unwrap()
